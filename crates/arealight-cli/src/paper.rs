@@ -1,0 +1,12 @@
+//! `arealight paper` (not yet available).
+
+use std::process::ExitCode;
+
+/// Arguments of `arealight paper`.
+#[derive(Debug, clap::Args)]
+pub struct Args {}
+
+/// Runs the subcommand.
+pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
+    anyhow::bail!("`arealight paper` is not available in this build")
+}

@@ -1,0 +1,12 @@
+//! `arealight query` (not yet available).
+
+use std::process::ExitCode;
+
+/// Arguments of `arealight query`.
+#[derive(Debug, clap::Args)]
+pub struct Args {}
+
+/// Runs the subcommand.
+pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
+    anyhow::bail!("`arealight query` is not available in this build")
+}

@@ -1,0 +1,176 @@
+//! The light projected onto the unit sphere around the shading point, and
+//! clipping it to a hemisphere (Tanaka–Takahashi 1991, §3.2, eq. 14: the
+//! integrands have no 1/r², so integrating over the projected region equals
+//! integrating over the light).
+//!
+//! Orientation: a light seen from its front has vertices running
+//! counter-clockwise seen from P (from inside the sphere). The inward
+//! normal of edge `u_i → u_{i+1}`'s great circle is then
+//! `ν_i = (u_{i+1} × u_i) / |u_{i+1} × u_i|`, pointing toward the region.
+
+use glam::DVec3;
+use smallvec::SmallVec;
+
+/// Inline capacity: lights up to this many vertices (after clipping) are
+/// handled without heap allocation.
+pub const INLINE_VERTICES: usize = 16;
+
+/// An edge whose end points have `|u_i × u_{i+1}|` below this subtends an
+/// angle under ~1e-14 rad. Its contribution to D is at most that angle/2π
+/// and to S at most that angle × (n+1)/4π, so it is dropped rather than
+/// given an ill-defined great-circle normal.
+pub const MIN_EDGE_SINE: f64 = 1e-14;
+
+/// Unit vectors of a spherical polygon.
+pub type Vertices = SmallVec<[DVec3; INLINE_VERTICES]>;
+
+/// One great-circle edge `u_a → u_b` of a spherical polygon.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Edge {
+    /// Start vertex (unit).
+    pub a: DVec3,
+    /// End vertex (unit).
+    pub b: DVec3,
+    /// Unit inward normal ν of the edge's great-circle plane.
+    pub normal: DVec3,
+    /// Angle Θ subtended by the edge at the centre, in `(0, π)`.
+    pub angle: f64,
+}
+
+/// A spherical polygon with its edges' great-circle data.
+#[derive(Debug, Clone, Default)]
+pub struct SphericalPolygon {
+    /// The vertices (unit vectors), counter-clockwise seen from the centre.
+    pub vertices: Vertices,
+    /// The non-degenerate edges.
+    pub edges: SmallVec<[Edge; INLINE_VERTICES]>,
+}
+
+impl SphericalPolygon {
+    /// Builds the edge data of the polygon with these unit vertices.
+    pub fn from_unit_vertices(vertices: Vertices) -> Self {
+        let m = vertices.len();
+        let mut edges = SmallVec::new();
+        if m >= 3 {
+            for i in 0..m {
+                let (a, b) = (vertices[i], vertices[(i + 1) % m]);
+                if let Some(edge) = Edge::new(a, b) {
+                    edges.push(edge);
+                }
+            }
+        }
+        Self { vertices, edges }
+    }
+
+    /// Projects a planar polygon onto the unit sphere around `centre`.
+    pub fn project(polygon: &[DVec3], centre: DVec3) -> Vertices {
+        polygon
+            .iter()
+            .map(|&v| {
+                let d = v - centre;
+                // Scale first so the length neither overflows nor underflows.
+                (d / d.abs().max_element()).normalize()
+            })
+            .collect()
+    }
+
+    /// True when no edge survived (empty or degenerate region).
+    pub fn is_empty(&self) -> bool {
+        self.edges.is_empty()
+    }
+}
+
+impl Edge {
+    /// The edge `a → b`, or `None` when it subtends a negligible angle.
+    #[inline]
+    pub fn new(a: DVec3, b: DVec3) -> Option<Self> {
+        let c = b.cross(a);
+        let sine = c.length();
+        if sine < MIN_EDGE_SINE {
+            return None;
+        }
+        Some(Self {
+            a,
+            b,
+            normal: c / sine,
+            angle: sine.atan2(a.dot(b)),
+        })
+    }
+}
+
+/// Clips a spherical polygon to the hemisphere `m · u ≥ 0` (Sutherland–
+/// Hodgman). Great-circle arcs are the central projections of the chords
+/// between their end points, so clipping the chords by the plane through
+/// the centre and re-normalising is exact.
+pub fn clip_to_hemisphere(vertices: &[DVec3], m: DVec3) -> Vertices {
+    let count = vertices.len();
+    let mut out = Vertices::new();
+    for i in 0..count {
+        let (a, b) = (vertices[i], vertices[(i + 1) % count]);
+        let (da, db) = (m.dot(a), m.dot(b));
+        if da >= 0.0 {
+            out.push(a);
+        }
+        // Strictly opposite sides only: a vertex on the plane is kept once.
+        if (da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0) {
+            let t = da / (da - db);
+            let p = a + t * (b - a);
+            // The chord stays ≥ |sin| away from the centre for edges < π.
+            out.push(p.normalize());
+        }
+    }
+    out
+}
+
+/// True when every vertex lies in the closed hemisphere `m · u ≥ 0`.
+pub fn inside_hemisphere(vertices: &[DVec3], m: DVec3) -> bool {
+    vertices.iter().all(|&u| m.dot(u) >= 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quad_above() -> Vertices {
+        // Square at z = 1 facing down toward the origin: counter-clockwise
+        // around its front normal −z.
+        let corners = [
+            DVec3::new(1.0, 0.0, 1.0),
+            DVec3::new(0.0, -1.0, 1.0),
+            DVec3::new(-1.0, 0.0, 1.0),
+            DVec3::new(0.0, 1.0, 1.0),
+        ];
+        SphericalPolygon::project(&corners, DVec3::ZERO)
+    }
+
+    #[test]
+    fn inward_normals_point_into_the_region() {
+        let poly = SphericalPolygon::from_unit_vertices(quad_above());
+        assert_eq!(poly.edges.len(), 4);
+        for e in &poly.edges {
+            assert!(e.normal.dot(DVec3::Z) > 0.0);
+        }
+    }
+
+    #[test]
+    fn clipping_halves_a_symmetric_quad() {
+        // The diamond's half x ≥ 0 is the triangle of its three vertices there.
+        let clipped = clip_to_hemisphere(&quad_above(), DVec3::X);
+        assert_eq!(clipped.len(), 3);
+        assert!(clipped
+            .iter()
+            .all(|u| u.x >= -1e-16 && (u.length() - 1.0).abs() < 1e-15));
+        let none = clip_to_hemisphere(&quad_above(), -DVec3::Z);
+        assert!(none.is_empty());
+        assert!(inside_hemisphere(&quad_above(), DVec3::Z));
+    }
+
+    #[test]
+    fn degenerate_edges_are_dropped() {
+        let mut v = quad_above();
+        let dup = v[1];
+        v.insert(1, dup);
+        let poly = SphericalPolygon::from_unit_vertices(v);
+        assert_eq!(poly.edges.len(), 4);
+    }
+}
