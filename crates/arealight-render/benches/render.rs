@@ -1,0 +1,2 @@
+//! Render benchmarks.
+fn main() {}

@@ -1,0 +1,437 @@
+//! Primary visibility, shading with the exact kernel, and the film.
+//!
+//! For every pixel the camera casts one ray per sub-pixel offset
+//! ([`crate::sampling`]); at a surface hit the radiance toward the camera is
+//! `Σ_lights L · (k_d R_d D + k_s R_s S)` (Tanaka–Takahashi 1991, eq. 9–11)
+//! with D and S from [`arealight::Kernel`]; a hit on a light's front face
+//! shows its radiance. The model has no shadows (§4.6 leaves them to
+//! future work), so no other rays are cast. Each pixel is computed on its
+//! own and sums in a fixed order, so the image does not depend on the
+//! number of threads.
+
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+
+use arealight::{Kernel, Method, ShadingPoint};
+use glam::{DVec3, Vec3A};
+use rayon::prelude::*;
+
+use crate::accel::{Accel, Hit, Surface};
+use crate::error::RenderError;
+use crate::sampling::{pixel_offsets, Offset};
+use crate::scene::Scene;
+
+/// Largest accepted samples per pixel.
+pub const MAX_SPP: u32 = 4096;
+
+/// How to render a scene.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RenderSettings {
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Samples per pixel, on the fixed stratified pattern.
+    pub spp: u32,
+    /// Worker threads; 0 uses every core.
+    pub threads: usize,
+    /// Method (and, for Chebyshev, tolerance) for the specular factor S.
+    pub method: Method,
+    /// Exposure in stops, applied when writing 8-bit images.
+    pub exposure: f64,
+}
+
+impl RenderSettings {
+    /// The scene's own resolution and suggestions, the default method, all cores.
+    pub fn for_scene(scene: &Scene) -> Self {
+        Self {
+            width: scene.resolution.width,
+            height: scene.resolution.height,
+            spp: scene.defaults.spp.unwrap_or(1),
+            threads: 0,
+            method: Method::default(),
+            exposure: scene.defaults.exposure.unwrap_or(0.0),
+        }
+    }
+
+    fn validate(&self) -> Result<(), RenderError> {
+        crate::load::resolution(self.width, self.height).map_err(|reason| {
+            RenderError::Setting {
+                setting: "width/height",
+                reason,
+            }
+        })?;
+        if !(1..=MAX_SPP).contains(&self.spp) {
+            return Err(RenderError::Setting {
+                setting: "spp",
+                reason: format!(
+                    "samples per pixel must be in 1..={MAX_SPP}, got {}",
+                    self.spp
+                ),
+            });
+        }
+        if !self.exposure.is_finite() {
+            return Err(RenderError::Setting {
+                setting: "exposure",
+                reason: format!("exposure must be finite, got {}", self.exposure),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Linear RGB radiance split into the model's terms.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Radiance {
+    /// `Σ L k_d R_d D`.
+    pub diffuse: DVec3,
+    /// `Σ L k_s R_s S`.
+    pub specular: DVec3,
+    /// Radiance of a light seen directly.
+    pub emission: DVec3,
+}
+
+impl Radiance {
+    /// The total: diffuse + specular + emission.
+    pub fn total(&self) -> DVec3 {
+        self.diffuse + self.specular + self.emission
+    }
+}
+
+/// A shading point found by a camera ray.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfacePoint {
+    /// The point P.
+    pub position: DVec3,
+    /// Unit shading normal N, on the viewer's side.
+    pub normal: DVec3,
+    /// Unit geometric normal of the triangle, on the viewer's side.
+    pub geometric_normal: DVec3,
+    /// Index into [`Scene::meshes`].
+    pub mesh: usize,
+    /// Index into [`Scene::materials`].
+    pub material: usize,
+}
+
+/// What a camera ray sees first.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Visible {
+    /// Nothing.
+    Background,
+    /// A light polygon; `front` when its emitting face is toward the camera.
+    Light {
+        /// Index into [`Scene::lights`].
+        light: usize,
+        /// Whether the emitting face is seen.
+        front: bool,
+    },
+    /// A surface.
+    Surface(SurfacePoint),
+}
+
+/// A rendered image: linear RGB in f32, row by row from the top.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Total radiance per pixel.
+    pub radiance: Vec<[f32; 3]>,
+    /// The diffuse term per pixel.
+    pub diffuse: Vec<[f32; 3]>,
+    /// The specular term per pixel.
+    pub specular: Vec<[f32; 3]>,
+    /// Directly seen light per pixel.
+    pub emission: Vec<[f32; 3]>,
+}
+
+impl Image {
+    /// Index of pixel `(x, y)` in the buffers.
+    pub fn index(&self, x: u32, y: u32) -> usize {
+        y as usize * self.width as usize + x as usize
+    }
+}
+
+/// Counts from one render.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RenderStats {
+    /// Camera rays cast.
+    pub rays: u64,
+    /// Rays that hit a surface (shading points).
+    pub shading_points: u64,
+    /// Kernel evaluations (shading points × lights).
+    pub evaluations: u64,
+}
+
+/// An image and the counts that produced it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rendering {
+    /// The image.
+    pub image: Image,
+    /// Work done.
+    pub stats: RenderStats,
+}
+
+/// One pixel's mean radiance and the work it took.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PixelValue {
+    /// Mean over the pixel's samples.
+    pub radiance: Radiance,
+    /// Rays, shading points and kernel evaluations for this pixel.
+    pub stats: RenderStats,
+}
+
+/// Rows finished so far, for progress display.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Progress {
+    /// Rows done.
+    pub rows_done: usize,
+    /// Rows in the image.
+    pub rows_total: usize,
+}
+
+/// A scene prepared for rendering: BVH, one kernel per distinct exponent.
+#[derive(Debug)]
+pub struct Renderer<'s> {
+    scene: &'s Scene,
+    settings: RenderSettings,
+    accel: Accel,
+    kernels: Vec<Kernel>,
+    /// For each material, its kernel in `kernels`.
+    material_kernel: Vec<usize>,
+    offsets: Vec<Offset>,
+}
+
+/// Renders `scene`; `progress` is called after every row, from any thread.
+pub fn render(
+    scene: &Scene,
+    settings: &RenderSettings,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Rendering, RenderError> {
+    Renderer::new(scene, settings)?.render(progress)
+}
+
+impl<'s> Renderer<'s> {
+    /// Builds the BVH and the kernels. A material with `k_s = 0` needs no
+    /// specular factor, so it shares the exponent-0 kernel.
+    pub fn new(scene: &'s Scene, settings: &RenderSettings) -> Result<Self, RenderError> {
+        settings.validate()?;
+        let mut kernels: Vec<Kernel> = Vec::new();
+        let mut material_kernel = Vec::with_capacity(scene.materials.len());
+        for m in &scene.materials {
+            let n = if m.ks > 0.0 { m.exponent } else { 0.0 };
+            let index = match kernels
+                .iter()
+                .position(|k| k.exponent().to_bits() == n.to_bits())
+            {
+                Some(i) => i,
+                None => {
+                    let kernel =
+                        Kernel::new(n, settings.method).map_err(|source| RenderError::Kernel {
+                            material: m.name.clone(),
+                            source,
+                        })?;
+                    kernels.push(kernel);
+                    kernels.len() - 1
+                }
+            };
+            material_kernel.push(index);
+        }
+        Ok(Self {
+            scene,
+            settings: *settings,
+            accel: Accel::build(scene),
+            kernels,
+            material_kernel,
+            offsets: pixel_offsets(settings.spp),
+        })
+    }
+
+    /// The acceleration structure.
+    pub fn accel(&self) -> &Accel {
+        &self.accel
+    }
+
+    /// What the camera ray through film point `(x, y)` (in pixels,
+    /// continuous) sees.
+    pub fn trace(&self, x: f64, y: f64) -> Visible {
+        let camera = &self.scene.camera;
+        let direction = camera
+            .direction(x, y, self.settings.width, self.settings.height)
+            .normalize();
+        let origin = camera.position();
+        let to_f32 = |v: DVec3| Vec3A::new(v.x as f32, v.y as f32, v.z as f32);
+        match self.accel.intersect(to_f32(origin), to_f32(direction)) {
+            None => Visible::Background,
+            Some(hit) => self.resolve(hit, origin),
+        }
+    }
+
+    fn resolve(&self, hit: Hit, eye: DVec3) -> Visible {
+        match hit.surface {
+            Surface::Light { light } => {
+                let polygon = &self.scene.lights[light as usize].polygon;
+                Visible::Light {
+                    light: light as usize,
+                    front: polygon.signed_distance(eye) > 0.0,
+                }
+            }
+            Surface::Mesh { mesh, triangle } => {
+                let m = &self.scene.meshes[mesh as usize];
+                let index = m.triangles[triangle as usize];
+                let [a, b, c] = index.map(|i| m.positions[i as usize]);
+                let w = hit.barycentric.map(f64::from);
+                // P by barycentric interpolation on the f64 vertices.
+                let position = w[0] * a + w[1] * b + w[2] * c;
+                let view = eye - position;
+                let mut geometric = (b - a).cross(c - a).normalize();
+                if geometric.dot(view) < 0.0 {
+                    geometric = -geometric;
+                }
+                let normal = match &m.normals {
+                    Some(n) => {
+                        let [na, nb, nc] = index.map(|i| n[i as usize]);
+                        let s = (w[0] * na + w[1] * nb + w[2] * nc).normalize_or_zero();
+                        match s.dot(geometric) {
+                            d if d > 0.0 => s,
+                            d if d < 0.0 => -s,
+                            _ => geometric,
+                        }
+                    }
+                    None => geometric,
+                };
+                Visible::Surface(SurfacePoint {
+                    position,
+                    normal,
+                    geometric_normal: geometric,
+                    mesh: mesh as usize,
+                    material: m.material,
+                })
+            }
+        }
+    }
+
+    /// Radiance toward the camera from `point`: Σ over lights of
+    /// `L (k_d R_d D + k_s R_s S)` (Tanaka–Takahashi 1991, eq. 9–11).
+    pub fn shade(&self, point: &SurfacePoint) -> Radiance {
+        let material = &self.scene.materials[point.material];
+        let kernel = &self.kernels[self.material_kernel[point.material]];
+        let view = self.scene.camera.position() - point.position;
+        let Ok(shading_point) = ShadingPoint::new(point.position, point.normal, view) else {
+            log::debug!("unshadeable point {:?}", point.position);
+            return Radiance::default();
+        };
+        let mut radiance = Radiance::default();
+        for light in &self.scene.lights {
+            let s = kernel.shade(&light.polygon, &shading_point);
+            radiance.diffuse += light.radiance * (material.kd * s.diffuse) * material.diffuse;
+            radiance.specular += light.radiance * (material.ks * s.specular) * material.specular;
+        }
+        radiance
+    }
+
+    /// The mean radiance over the pixel's samples, and the work done.
+    pub fn pixel(&self, x: u32, y: u32) -> PixelValue {
+        let mut sum = Radiance::default();
+        let mut stats = RenderStats::default();
+        for offset in &self.offsets {
+            stats.rays += 1;
+            let sample = match self.trace(x as f64 + offset.x, y as f64 + offset.y) {
+                Visible::Background => Radiance::default(),
+                Visible::Light { light, front } => Radiance {
+                    emission: if front {
+                        self.scene.lights[light].radiance
+                    } else {
+                        DVec3::ZERO
+                    },
+                    ..Radiance::default()
+                },
+                Visible::Surface(point) => {
+                    stats.shading_points += 1;
+                    stats.evaluations += self.scene.lights.len() as u64;
+                    self.shade(&point)
+                }
+            };
+            sum.diffuse += sample.diffuse;
+            sum.specular += sample.specular;
+            sum.emission += sample.emission;
+        }
+        let k = 1.0 / self.offsets.len() as f64;
+        let mean = Radiance {
+            diffuse: sum.diffuse * k,
+            specular: sum.specular * k,
+            emission: sum.emission * k,
+        };
+        PixelValue {
+            radiance: mean,
+            stats,
+        }
+    }
+
+    /// Renders the whole image, in parallel over rows.
+    pub fn render(&self, progress: &(dyn Fn(Progress) + Sync)) -> Result<Rendering, RenderError> {
+        match self.settings.threads {
+            0 => Ok(self.render_rows(progress)),
+            threads => {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .map_err(|e| RenderError::Threads {
+                        threads,
+                        reason: e.to_string(),
+                    })?;
+                Ok(pool.install(|| self.render_rows(progress)))
+            }
+        }
+    }
+
+    fn render_rows(&self, progress: &(dyn Fn(Progress) + Sync)) -> Rendering {
+        let (width, height) = (self.settings.width, self.settings.height);
+        let done = AtomicUsize::new(0);
+        let rays = AtomicU64::new(0);
+        let points = AtomicU64::new(0);
+        let evaluations = AtomicU64::new(0);
+        let rows: Vec<Vec<Radiance>> = (0..height)
+            .into_par_iter()
+            .map(|y| {
+                let mut row_stats = RenderStats::default();
+                let row = (0..width)
+                    .map(|x| {
+                        let PixelValue { radiance, stats } = self.pixel(x, y);
+                        row_stats.rays += stats.rays;
+                        row_stats.shading_points += stats.shading_points;
+                        row_stats.evaluations += stats.evaluations;
+                        radiance
+                    })
+                    .collect();
+                rays.fetch_add(row_stats.rays, Ordering::Relaxed);
+                points.fetch_add(row_stats.shading_points, Ordering::Relaxed);
+                evaluations.fetch_add(row_stats.evaluations, Ordering::Relaxed);
+                let rows_done = done.fetch_add(1, Ordering::Relaxed) + 1;
+                progress(Progress {
+                    rows_done,
+                    rows_total: height as usize,
+                });
+                row
+            })
+            .collect();
+        let to_f32 = |v: DVec3| [v.x as f32, v.y as f32, v.z as f32];
+        let pixels = rows.iter().flatten();
+        let image = Image {
+            width,
+            height,
+            radiance: pixels.clone().map(|p| to_f32(p.total())).collect(),
+            diffuse: pixels.clone().map(|p| to_f32(p.diffuse)).collect(),
+            specular: pixels.clone().map(|p| to_f32(p.specular)).collect(),
+            emission: pixels.map(|p| to_f32(p.emission)).collect(),
+        };
+        Rendering {
+            image,
+            stats: RenderStats {
+                rays: rays.into_inner(),
+                shading_points: points.into_inner(),
+                evaluations: evaluations.into_inner(),
+            },
+        }
+    }
+}
