@@ -1,26 +1,182 @@
-//! The specular factor S (placeholder while the table is written).
+//! The specular factor `S = ((n+1)/2π) ∫_{Ω⁺} max(0, E_r·u)^n dω`.
+//!
+//! Tanaka–Takahashi 1991, §3.2, eq. (13)–(25). With the mirror direction
+//! `w = E_r` as the pole, the region is split into signed pole triangles
+//! `(w, u_i, u_{i+1})` (eq. 15–16), θ is integrated in closed form (eq. 21)
+//! and S is the signed sum of the triangles' terms (eq. 18):
+//!
+//! ```text
+//! S = (1/2π) Σ_i sign(w·ν_i) (K̃(α_i, s_{i+1}) − K̃(α_i, s_i))
+//! ```
+//!
+//! where α_i is the angle from the pole to the closest point R_i of edge
+//! i's great circle (`sin α_i = |w·ν_i|`), s the arc position along the
+//! edge measured from R_i, and K̃ the edge integral of [`crate::lobe`]:
+//! the tabulated K inside the cone θ < θ_c, and the azimuth φ in closed
+//! form beyond it. An edge whose great circle never enters the cone
+//! contributes its signed azimuthal span, `β_B − β_A` of eq. (21) with
+//! H = 0.
+
+use std::f64::consts::TAU;
 
 use glam::DVec3;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
+use crate::exact;
+use crate::lobe::{PhongTable, TableReport};
 use crate::method::Method;
-use crate::spherical::SphericalPolygon;
+use crate::spherical::{Edge, SphericalPolygon};
 
 /// Specular evaluator for one exponent and method.
 #[derive(Debug, Clone)]
 pub struct Specular {
-    exponent: f64,
+    evaluator: Evaluator,
+}
+
+#[derive(Debug, Clone)]
+enum Evaluator {
+    Chebyshev(Box<PhongTable>),
+    Exact(u32),
 }
 
 impl Specular {
-    /// Precomputes what the method needs.
-    pub fn new(exponent: f64, _method: Method) -> Result<Self> {
-        Ok(Self { exponent })
+    /// Precomputes what the method needs: the table for
+    /// [`Method::Chebyshev`], the integer exponent for [`Method::Exact`].
+    pub fn new(exponent: f64, method: Method) -> Result<Self> {
+        let evaluator = match method {
+            Method::Chebyshev { tolerance } => {
+                Evaluator::Chebyshev(Box::new(PhongTable::new(exponent, tolerance)?))
+            }
+            Method::Exact => {
+                if exponent.fract() != 0.0 {
+                    return Err(Error::NonIntegerExponent { value: exponent });
+                }
+                Evaluator::Exact(exponent as u32)
+            }
+        };
+        Ok(Self { evaluator })
     }
 
-    /// S over a region already clipped to both hemispheres.
-    pub fn evaluate(&self, _region: &SphericalPolygon, _w: DVec3) -> f64 {
-        let _ = self.exponent;
-        0.0
+    /// The table's report, for the Chebyshev method.
+    pub fn table_report(&self) -> Option<&TableReport> {
+        match &self.evaluator {
+            Evaluator::Chebyshev(table) => Some(table.report()),
+            Evaluator::Exact(_) => None,
+        }
+    }
+
+    /// S over `region`, already clipped to both hemispheres `N·u ≥ 0` and
+    /// `w·u ≥ 0`, with `w = E_r` the unit mirror direction.
+    pub fn evaluate(&self, region: &SphericalPolygon, w: DVec3) -> f64 {
+        match &self.evaluator {
+            Evaluator::Chebyshev(table) => pole_triangle_sum(table, region, w),
+            Evaluator::Exact(n) => exact::specular(region, w, *n),
+        }
+    }
+}
+
+/// `S = (1/2π) Σ_i F_i G_i` (Tanaka–Takahashi 1991, eq. 18), clamped to
+/// [0, 1] for rounding only.
+fn pole_triangle_sum(table: &PhongTable, region: &SphericalPolygon, w: DVec3) -> f64 {
+    let sum: f64 = region.edges.iter().map(|e| edge_term(table, e, w)).sum();
+    (sum / TAU).clamp(0.0, 1.0)
+}
+
+/// The foot R of an edge's great circle: the point closest to the pole.
+struct Foot {
+    /// `sin α = w·ν`, signed: the sign F_i of the pole triangle.
+    sin_alpha: f64,
+    cos_alpha: f64,
+    /// Unit R and the unit tangent T along the edge's direction at R.
+    r: DVec3,
+    t: DVec3,
+    /// Table coordinate of α.
+    x: f64,
+}
+
+/// `2π F_i G_i` for one edge (eq. 21, with θ integrated in closed form).
+fn edge_term(table: &PhongTable, e: &Edge, w: DVec3) -> f64 {
+    // w = cos α R + sin α ν.
+    let sin_alpha = w.dot(e.normal);
+    let r = w - sin_alpha * e.normal;
+    let cos_alpha = r.length();
+    if cos_alpha <= table.cos_cone() {
+        // The great circle stays outside the cone: H = 0 in eq. (21).
+        return azimuth_span(e, w);
+    }
+    let r = r / cos_alpha;
+    let foot = Foot {
+        sin_alpha,
+        cos_alpha,
+        r,
+        t: r.cross(e.normal),
+        x: table.coordinates().coordinate(sin_alpha.abs(), cos_alpha),
+    };
+    let k_b = edge_integral(table, &foot, e.b);
+    let k_a = edge_integral(table, &foot, e.a);
+    sin_alpha.signum() * (k_b - k_a)
+}
+
+/// K̃(α, s) at the arc position of `u` (odd in s): the table inside the
+/// cone; beyond it, K at the cone's boundary s_c plus the azimuth
+/// `φ(s) − φ(s_c)` with `φ(s) = atan2(sin s, sin α cos s)`.
+#[inline]
+fn edge_integral(table: &PhongTable, foot: &Foot, u: DVec3) -> f64 {
+    let (cos_s, sin_s) = (u.dot(foot.r), u.dot(foot.t));
+    let sign = sin_s.signum();
+    let (sin_s, abs_sin_alpha) = (sin_s.abs(), foot.sin_alpha.abs());
+    if foot.cos_alpha * cos_s >= table.cos_cone() {
+        let y = table.coordinates().coordinate(sin_s, cos_s);
+        return sign * table.evaluate(foot.x, y);
+    }
+    // Cone boundary: cos s_c = cos θ_c / cos α.
+    let c = table.cos_cone();
+    let k_c = table.evaluate(foot.x, table.boundary_coordinate(foot.x, foot.cos_alpha));
+    let phi_c = ((foot.cos_alpha - c) * (foot.cos_alpha + c))
+        .max(0.0)
+        .sqrt()
+        .atan2(abs_sin_alpha * c);
+    let phi_u = sin_s.atan2(abs_sin_alpha * cos_s);
+    sign * (k_c + phi_u - phi_c)
+}
+
+/// Signed azimuth from `a` to `b` around the pole `w`: the pole
+/// triangle's angle at the pole, positive for our counter-clockwise order.
+#[inline]
+fn azimuth_span(e: &Edge, w: DVec3) -> f64 {
+    let (wa, wb) = (w.dot(e.a), w.dot(e.b));
+    let sine = w.dot(e.b.cross(e.a));
+    sine.atan2(e.a.dot(e.b) - wa * wb)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// For an edge that stays outside the cone the azimuth form must agree
+    /// with the arc-length form `sign(sin α) (φ(s_b) − φ(s_a))`.
+    #[test]
+    fn azimuth_span_matches_arc_length_form() {
+        let w = DVec3::Z;
+        let cases = [
+            (DVec3::new(1.0, 0.2, 0.3), DVec3::new(-0.4, 1.0, 0.1)),
+            (DVec3::new(0.3, -1.0, 0.5), DVec3::new(1.0, 0.4, 0.2)),
+            (DVec3::new(-1.0, -0.1, 0.05), DVec3::new(0.2, -1.0, 0.6)),
+        ];
+        for (a, b) in cases {
+            for (a, b) in [(a, b), (b, a)] {
+                let e = Edge::new(a.normalize(), b.normalize()).unwrap();
+                let sin_alpha = w.dot(e.normal);
+                let r = (w - sin_alpha * e.normal).normalize();
+                let t = r.cross(e.normal);
+                let phi = |u: DVec3| u.dot(t).atan2(sin_alpha.abs() * u.dot(r));
+                let arc = sin_alpha.signum() * (phi(e.b) - phi(e.a));
+                assert!(
+                    (arc - azimuth_span(&e, w)).abs() < 1e-14,
+                    "{arc} vs {}",
+                    azimuth_span(&e, w)
+                );
+            }
+        }
     }
 }
