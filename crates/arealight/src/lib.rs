@@ -36,6 +36,7 @@
 
 pub mod diffuse;
 pub mod error;
+pub mod exact;
 pub mod frame;
 pub mod geometry;
 pub mod kernel;
