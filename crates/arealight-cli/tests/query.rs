@@ -1,0 +1,115 @@
+//! `arealight query`: JSON lines in, JSON lines out, errors in place.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+use arealight::{DVec3, Kernel, Method, PolygonLight, ShadingPoint};
+
+const LIGHT: &str = "[[-0.5,-0.5,2],[-0.5,0.5,2],[0.5,0.5,2],[0.5,-0.5,2]]";
+
+fn run(input: &str) -> (bool, Vec<serde_json::Value>) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_arealight"))
+        .arg("query")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("binary runs");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let output = child.wait_with_output().unwrap();
+    let lines = String::from_utf8(output.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("each output line is JSON"))
+        .collect();
+    (output.status.success(), lines)
+}
+
+fn query(view: &str, exponent: f64, method: &str) -> String {
+    format!(
+        r#"{{"point":[0.2,0.1,0],"normal":[0,0,2],"view":{view},"light":{LIGHT},"exponent":{exponent},"method":"{method}"}}"#
+    )
+}
+
+#[test]
+fn answers_match_the_library_in_order() {
+    let views = ["[0.3,0,1]", "[-1,0.5,1]", "[0,0,1]"];
+    let input: String = views
+        .iter()
+        .map(|v| query(v, 64.0, "exact") + "\n")
+        .collect();
+    let (ok, lines) = run(&input);
+    assert!(ok);
+    assert_eq!(lines.len(), 3);
+    let light = PolygonLight::new(vec![
+        DVec3::new(-0.5, -0.5, 2.0),
+        DVec3::new(-0.5, 0.5, 2.0),
+        DVec3::new(0.5, 0.5, 2.0),
+        DVec3::new(0.5, -0.5, 2.0),
+    ])
+    .unwrap();
+    let kernel = Kernel::new(64.0, Method::Exact).unwrap();
+    let views = [
+        DVec3::new(0.3, 0.0, 1.0),
+        DVec3::new(-1.0, 0.5, 1.0),
+        DVec3::new(0.0, 0.0, 1.0),
+    ];
+    for (line, view) in lines.iter().zip(views) {
+        let point = ShadingPoint::new(DVec3::new(0.2, 0.1, 0.0), DVec3::Z, view).unwrap();
+        let expected = kernel.shade(&light, &point);
+        assert_eq!(line["diffuse"].as_f64().unwrap(), expected.diffuse);
+        assert_eq!(line["specular"].as_f64().unwrap(), expected.specular);
+    }
+}
+
+#[test]
+fn chebyshev_is_the_default_and_agrees_with_exact() {
+    let input = format!(
+        "{}\n{}\n",
+        query("[0.3,0,1]", 16.0, "exact"),
+        query("[0.3,0,1]", 16.0, "chebyshev").replace(r#","method":"chebyshev""#, "")
+    );
+    let (ok, lines) = run(&input);
+    assert!(ok);
+    let exact = lines[0]["specular"].as_f64().unwrap();
+    let cheb = lines[1]["specular"].as_f64().unwrap();
+    assert!(exact > 0.01);
+    assert!((exact - cheb).abs() <= 1e-6, "{exact} vs {cheb}");
+}
+
+#[test]
+fn bad_lines_get_errors_in_place_and_a_failing_exit_code() {
+    let good = query("[0.3,0,1]", 4.0, "chebyshev");
+    let input = [
+        good.clone(),
+        "{not json".to_string(),
+        good.replace(LIGHT, "[[0,0,2],[1,0,2],[1,1,3],[0,1,2]]"),
+        good.replace("\"exponent\":4", "\"exponent\":-1"),
+        query("[0.3,0,1]", 4.5, "exact"),
+        good.replace("[0,0,2]", "[0,0,0]"),
+        good.replace("\"method\"", "\"colour\""),
+        good.clone(),
+    ]
+    .join("\n");
+    let (ok, lines) = run(&input);
+    assert!(!ok);
+    assert_eq!(lines.len(), 8);
+    assert!(lines[0].get("diffuse").is_some());
+    assert!(lines[7].get("specular").is_some());
+    let error = |i: usize| lines[i]["error"].as_str().unwrap().to_string();
+    assert!(
+        error(1).starts_with("line 2: invalid query"),
+        "{}",
+        error(1)
+    );
+    assert!(error(2).starts_with("line 3: light:") && error(2).contains("not planar"));
+    assert!(error(3).starts_with("line 4:") && error(3).contains("exponent"));
+    assert!(error(4).starts_with("line 5:") && error(4).contains("integer"));
+    assert!(error(5).starts_with("line 6:") && error(5).contains("normal has zero length"));
+    assert!(error(6).starts_with("line 7:") && error(6).contains("colour"));
+}
