@@ -11,7 +11,9 @@
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
-use arealight::{Kernel, Method, ShadingPoint};
+use arealight::diffuse::lambert;
+use arealight::spherical::{clip_to_hemisphere, SphericalPolygon};
+use arealight::{Kernel, Method, PolygonLight, Shading, ShadingPoint};
 use glam::{DVec3, Vec3A};
 use rayon::prelude::*;
 
@@ -190,6 +192,23 @@ pub struct Progress {
     pub rows_total: usize,
 }
 
+/// D alone, for materials without a specular term: the kernel's steps for
+/// D (Tanaka–Takahashi 1991, eq. 12: the light projected onto the sphere
+/// around P, clipped to N's hemisphere, then Lambert's closed form),
+/// skipping S.
+pub fn diffuse_factor(light: &PolygonLight, point: &ShadingPoint) -> f64 {
+    let p = point.position();
+    if light.signed_distance(p) <= 0.0 {
+        return 0.0;
+    }
+    let omega = SphericalPolygon::project(light.vertices(), p);
+    let lit = SphericalPolygon::from_unit_vertices(clip_to_hemisphere(&omega, point.normal()));
+    if lit.is_empty() {
+        return 0.0;
+    }
+    lambert(&lit, point.normal())
+}
+
 /// A scene prepared for rendering: BVH, one kernel per distinct exponent.
 #[derive(Debug)]
 pub struct Renderer<'s> {
@@ -197,8 +216,8 @@ pub struct Renderer<'s> {
     settings: RenderSettings,
     accel: Accel,
     kernels: Vec<Kernel>,
-    /// For each material, its kernel in `kernels`.
-    material_kernel: Vec<usize>,
+    /// For each material, its kernel in `kernels` (`None` when `k_s = 0`).
+    material_kernel: Vec<Option<usize>>,
     offsets: Vec<Offset>,
 }
 
@@ -235,7 +254,7 @@ impl<'s> Renderer<'s> {
                     kernels.len() - 1
                 }
             };
-            material_kernel.push(index);
+            material_kernel.push(Some(index));
         }
         Ok(Self {
             scene,
@@ -315,7 +334,7 @@ impl<'s> Renderer<'s> {
     /// `L (k_d R_d D + k_s R_s S)` (Tanaka–Takahashi 1991, eq. 9–11).
     pub fn shade(&self, point: &SurfacePoint) -> Radiance {
         let material = &self.scene.materials[point.material];
-        let kernel = &self.kernels[self.material_kernel[point.material]];
+        let kernel = self.material_kernel[point.material].map(|k| &self.kernels[k]);
         let view = self.scene.camera.position() - point.position;
         let Ok(shading_point) = ShadingPoint::new(point.position, point.normal, view) else {
             log::debug!("unshadeable point {:?}", point.position);
@@ -323,7 +342,13 @@ impl<'s> Renderer<'s> {
         };
         let mut radiance = Radiance::default();
         for light in &self.scene.lights {
-            let s = kernel.shade(&light.polygon, &shading_point);
+            let s = match kernel {
+                Some(kernel) => kernel.shade(&light.polygon, &shading_point),
+                None => Shading {
+                    diffuse: diffuse_factor(&light.polygon, &shading_point),
+                    specular: 0.0,
+                },
+            };
             radiance.diffuse += light.radiance * (material.kd * s.diffuse) * material.diffuse;
             radiance.specular += light.radiance * (material.ks * s.specular) * material.specular;
         }
