@@ -39,11 +39,16 @@ pub mod error;
 pub mod exact;
 pub mod frame;
 pub mod geometry;
+pub mod integrand;
 pub mod kernel;
 pub mod light;
 pub mod method;
+pub mod montecarlo;
+pub mod points;
+pub mod sampling;
 pub mod specular;
 pub mod spherical;
+pub mod triangulate;
 
 pub use error::{Error, Result};
 pub use frame::ShadingPoint;
