@@ -32,7 +32,7 @@ pub struct SettingsArgs {
     #[arg(long)]
     pub method: Option<String>,
     /// Absolute error bound on S for the Chebyshev method.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub tolerance: Option<f64>,
     /// Exposure in stops for PNG output (values × 2^exposure).
     #[arg(long, allow_hyphen_values = true)]
@@ -89,8 +89,8 @@ impl SettingsArgs {
         };
         let method = match (method, self.tolerance) {
             (Method::Chebyshev { .. }, Some(tolerance)) => Method::Chebyshev { tolerance },
-            (Method::Exact, Some(_)) => {
-                bail!("--tolerance applies to the chebyshev method only, not to exact")
+            (other, Some(_)) => {
+                bail!("--tolerance applies to the chebyshev method only, not to {other}")
             }
             (method, None) => method,
         };

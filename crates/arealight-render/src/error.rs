@@ -44,8 +44,8 @@ pub struct SceneError {
     pub location: Option<Location>,
     /// Dotted path of the offending field, e.g. `objects[2].edge_u`.
     pub field: Option<String>,
-    /// What is wrong (boxed: errors stay small on the happy path).
-    #[source]
+    /// What is wrong (boxed: errors stay small on the happy path). Shown
+    /// in the message, so not also reported as the error's source.
     pub cause: Box<SceneErrorCause>,
 }
 
@@ -66,12 +66,12 @@ impl fmt::Display for SceneError {
 #[derive(Debug, Error)]
 pub enum SceneErrorCause {
     /// The scene file or a file it references could not be read.
-    #[error("cannot read {}: {source}", path.display())]
+    #[error("cannot read {}: {error}", path.display())]
     Io {
         /// The file that could not be read.
         path: PathBuf,
         /// The operating system's error.
-        source: io::Error,
+        error: io::Error,
     },
     /// The TOML is malformed, has an unknown key or a value of the wrong type.
     #[error("{0}")]
@@ -81,10 +81,10 @@ pub enum SceneErrorCause {
     Invalid(String),
     /// The kernel rejected a light polygon.
     #[error("{0}")]
-    Light(#[source] arealight::Error),
+    Light(arealight::Error),
     /// A referenced geometry file (OBJ, MTL, BPT) is malformed.
     #[error("{0}")]
-    Geometry(#[source] GeometryError),
+    Geometry(GeometryError),
 }
 
 /// A malformed or degenerate geometry file or mesh.
@@ -135,12 +135,12 @@ pub enum GeometryError {
 pub enum RenderError {
     /// The kernel rejected a material's exponent with the chosen method
     /// (e.g. the exact method needs integer exponents).
-    #[error("material `{material}`: {source}")]
+    #[error("material `{material}`: {error}")]
     Kernel {
         /// The material's name.
         material: String,
         /// The kernel's error.
-        source: arealight::Error,
+        error: arealight::Error,
     },
     /// A setting is out of range (zero-size image, zero samples, ...).
     #[error("invalid setting `{setting}`: {reason}")]
@@ -166,8 +166,7 @@ pub enum RenderError {
 pub struct OutputError {
     /// The requested output path.
     pub path: PathBuf,
-    /// What went wrong.
-    #[source]
+    /// What went wrong (shown in the message).
     pub cause: OutputErrorCause,
 }
 
@@ -182,7 +181,7 @@ pub enum OutputErrorCause {
     UnknownFormat(String),
     /// The operating system refused.
     #[error("{0}")]
-    Io(#[from] io::Error),
+    Io(io::Error),
     /// The PNG encoder failed.
     #[error("PNG encoding failed: {0}")]
     Png(String),

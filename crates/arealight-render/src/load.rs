@@ -473,10 +473,10 @@ impl Loader<'_> {
         let relative = Path::new(file.get_ref());
         let shown = self.source.display_path(relative);
         let at_file = |cause| self.error(file.span(), format!("{field}.file"), cause);
-        let bytes = self.source.read(relative).map_err(|source| {
+        let bytes = self.source.read(relative).map_err(|error| {
             at_file(SceneErrorCause::Io {
                 path: shown.clone(),
-                source,
+                error,
             })
         })?;
         let text = String::from_utf8(bytes).map_err(|_| {

@@ -96,7 +96,7 @@ pub fn load_obj(
 fn io_error(source: &dyn FileSource, relative: &Path, e: io::Error) -> SceneErrorCause {
     SceneErrorCause::Io {
         path: source.display_path(relative),
-        source: e,
+        error: e,
     }
 }
 

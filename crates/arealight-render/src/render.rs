@@ -246,9 +246,9 @@ impl<'s> Renderer<'s> {
                 Some(i) => i,
                 None => {
                     let kernel =
-                        Kernel::new(n, settings.method).map_err(|source| RenderError::Kernel {
+                        Kernel::new(n, settings.method).map_err(|error| RenderError::Kernel {
                             material: m.name.clone(),
-                            source,
+                            error,
                         })?;
                     kernels.push(kernel);
                     kernels.len() - 1

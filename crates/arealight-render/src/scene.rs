@@ -92,7 +92,7 @@ impl Scene {
             field: None,
             cause: Box::new(SceneErrorCause::Io {
                 path: path.to_path_buf(),
-                source,
+                error: source,
             }),
         })?;
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();

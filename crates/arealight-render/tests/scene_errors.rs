@@ -1,0 +1,290 @@
+//! Bad scene input: every case is an error naming the file, the line and
+//! the field (or the referenced file), never a panic.
+
+use std::path::Path;
+
+use arealight_render::{RenderSettings, Scene, SceneError, SceneErrorCause};
+
+const GOOD: &str = r#"[camera]
+position = [0.0, 1.0, 3.0]
+look_at = [0.0, 0.0, 0.0]
+vertical_fov = 50.0
+resolution = [16, 12]
+
+[materials.grey]
+diffuse = [0.5, 0.5, 0.5]
+kd = 0.7
+ks = 0.3
+exponent = 10.0
+
+[[objects]]
+type = "quad"
+material = "grey"
+origin = [-1.0, 0.0, 1.0]
+edge_u = [2.0, 0.0, 0.0]
+edge_v = [0.0, 0.0, -2.0]
+
+[[lights]]
+type = "quad"
+radiance = [1.0, 1.0, 1.0]
+origin = [-0.5, 2.0, -0.5]
+edge_u = [1.0, 0.0, 0.0]
+edge_v = [0.0, 0.0, 1.0]
+"#;
+
+fn load(text: &str) -> Result<Scene, SceneError> {
+    Scene::from_toml_str(text, Path::new(env!("CARGO_TARGET_TMPDIR")), "bad.toml")
+}
+
+/// Loads `text`, expects an error, and checks that its message names the
+/// file, the line and the given words.
+fn expect_error(text: &str, line: usize, words: &[&str]) -> SceneError {
+    let error = load(text).expect_err("the scene should be rejected");
+    let message = error.to_string();
+    assert!(
+        message.starts_with(&format!("bad.toml:{line}:")),
+        "wrong place: {message}"
+    );
+    for word in words {
+        assert!(
+            message.contains(word),
+            "{message:?} does not mention {word:?}"
+        );
+    }
+    error
+}
+
+fn line_of(text: &str, needle: &str) -> usize {
+    text.lines().position(|l| l.contains(needle)).unwrap() + 1
+}
+
+#[test]
+fn the_good_scene_loads() {
+    let scene = load(GOOD).unwrap();
+    assert_eq!(scene.meshes.len(), 1);
+    assert_eq!(scene.lights.len(), 1);
+}
+
+#[test]
+fn malformed_toml_names_the_line() {
+    let text = GOOD.replace("vertical_fov = 50.0", "vertical_fov = = 50.0");
+    let error = expect_error(&text, line_of(&text, "= ="), &[]);
+    assert!(matches!(*error.cause, SceneErrorCause::Syntax(_)));
+}
+
+#[test]
+fn unknown_keys_are_rejected_with_their_name() {
+    let text = GOOD.replace("exponent = 10.0", "exponent = 10.0\nshininess = 3.0");
+    expect_error(&text, line_of(&text, "shininess"), &["shininess"]);
+    let text = GOOD.replace("[camera]", "[camera]\nzoom = 2");
+    expect_error(&text, line_of(&text, "zoom"), &["zoom"]);
+}
+
+#[test]
+fn wrong_types_name_the_field() {
+    let text = GOOD.replace("vertical_fov = 50.0", "vertical_fov = \"wide\"");
+    expect_error(&text, line_of(&text, "wide"), &["vertical_fov"]);
+    let text = GOOD.replace("origin = [-1.0, 0.0, 1.0]", "origin = [-1.0, 0.0]");
+    expect_error(&text, line_of(&text, "[-1.0, 0.0]"), &["origin"]);
+}
+
+#[test]
+fn fields_of_another_type_are_rejected() {
+    let text = GOOD.replace(
+        "edge_v = [0.0, 0.0, -2.0]",
+        "edge_v = [0.0, 0.0, -2.0]\nfile = \"x.obj\"",
+    );
+    expect_error(
+        &text,
+        line_of(&text, "x.obj"),
+        &["objects[0].file", "does not apply to type quad"],
+    );
+}
+
+#[test]
+fn energy_fractions_must_sum_to_one() {
+    // Tanaka–Takahashi 1991, eq. 9–11: k_d + k_s = 1.
+    let text = GOOD.replace("ks = 0.3", "ks = 0.5");
+    expect_error(
+        &text,
+        line_of(&text, "kd = 0.7"),
+        &["materials.grey.kd", "kd + ks = 1.2"],
+    );
+    // One given: the other follows.
+    let text = GOOD.replace("ks = 0.3\n", "");
+    let scene = load(&text).unwrap();
+    assert!((scene.materials[0].ks - 0.3).abs() < 1e-15);
+}
+
+#[test]
+fn reflectances_and_exponents_out_of_range_are_rejected() {
+    let text = GOOD.replace("diffuse = [0.5, 0.5, 0.5]", "diffuse = [0.5, 1.5, 0.5]");
+    expect_error(
+        &text,
+        line_of(&text, "1.5"),
+        &["materials.grey.diffuse", "[0, 1]"],
+    );
+    let text = GOOD.replace("exponent = 10.0", "exponent = -2.0");
+    expect_error(&text, line_of(&text, "-2.0"), &["materials.grey.exponent"]);
+}
+
+#[test]
+fn unknown_material_is_named() {
+    let text = GOOD.replace("material = \"grey\"", "material = \"gray\"");
+    expect_error(
+        &text,
+        line_of(&text, "\"gray\""),
+        &["objects[0].material", "gray"],
+    );
+}
+
+#[test]
+fn non_planar_lights_are_rejected() {
+    let text = GOOD.replace(
+        "type = \"quad\"\nradiance = [1.0, 1.0, 1.0]\norigin = [-0.5, 2.0, -0.5]\nedge_u = [1.0, 0.0, 0.0]\nedge_v = [0.0, 0.0, 1.0]",
+        "radiance = [1.0, 1.0, 1.0]\nvertices = [[0.0, 2.0, 0.0], [1.0, 2.0, 0.0], [1.0, 2.3, 1.0], [0.0, 2.0, 1.0]]",
+    );
+    expect_error(
+        &text,
+        line_of(&text, "vertices = "),
+        &["lights[0].vertices", "not planar"],
+    );
+}
+
+#[test]
+fn zero_size_images_are_rejected() {
+    let text = GOOD.replace("resolution = [16, 12]", "resolution = [0, 12]");
+    expect_error(
+        &text,
+        line_of(&text, "resolution"),
+        &["camera.resolution", "no pixels"],
+    );
+    // And as a render setting.
+    let scene = load(GOOD).unwrap();
+    let settings = RenderSettings {
+        height: 0,
+        ..RenderSettings::for_scene(&scene)
+    };
+    assert!(arealight_render::render(&scene, &settings, &|_| {}).is_err());
+}
+
+#[test]
+fn bad_camera_is_named() {
+    let text = GOOD.replace("look_at = [0.0, 0.0, 0.0]", "look_at = [0.0, 1.0, 3.0]");
+    expect_error(&text, line_of(&text, "look_at"), &["camera.look_at"]);
+}
+
+fn with_mesh(file: &str) -> String {
+    format!("{GOOD}\n[[objects]]\ntype = \"mesh\"\nmaterial = \"grey\"\nfile = \"{file}\"\n")
+}
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("scene_errors_{name}"));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn load_in(dir: &Path, text: &str) -> Result<Scene, SceneError> {
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, text).unwrap();
+    Scene::load(&path)
+}
+
+#[test]
+fn missing_mesh_file_is_named() {
+    let dir = temp_dir("missing");
+    let text = with_mesh("meshes/nothere.obj");
+    let error = load_in(&dir, &text).unwrap_err();
+    let message = error.to_string();
+    assert!(
+        matches!(*error.cause, SceneErrorCause::Io { .. }),
+        "{message}"
+    );
+    assert!(
+        message.contains(&format!("bad.toml:{}:", line_of(&text, "nothere"))),
+        "{message}"
+    );
+    assert!(
+        message.contains("objects[1].file") && message.contains("nothere.obj"),
+        "{message}"
+    );
+}
+
+#[test]
+fn unreadable_mesh_file_is_named() {
+    // A directory where a file is expected cannot be read.
+    let dir = temp_dir("unreadable");
+    std::fs::create_dir_all(dir.join("adir.obj")).unwrap();
+    let error = load_in(&dir, &with_mesh("adir.obj")).unwrap_err();
+    assert!(
+        matches!(*error.cause, SceneErrorCause::Io { .. }),
+        "{error}"
+    );
+    assert!(error.to_string().contains("adir.obj"));
+}
+
+#[test]
+fn nan_vertices_in_meshes_are_named() {
+    let dir = temp_dir("nan");
+    std::fs::write(
+        dir.join("nan.obj"),
+        "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n",
+    )
+    .unwrap();
+    let error = load_in(&dir, &with_mesh("nan.obj")).unwrap_err();
+    let message = error.to_string();
+    assert!(
+        message.contains("nan.obj") && message.contains("vertex 1 is not finite"),
+        "{message}"
+    );
+}
+
+#[test]
+fn degenerate_triangles_in_meshes_are_named() {
+    let dir = temp_dir("degenerate");
+    std::fs::write(
+        dir.join("flat.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\n",
+    )
+    .unwrap();
+    let error = load_in(&dir, &with_mesh("flat.obj")).unwrap_err();
+    let message = error.to_string();
+    assert!(
+        message.contains("flat.obj") && message.contains("triangle 1 is degenerate"),
+        "{message}"
+    );
+}
+
+#[test]
+fn malformed_bezier_files_name_their_line() {
+    let dir = temp_dir("bezier");
+    std::fs::write(dir.join("bad.bpt"), "1\n3 3\n0 0 0\n1 1 x\n").unwrap();
+    let text = format!(
+        "{GOOD}\n[[objects]]\ntype = \"bezier\"\nmaterial = \"grey\"\nfile = \"bad.bpt\"\n"
+    );
+    let message = load_in(&dir, &text).unwrap_err().to_string();
+    assert!(
+        message.contains("bad.bpt") && message.contains("line 4"),
+        "{message}"
+    );
+}
+
+#[test]
+fn relative_paths_resolve_against_the_scene_file() {
+    let dir = temp_dir("relative");
+    std::fs::create_dir_all(dir.join("m")).unwrap();
+    std::fs::write(
+        dir.join("m/tri.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n",
+    )
+    .unwrap();
+    let scene = load_in(&dir, &with_mesh("m/tri.obj")).unwrap();
+    assert_eq!(scene.meshes.len(), 2);
+    assert!(scene.meshes[1].normals.is_some());
+}
+
+#[test]
+fn missing_scene_file_is_named() {
+    let error = Scene::load("/nonexistent/dir/scene.toml").unwrap_err();
+    assert!(error.to_string().contains("/nonexistent/dir/scene.toml"));
+}
