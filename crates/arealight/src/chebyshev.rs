@@ -103,7 +103,8 @@ pub fn to_monomial(a: &[f64]) -> Vec<f64> {
 /// `Σ c_j t^j` by Horner's rule.
 #[inline]
 pub fn horner(c: &[f64], t: f64) -> f64 {
-    c.iter().rev().fold(0.0, |acc, &cj| acc.mul_add(t, cj))
+    // Plain multiply-add: `mul_add` is a library call without the FMA target feature.
+    c.iter().rev().fold(0.0, |acc, &cj| acc * t + cj)
 }
 
 #[cfg(test)]

@@ -55,7 +55,11 @@ use crate::error::{Error, Result};
 
 /// Degree of each patch in each variable.
 pub const DEGREE: usize = 7;
-const COEFFS: usize = (DEGREE + 1) * (DEGREE + 1);
+const ORDER: usize = DEGREE + 1;
+
+/// Monomial coefficients of one patch, `c[l][k]` for `X^k Y^l`: rows by
+/// Y-power so that the inner loop runs over X-powers contiguously.
+type Patch = [[f64; ORDER]; ORDER];
 
 /// Grid sizes tried in turn, coarsest first.
 pub const GRIDS: [usize; 7] = [1, 2, 4, 8, 16, 32, 64];
@@ -214,8 +218,8 @@ pub struct PhongTable {
     cos_cone: f64,
     coordinates: Coordinates,
     grid: usize,
-    /// Monomial coefficients per patch, row-major in (X-power, Y-power).
-    patches: Vec<[f64; COEFFS]>,
+    /// Monomial coefficients per patch.
+    patches: Vec<Patch>,
     report: TableReport,
 }
 
@@ -282,11 +286,14 @@ impl PhongTable {
         let (i, tx) = cell(x, g, self.grid);
         let (j, ty) = cell(y, g, self.grid);
         let c = &self.patches[i * self.grid + j];
-        let mut acc = 0.0_f64;
-        for row in c.chunks_exact(DEGREE + 1).rev() {
-            acc = acc.mul_add(tx, chebyshev::horner(row, ty));
+        // Horner in Y for every X-power at once (independent lanes), then in X.
+        let mut by_x = [0.0_f64; ORDER];
+        for row in c.iter().rev() {
+            for (acc, &coeff) in by_x.iter_mut().zip(row) {
+                *acc = *acc * ty + coeff;
+            }
         }
-        acc
+        by_x.iter().rev().fold(0.0, |acc, &b| acc * tx + b)
     }
 
     fn fit(integrand: &Integrand, grid: usize, tolerance: f64, target: f64) -> Self {
@@ -365,26 +372,20 @@ fn cell_points(grid: usize, local: &[f64]) -> Vec<f64> {
 }
 
 /// Tensor Chebyshev fit of patch (i, j) from the node values, in monomials.
-fn fit_patch(values: &[Vec<f64>], i: usize, j: usize) -> [f64; COEFFS] {
-    let m = DEGREE + 1;
+fn fit_patch(values: &[Vec<f64>], i: usize, j: usize) -> Patch {
     // Along Y for each X node, then along X for each Y power.
-    let rows: Vec<Vec<f64>> = (0..m)
+    let rows: Vec<Vec<f64>> = (0..ORDER)
         .map(|k| {
-            chebyshev::to_monomial(&chebyshev::coefficients(
-                &values[i * m + k][j * m..(j + 1) * m],
-            ))
+            let along_y = &values[i * ORDER + k][j * ORDER..(j + 1) * ORDER];
+            chebyshev::to_monomial(&chebyshev::coefficients(along_y))
         })
         .collect();
-    let mut out = [0.0; COEFFS];
-    for l in 0..m {
+    let mut out = [[0.0; ORDER]; ORDER];
+    for (l, out_row) in out.iter_mut().enumerate() {
         let column: Vec<f64> = rows.iter().map(|r| r[l]).collect();
         let mono = chebyshev::to_monomial(&chebyshev::coefficients(&column));
-        for (k, c) in mono.into_iter().enumerate() {
-            out[k * m + l] = c;
-        }
+        out_row.copy_from_slice(&mono);
     }
-    // Node order is descending in t (cos of increasing angle): the fit is
-    // of values at those nodes, so the polynomial is already in t.
     out
 }
 

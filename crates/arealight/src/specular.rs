@@ -23,6 +23,7 @@ use glam::DVec3;
 
 use crate::error::{Error, Result};
 use crate::exact;
+use crate::fastmath;
 use crate::lobe::{PhongTable, TableReport};
 use crate::method::Method;
 use crate::spherical::{Edge, SphericalPolygon};
@@ -53,6 +54,13 @@ impl Specular {
                 }
                 Evaluator::Exact(exponent as u32)
             }
+            // The sampling baselines approximate D and S themselves.
+            Method::Points { .. } | Method::MonteCarlo { .. } => {
+                return Err(Error::InvalidParameter {
+                    what: "method",
+                    reason: format!("{method} has no analytic specular evaluator"),
+                })
+            }
         };
         Ok(Self { evaluator })
     }
@@ -78,8 +86,47 @@ impl Specular {
 /// `S = (1/2π) Σ_i F_i G_i` (Tanaka–Takahashi 1991, eq. 18), clamped to
 /// [0, 1] for rounding only.
 fn pole_triangle_sum(table: &PhongTable, region: &SphericalPolygon, w: DVec3) -> f64 {
+    if region.edges.iter().all(|e| outside_cone(table, e, w)) {
+        // Every term is its azimuthal span, and the spans add up to 2π
+        // times the winding number of the region around the pole.
+        return if contains_pole(region, w) { 1.0 } else { 0.0 };
+    }
     let sum: f64 = region.edges.iter().map(|e| edge_term(table, e, w)).sum();
     (sum / TAU).clamp(0.0, 1.0)
+}
+
+/// True when the edge's great circle never enters the cone around `w`:
+/// `cos α = |w − (w·ν) ν| ≤ cos θ_c`.
+#[inline]
+fn outside_cone(table: &PhongTable, e: &Edge, w: DVec3) -> bool {
+    let sin_alpha = w.dot(e.normal);
+    (w - sin_alpha * e.normal).length_squared() <= table.cos_cone() * table.cos_cone()
+}
+
+/// Whether the pole `w` lies inside the region, by the parity of the
+/// crossings of the half great circle from `w` through a direction `d ⊥ w`
+/// (down to `−w`, which lies outside: the region is in `w·u ≥ 0`).
+/// Only called when every edge is farther than θ_c from `w`, so no
+/// crossing is near the pole.
+fn contains_pole(region: &SphericalPolygon, w: DVec3) -> bool {
+    let d = w.any_orthonormal_vector();
+    let m = w.cross(d);
+    let crossings = region
+        .edges
+        .iter()
+        .filter(|e| {
+            let (sa, sb) = (m.dot(e.a), m.dot(e.b));
+            if (sa >= 0.0) == (sb >= 0.0) {
+                return false;
+            }
+            // a sb − b sa is a positive combination of a and b (on the arc)
+            // when sa < 0, and its antipode otherwise.
+            let x = e.a * sb - e.b * sa;
+            let x = if sa < 0.0 { x } else { -x };
+            d.dot(x) > 0.0
+        })
+        .count();
+    crossings % 2 == 1
 }
 
 /// The foot R of an edge's great circle: the point closest to the pole.
@@ -132,11 +179,11 @@ fn edge_integral(table: &PhongTable, foot: &Foot, u: DVec3) -> f64 {
     // Cone boundary: cos s_c = cos θ_c / cos α.
     let c = table.cos_cone();
     let k_c = table.evaluate(foot.x, table.boundary_coordinate(foot.x, foot.cos_alpha));
-    let phi_c = ((foot.cos_alpha - c) * (foot.cos_alpha + c))
+    let sin_s_c = ((foot.cos_alpha - c) * (foot.cos_alpha + c))
         .max(0.0)
-        .sqrt()
-        .atan2(abs_sin_alpha * c);
-    let phi_u = sin_s.atan2(abs_sin_alpha * cos_s);
+        .sqrt();
+    let phi_c = fastmath::atan2(sin_s_c, abs_sin_alpha * c);
+    let phi_u = fastmath::atan2(sin_s, abs_sin_alpha * cos_s);
     sign * (k_c + phi_u - phi_c)
 }
 
@@ -146,7 +193,7 @@ fn edge_integral(table: &PhongTable, foot: &Foot, u: DVec3) -> f64 {
 fn azimuth_span(e: &Edge, w: DVec3) -> f64 {
     let (wa, wb) = (w.dot(e.a), w.dot(e.b));
     let sine = w.dot(e.b.cross(e.a));
-    sine.atan2(e.a.dot(e.b) - wa * wb)
+    fastmath::atan2(sine, e.a.dot(e.b) - wa * wb)
 }
 
 #[cfg(test)]

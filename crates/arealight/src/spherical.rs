@@ -11,9 +11,11 @@
 use glam::DVec3;
 use smallvec::SmallVec;
 
+use crate::fastmath;
+
 /// Inline capacity: lights up to this many vertices (after clipping) are
 /// handled without heap allocation.
-pub const INLINE_VERTICES: usize = 16;
+pub const INLINE_VERTICES: usize = 12;
 
 /// An edge whose end points have `|u_i × u_{i+1}|` below this subtends an
 /// angle under ~1e-14 rad. Its contribution to D is at most that angle/2π
@@ -48,6 +50,7 @@ pub struct SphericalPolygon {
 
 impl SphericalPolygon {
     /// Builds the edge data of the polygon with these unit vertices.
+    #[inline]
     pub fn from_unit_vertices(vertices: Vertices) -> Self {
         let m = vertices.len();
         let mut edges = SmallVec::new();
@@ -63,6 +66,7 @@ impl SphericalPolygon {
     }
 
     /// Projects a planar polygon onto the unit sphere around `centre`.
+    #[inline]
     pub fn project(polygon: &[DVec3], centre: DVec3) -> Vertices {
         polygon
             .iter()
@@ -93,7 +97,7 @@ impl Edge {
             a,
             b,
             normal: c / sine,
-            angle: sine.atan2(a.dot(b)),
+            angle: fastmath::atan2(sine, a.dot(b)),
         })
     }
 }
