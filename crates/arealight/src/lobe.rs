@@ -50,10 +50,13 @@
 
 use std::f64::consts::PI;
 
+use wide::f64x4;
+
 use crate::chebyshev;
 use crate::error::{Error, Result};
 
-/// Degree of each patch in each variable.
+/// Degree of each patch in each variable (8 coefficients: two 4-lane
+/// vectors per row in [`PhongTable::evaluate`]).
 pub const DEGREE: usize = 7;
 const ORDER: usize = DEGREE + 1;
 
@@ -287,12 +290,21 @@ impl PhongTable {
         let (j, ty) = cell(y, g, self.grid);
         let c = &self.patches[i * self.grid + j];
         // Horner in Y for every X-power at once (independent lanes), then in X.
-        let mut by_x = [0.0_f64; ORDER];
-        for row in c.iter().rev() {
-            for (acc, &coeff) in by_x.iter_mut().zip(row) {
-                *acc = *acc * ty + coeff;
-            }
+        let t = f64x4::splat(ty);
+        let lanes = |row: &[f64; ORDER]| {
+            [
+                f64x4::new([row[0], row[1], row[2], row[3]]),
+                f64x4::new([row[4], row[5], row[6], row[7]]),
+            ]
+        };
+        let [mut lo, mut hi] = lanes(&c[ORDER - 1]);
+        for row in c[..ORDER - 1].iter().rev() {
+            let [r_lo, r_hi] = lanes(row);
+            lo = lo.mul_add(t, r_lo);
+            hi = hi.mul_add(t, r_hi);
         }
+        let (lo, hi) = (lo.to_array(), hi.to_array());
+        let by_x = [lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]];
         by_x.iter().rev().fold(0.0, |acc, &b| acc * tx + b)
     }
 

@@ -52,17 +52,45 @@ impl SphericalPolygon {
     /// Builds the edge data of the polygon with these unit vertices.
     #[inline]
     pub fn from_unit_vertices(vertices: Vertices) -> Self {
-        let m = vertices.len();
-        let mut edges = SmallVec::new();
-        if m >= 3 {
-            for i in 0..m {
-                let (a, b) = (vertices[i], vertices[(i + 1) % m]);
-                if let Some(edge) = Edge::new(a, b) {
-                    edges.push(edge);
-                }
+        let mut polygon = Self {
+            vertices,
+            edges: SmallVec::new(),
+        };
+        polygon.build_edges();
+        polygon
+    }
+
+    /// The polygon with unit `vertices` clipped to the hemisphere `m · u ≥ 0`
+    /// (see [`clip_to_hemisphere`]).
+    #[inline]
+    pub fn clipped(vertices: &[DVec3], m: DVec3) -> Self {
+        let mut polygon = Self::default();
+        polygon.set_clipped(vertices, m);
+        polygon
+    }
+
+    /// Replaces this polygon by `vertices` clipped to `m · u ≥ 0`, reusing
+    /// its storage (the hot path fills one polygon on the stack in place).
+    #[inline]
+    pub fn set_clipped(&mut self, vertices: &[DVec3], m: DVec3) {
+        self.vertices.clear();
+        self.edges.clear();
+        clip_into(vertices, m, &mut self.vertices);
+        self.build_edges();
+    }
+
+    #[inline]
+    fn build_edges(&mut self) {
+        let m = self.vertices.len();
+        if m < 3 {
+            return;
+        }
+        for i in 0..m {
+            let (a, b) = (self.vertices[i], self.vertices[(i + 1) % m]);
+            if let Some(edge) = Edge::new(a, b) {
+                self.edges.push(edge);
             }
         }
-        Self { vertices, edges }
     }
 
     /// Projects a planar polygon onto the unit sphere around `centre`.
@@ -106,9 +134,16 @@ impl Edge {
 /// Hodgman). Great-circle arcs are the central projections of the chords
 /// between their end points, so clipping the chords by the plane through
 /// the centre and re-normalising is exact.
+#[inline]
 pub fn clip_to_hemisphere(vertices: &[DVec3], m: DVec3) -> Vertices {
-    let count = vertices.len();
     let mut out = Vertices::new();
+    clip_into(vertices, m, &mut out);
+    out
+}
+
+#[inline]
+fn clip_into(vertices: &[DVec3], m: DVec3, out: &mut Vertices) {
+    let count = vertices.len();
     for i in 0..count {
         let (a, b) = (vertices[i], vertices[(i + 1) % count]);
         let (da, db) = (m.dot(a), m.dot(b));
@@ -123,7 +158,6 @@ pub fn clip_to_hemisphere(vertices: &[DVec3], m: DVec3) -> Vertices {
             out.push(p.normalize());
         }
     }
-    out
 }
 
 /// True when every vertex lies in the closed hemisphere `m · u ≥ 0`.
