@@ -16,22 +16,44 @@ pub fn nodes(count: usize) -> Vec<f64> {
 /// Coefficients `a_k` of the interpolant `Σ a_k T_k(t)` through the values
 /// `f_j` at [`nodes`]`(f.len())` (discrete cosine transform, O(N²)).
 pub fn coefficients(values: &[f64]) -> Vec<f64> {
-    let count = values.len();
-    let scale = 2.0 / count as f64;
-    let mut a: Vec<f64> = (0..count)
-        .map(|k| {
-            let sum: f64 = values
-                .iter()
-                .enumerate()
-                .map(|(j, f)| f * (PI * k as f64 * (j as f64 + 0.5) / count as f64).cos())
-                .sum();
-            scale * sum
-        })
-        .collect();
-    if let Some(a0) = a.first_mut() {
-        *a0 *= 0.5;
+    Transform::new(values.len()).coefficients(values)
+}
+
+/// The discrete cosine transform from values at [`nodes`]`(count)` to
+/// Chebyshev coefficients, with its cosines computed once.
+#[derive(Debug, Clone)]
+pub struct Transform {
+    count: usize,
+    /// `cos(π k (j + ½) / count)`, row k.
+    cosines: Vec<f64>,
+}
+
+impl Transform {
+    /// The transform for `count` nodes.
+    pub fn new(count: usize) -> Self {
+        let cosines = (0..count * count)
+            .map(|i| {
+                let (k, j) = (i / count, i % count);
+                (PI * k as f64 * (j as f64 + 0.5) / count as f64).cos()
+            })
+            .collect();
+        Self { count, cosines }
     }
-    a
+
+    /// Coefficients of the interpolant through `values` (length `count`).
+    pub fn coefficients(&self, values: &[f64]) -> Vec<f64> {
+        assert_eq!(values.len(), self.count, "one value per node");
+        let scale = 2.0 / self.count as f64;
+        let mut a: Vec<f64> = self
+            .cosines
+            .chunks_exact(self.count.max(1))
+            .map(|row| scale * row.iter().zip(values).map(|(c, f)| c * f).sum::<f64>())
+            .collect();
+        if let Some(a0) = a.first_mut() {
+            *a0 *= 0.5;
+        }
+        a
+    }
 }
 
 /// `Σ a_k T_k(t)` by Clenshaw's recurrence.

@@ -310,7 +310,8 @@ impl PhongTable {
 
     fn fit(integrand: &Integrand, grid: usize, tolerance: f64, target: f64) -> Self {
         let coordinates = integrand.coordinates;
-        let nodes = chebyshev::nodes(DEGREE + 1);
+        let nodes = chebyshev::nodes(ORDER);
+        let transform = chebyshev::Transform::new(ORDER);
         let node_xs = cell_points(grid, &nodes);
         // K on the tensor grid of all nodes: column by column in α.
         let values: Vec<Vec<f64>> = node_xs
@@ -318,7 +319,7 @@ impl PhongTable {
             .map(|&x| integrand.column(x, grid).at_all(&node_xs))
             .collect();
         let patches = (0..grid * grid)
-            .map(|p| fit_patch(&values, p / grid, p % grid))
+            .map(|p| fit_patch(&transform, &values, p / grid, p % grid))
             .collect();
         let mut table = Self {
             cos_cone: integrand.cos_cone,
@@ -384,18 +385,18 @@ fn cell_points(grid: usize, local: &[f64]) -> Vec<f64> {
 }
 
 /// Tensor Chebyshev fit of patch (i, j) from the node values, in monomials.
-fn fit_patch(values: &[Vec<f64>], i: usize, j: usize) -> Patch {
+fn fit_patch(transform: &chebyshev::Transform, values: &[Vec<f64>], i: usize, j: usize) -> Patch {
     // Along Y for each X node, then along X for each Y power.
     let rows: Vec<Vec<f64>> = (0..ORDER)
         .map(|k| {
             let along_y = &values[i * ORDER + k][j * ORDER..(j + 1) * ORDER];
-            chebyshev::to_monomial(&chebyshev::coefficients(along_y))
+            chebyshev::to_monomial(&transform.coefficients(along_y))
         })
         .collect();
     let mut out = [[0.0; ORDER]; ORDER];
     for (l, out_row) in out.iter_mut().enumerate() {
         let column: Vec<f64> = rows.iter().map(|r| r[l]).collect();
-        let mono = chebyshev::to_monomial(&chebyshev::coefficients(&column));
+        let mono = chebyshev::to_monomial(&transform.coefficients(&column));
         out_row.copy_from_slice(&mono);
     }
     out
@@ -404,6 +405,8 @@ fn fit_patch(values: &[Vec<f64>], i: usize, j: usize) -> Patch {
 /// The integrand of K for one exponent, and reference values of K.
 struct Integrand {
     n: f64,
+    panel_nodes: Vec<f64>,
+    panel_transform: chebyshev::Transform,
     coordinates: Coordinates,
     cos_cone: f64,
     cone_truncation: f64,
@@ -427,6 +430,8 @@ impl Integrand {
         };
         Self {
             n,
+            panel_nodes: chebyshev::nodes(PANEL_NODES),
+            panel_transform: chebyshev::Transform::new(PANEL_NODES),
             coordinates,
             cos_cone,
             cone_truncation,
@@ -450,7 +455,7 @@ impl Integrand {
     fn column(&self, x: f64, grid: usize) -> Column {
         let alpha = self.coordinates.angle(x);
         let panels = grid.max(MIN_PANELS);
-        let nodes = chebyshev::nodes(PANEL_NODES);
+        let nodes = &self.panel_nodes;
         let h = 0.5 / panels as f64;
         let mut base = 0.0;
         let mut series = Vec::with_capacity(panels);
@@ -465,7 +470,7 @@ impl Integrand {
                     self.q(omega) * s.jacobian
                 })
                 .collect();
-            let anti: Vec<f64> = chebyshev::antiderivative(&chebyshev::coefficients(&g))
+            let anti: Vec<f64> = chebyshev::antiderivative(&self.panel_transform.coefficients(&g))
                 .into_iter()
                 .map(|a| a * h)
                 .collect();
