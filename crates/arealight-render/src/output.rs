@@ -164,9 +164,16 @@ pub fn atomic_write(
     if !directory.is_dir() {
         return Err(fail(OutputErrorCause::MissingDirectory(directory)));
     }
-    let mut temporary = tempfile::Builder::new()
-        .prefix(".arealight-")
-        .suffix(".partial")
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".arealight-").suffix(".partial");
+    // Temporary files are private by default; the image is an ordinary
+    // file (read-write for all, less the umask).
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    let mut temporary = builder
         .tempfile_in(&directory)
         .map_err(|e| fail(OutputErrorCause::Io(e)))?;
     write(temporary.as_file_mut()).map_err(fail)?;
@@ -239,6 +246,13 @@ mod tests {
         };
         assert_eq!(find("R"), vec![0.25, 4.0]);
         assert_eq!(find("specular.G"), vec![0.025, 1.5]);
+        // An ordinary file, readable by others (umask 022 or 002 here).
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = std::fs::metadata(&exr_path).unwrap().permissions().mode();
+            assert_eq!(mode & 0o044, 0o044, "mode {mode:o}");
+        }
         // No temporary files are left behind.
         let names: Vec<_> = std::fs::read_dir(dir.path())
             .unwrap()

@@ -231,14 +231,18 @@ pub fn render(
 }
 
 impl<'s> Renderer<'s> {
-    /// Builds the BVH and the kernels. A material with `k_s = 0` needs no
-    /// specular factor, so it shares the exponent-0 kernel.
+    /// Builds the BVH and one kernel per distinct exponent. A material with
+    /// `k_s = 0` needs no specular factor and gets no kernel.
     pub fn new(scene: &'s Scene, settings: &RenderSettings) -> Result<Self, RenderError> {
         settings.validate()?;
         let mut kernels: Vec<Kernel> = Vec::new();
         let mut material_kernel = Vec::with_capacity(scene.materials.len());
         for m in &scene.materials {
-            let n = if m.ks > 0.0 { m.exponent } else { 0.0 };
+            if m.ks == 0.0 {
+                material_kernel.push(None);
+                continue;
+            }
+            let n = m.exponent;
             let index = match kernels
                 .iter()
                 .position(|k| k.exponent().to_bits() == n.to_bits())
