@@ -6,13 +6,19 @@ use crate::frame::ShadingPoint;
 use crate::light::PolygonLight;
 use crate::method::Method;
 use crate::specular::Specular;
-use crate::spherical::{clip_to_hemisphere, inside_hemisphere, SphericalPolygon};
+use crate::spherical::{inside_hemisphere, SphericalPolygon};
+use crate::{montecarlo, points};
 
 /// Largest supported Phong exponent.
 pub const MAX_EXPONENT: f64 = 1e5;
 
 /// The two dimensionless factors of the paper's model (method.md):
 /// `I_r = k_d R_d L · D + k_s R_s L · S`.
+///
+/// The analytic methods give both in [0, 1]. The sampling baselines
+/// ([`Method::Points`], [`Method::MonteCarlo`]) give approximations that
+/// are not clamped (a Monte Carlo estimate is unbiased only unclamped), so
+/// a single value may exceed 1.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Shading {
     /// D = (1/π) ∫_{Ω⁺} (N·u) dω, in [0, 1].
@@ -25,16 +31,37 @@ pub struct Shading {
 ///
 /// Building it is the expensive step for [`Method::Chebyshev`] (the table
 /// of H for this exponent, a few milliseconds); build one per material and
-/// share it across threads.
+/// share it across threads. The sampling baselines precompute nothing.
 #[derive(Debug, Clone)]
 pub struct Kernel {
     exponent: f64,
     method: Method,
-    specular: Specular,
+    evaluator: Evaluator,
+}
+
+/// What [`Kernel::shade`] runs.
+#[derive(Debug, Clone)]
+enum Evaluator {
+    /// Lambert's D and an analytic S.
+    Analytic(Specular),
+    /// K point lights (Tanaka–Takahashi 1991, §4.4).
+    Points {
+        /// K.
+        count: u32,
+    },
+    /// Stratified solid-angle sampling (Arvo 1995).
+    MonteCarlo {
+        /// N per point.
+        samples: u32,
+        /// Seed of the per-point generators.
+        seed: u64,
+    },
 }
 
 impl Kernel {
-    /// Validates the exponent and method and precomputes what the method needs.
+    /// Validates the exponent and method and precomputes what the method
+    /// needs. A sampling method with K = 0 or N = 0 is an
+    /// [`Error::InvalidParameter`].
     pub fn new(exponent: f64, method: Method) -> Result<Self> {
         if !(0.0..=MAX_EXPONENT).contains(&exponent) {
             return Err(Error::InvalidExponent {
@@ -42,11 +69,18 @@ impl Kernel {
                 max: MAX_EXPONENT,
             });
         }
-        let specular = Specular::new(exponent, method)?;
+        method.validate()?;
+        let evaluator = match method {
+            Method::Chebyshev { .. } | Method::Exact => {
+                Evaluator::Analytic(Specular::new(exponent, method)?)
+            }
+            Method::Points { count } => Evaluator::Points { count },
+            Method::MonteCarlo { samples, seed } => Evaluator::MonteCarlo { samples, seed },
+        };
         Ok(Self {
             exponent,
             method,
-            specular,
+            evaluator,
         })
     }
 
@@ -60,36 +94,53 @@ impl Kernel {
         self.method
     }
 
-    /// The specular evaluator (its table report, for the Chebyshev method).
-    pub fn specular(&self) -> &Specular {
-        &self.specular
+    /// The specular evaluator of the analytic methods (its table report,
+    /// for the Chebyshev method); `None` for the sampling baselines.
+    pub fn specular(&self) -> Option<&Specular> {
+        match &self.evaluator {
+            Evaluator::Analytic(specular) => Some(specular),
+            Evaluator::Points { .. } | Evaluator::MonteCarlo { .. } => None,
+        }
     }
 
     /// D and S at `point` for `light`. Zero when the point is behind or on
     /// the light's plane, or the light is wholly below the horizon.
     pub fn shade(&self, light: &PolygonLight, point: &ShadingPoint) -> Shading {
-        let p = point.position();
-        if light.signed_distance(p) <= 0.0 {
-            return Shading::default();
+        match &self.evaluator {
+            Evaluator::Analytic(specular) => shade_analytic(specular, light, point),
+            Evaluator::Points { count } => points::shade(light, point, self.exponent, *count),
+            Evaluator::MonteCarlo { samples, seed } => {
+                montecarlo::shade(light, point, self.exponent, *samples, *seed)
+            }
         }
-        // Ω: the light projected onto the unit sphere around P (eq. 14).
-        let omega = SphericalPolygon::project(light.vertices(), p);
-        // Ω⁺: clipped to the upper hemisphere of N.
-        let lit = SphericalPolygon::from_unit_vertices(clip_to_hemisphere(&omega, point.normal()));
-        if lit.is_empty() {
-            return Shading::default();
-        }
-        let diffuse = lambert(&lit, point.normal());
-        // The lobe is zero for E_r·u < 0: clip again unless already inside.
-        let w = point.mirror();
-        let specular = if inside_hemisphere(&lit.vertices, w) {
-            self.specular.evaluate(&lit, w)
-        } else {
-            let lobe = SphericalPolygon::from_unit_vertices(clip_to_hemisphere(&lit.vertices, w));
-            self.specular.evaluate(&lobe, w)
-        };
-        Shading { diffuse, specular }
     }
+}
+
+/// Lambert's D (Tanaka–Takahashi 1991, eq. 12) and the analytic S.
+fn shade_analytic(evaluator: &Specular, light: &PolygonLight, point: &ShadingPoint) -> Shading {
+    let p = point.position();
+    if light.signed_distance(p) <= 0.0 {
+        return Shading::default();
+    }
+    // Ω: the light projected onto the unit sphere around P (eq. 14).
+    let omega = SphericalPolygon::project(light.vertices(), p);
+    // Ω⁺: clipped to the upper hemisphere of N.
+    let mut lit = SphericalPolygon::default();
+    lit.set_clipped(&omega, point.normal());
+    if lit.is_empty() {
+        return Shading::default();
+    }
+    let diffuse = lambert(&lit, point.normal());
+    // The lobe is zero for E_r·u < 0: clip again unless already inside.
+    let w = point.mirror();
+    let specular = if inside_hemisphere(&lit.vertices, w) {
+        evaluator.evaluate(&lit, w)
+    } else {
+        let mut lobe = SphericalPolygon::default();
+        lobe.set_clipped(&lit.vertices, w);
+        evaluator.evaluate(&lobe, w)
+    };
+    Shading { diffuse, specular }
 }
 
 /// One-off convenience: builds a [`Kernel`] and shades a single point.

@@ -14,6 +14,13 @@
 //!   Chebyshev method with a user-set error bound ([`Method::Chebyshev`]),
 //!   or by an exact boundary recurrence for integer n ([`Method::Exact`]).
 //!
+//! For comparison the crate also has the two usual sampling baselines,
+//! which approximate both D and S: the light replaced by K point lights
+//! ([`Method::Points`], the paper's §4.4 comparison; [`points`]) and Monte
+//! Carlo direct lighting with stratified solid-angle sampling of the
+//! light's triangles ([`Method::MonteCarlo`], after Arvo 1995;
+//! [`montecarlo`], [`sampling`]).
+//!
 //! ```
 //! use arealight::{Kernel, Method, PolygonLight, ShadingPoint};
 //! use glam::DVec3;
@@ -37,6 +44,7 @@
 pub mod diffuse;
 pub mod error;
 pub mod exact;
+pub mod fastmath;
 pub mod frame;
 pub mod geometry;
 pub mod integrand;

@@ -1,4 +1,9 @@
-//! How the specular factor is computed: a closed set of methods.
+//! How the shading factors are computed: a closed set of methods.
+//!
+//! The analytic methods ([`Method::Chebyshev`], [`Method::Exact`]) compute
+//! D by Lambert's closed form and S without sampling. The two baselines
+//! ([`Method::Points`], [`Method::MonteCarlo`]) approximate both D and S,
+//! for comparison with them.
 
 use std::fmt;
 use std::str::FromStr;
@@ -8,7 +13,11 @@ use crate::error::Error;
 /// Default absolute tolerance of the Chebyshev method on S.
 pub const DEFAULT_TOLERANCE: f64 = 1e-6;
 
-/// Method for the specular factor S (D always uses Lambert's closed form).
+/// Seed of [`Method::MonteCarlo`] when none is given (`"mc:N"`).
+pub const DEFAULT_SEED: u64 = 0;
+
+/// Method for the shading factors: analytic S with Lambert's D, or one of
+/// the sampling baselines for both.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Method {
     /// The paper's method (Tanaka–Takahashi 1991, eq. 13–25): signed pole
@@ -22,6 +31,56 @@ pub enum Method {
     /// The boundary recurrence for axial moments (Arvo 1995), exact to
     /// rounding, for integer exponents only.
     Exact,
+    /// The paper's baseline (Tanaka–Takahashi 1991, §4.4): the light
+    /// replaced by `count` point lights on a regular grid over its area
+    /// (over its triangles, for a non-parallelogram), each carrying its
+    /// cell's share of the power; D and S both approximated.
+    /// See [`crate::points`].
+    Points {
+        /// Number of point lights K ≥ 1.
+        count: u32,
+    },
+    /// Monte Carlo direct lighting: `samples` directions per shading point,
+    /// stratified and uniform in solid angle over the light's triangles
+    /// (Arvo 1995), D and S estimated without bias. Deterministic: the
+    /// generator of each point is seeded from `seed` and the point's
+    /// position. See [`crate::montecarlo`].
+    MonteCarlo {
+        /// Samples per shading point N ≥ 1.
+        samples: u32,
+        /// Seed of the per-point generators.
+        seed: u64,
+    },
+}
+
+impl Method {
+    /// Checks the parameters of the sampling methods (K ≥ 1, N ≥ 1). The
+    /// analytic methods' parameters are checked where their tables are
+    /// built.
+    pub fn validate(&self) -> Result<(), Error> {
+        match *self {
+            Method::Points { count: 0 } => Err(Error::InvalidParameter {
+                what: "points: count",
+                reason: "needs at least 1 point light, got 0".into(),
+            }),
+            Method::MonteCarlo { samples: 0, .. } => Err(Error::InvalidParameter {
+                what: "mc: samples",
+                reason: "needs at least 1 sample per point, got 0".into(),
+            }),
+            Method::Chebyshev { .. }
+            | Method::Exact
+            | Method::Points { .. }
+            | Method::MonteCarlo { .. } => Ok(()),
+        }
+    }
+
+    /// True for the sampling baselines, which approximate D as well as S.
+    pub fn is_sampled(&self) -> bool {
+        match self {
+            Method::Chebyshev { .. } | Method::Exact => false,
+            Method::Points { .. } | Method::MonteCarlo { .. } => true,
+        }
+    }
 }
 
 impl Default for Method {
@@ -37,6 +96,10 @@ impl fmt::Display for Method {
         match self {
             Method::Chebyshev { tolerance } => write!(f, "chebyshev (tolerance {tolerance:e})"),
             Method::Exact => write!(f, "exact"),
+            Method::Points { count } => write!(f, "points ({count} point lights)"),
+            Method::MonteCarlo { samples, seed } => {
+                write!(f, "monte carlo ({samples} samples per point, seed {seed})")
+            }
         }
     }
 }
@@ -44,7 +107,8 @@ impl fmt::Display for Method {
 impl FromStr for Method {
     type Err = Error;
 
-    /// Parses `chebyshev`, `chebyshev:TOL` or `exact`.
+    /// Parses `chebyshev`, `chebyshev:TOL`, `exact`, `points:K`, `mc:N` or
+    /// `mc:N:SEED`.
     fn from_str(s: &str) -> Result<Self, Error> {
         let (name, arg) = match s.split_once(':') {
             Some((name, arg)) => (name, Some(arg)),
@@ -62,11 +126,49 @@ impl FromStr for Method {
                 .map(|tolerance| Method::Chebyshev { tolerance })
                 .map_err(|_| bad(format!("cannot read tolerance {t:?} in {s:?}"))),
             ("exact", None) => Ok(Method::Exact),
+            ("points", Some(k)) => {
+                let count = parse_count(k, "point count", s)?;
+                validated(Method::Points { count })
+            }
+            ("mc", Some(rest)) => {
+                let (n, seed) = match rest.split_once(':') {
+                    Some((n, seed)) => (n, Some(seed)),
+                    None => (rest, None),
+                };
+                let samples = parse_count(n, "sample count", s)?;
+                let seed = match seed {
+                    Some(text) => text.trim().parse::<u64>().map_err(|_| {
+                        bad(format!(
+                            "cannot read seed {text:?} in {s:?} (an integer in [0, 2^64))"
+                        ))
+                    })?,
+                    None => DEFAULT_SEED,
+                };
+                validated(Method::MonteCarlo { samples, seed })
+            }
+            ("points", None) | ("mc", None) => Err(bad(format!(
+                "{s:?} needs a count: \"points:K\", \"mc:N\" or \"mc:N:SEED\""
+            ))),
             _ => Err(bad(format!(
-                "unknown method {s:?}; expected \"chebyshev\", \"chebyshev:TOL\" or \"exact\""
+                "unknown method {s:?}; expected \"chebyshev\", \"chebyshev:TOL\", \"exact\", \
+                 \"points:K\", \"mc:N\" or \"mc:N:SEED\""
             ))),
         }
     }
+}
+
+/// Reads a positive count (of points or samples) from `text` in `whole`.
+fn parse_count(text: &str, what: &str, whole: &str) -> Result<u32, Error> {
+    text.trim()
+        .parse::<u32>()
+        .map_err(|_| Error::InvalidParameter {
+            what: "method",
+            reason: format!("cannot read {what} {text:?} in {whole:?} (an integer in [1, 2^32))"),
+        })
+}
+
+fn validated(method: Method) -> Result<Method, Error> {
+    method.validate().map(|()| method)
 }
 
 #[cfg(test)]
@@ -83,5 +185,64 @@ mod tests {
         );
         assert!("simpson".parse::<Method>().is_err());
         assert!("chebyshev:x".parse::<Method>().is_err());
+    }
+
+    #[test]
+    fn parses_sampling_baselines() {
+        assert_eq!(
+            "points:84".parse::<Method>(),
+            Ok(Method::Points { count: 84 })
+        );
+        assert_eq!(
+            "mc:16".parse::<Method>(),
+            Ok(Method::MonteCarlo {
+                samples: 16,
+                seed: DEFAULT_SEED
+            })
+        );
+        assert_eq!(
+            "MC:16:12345".parse::<Method>(),
+            Ok(Method::MonteCarlo {
+                samples: 16,
+                seed: 12345
+            })
+        );
+        for bad in [
+            "points",
+            "points:",
+            "points:-3",
+            "points:2.5",
+            "mc",
+            "mc:x",
+            "mc:4:",
+            "mc:4:-1",
+            "mc:4:1:2",
+        ] {
+            assert!(
+                matches!(bad.parse::<Method>(), Err(Error::InvalidParameter { .. })),
+                "{bad:?} was accepted"
+            );
+        }
+        // Zero counts are rejected with the reason.
+        let err = "points:0".parse::<Method>().unwrap_err();
+        assert!(err.to_string().contains("at least 1 point light"), "{err}");
+        let err = "mc:0:7".parse::<Method>().unwrap_err();
+        assert!(err.to_string().contains("at least 1 sample"), "{err}");
+    }
+
+    #[test]
+    fn display_names_the_parameters() {
+        assert_eq!(
+            Method::Points { count: 84 }.to_string(),
+            "points (84 point lights)"
+        );
+        assert_eq!(
+            Method::MonteCarlo {
+                samples: 16,
+                seed: 3
+            }
+            .to_string(),
+            "monte carlo (16 samples per point, seed 3)"
+        );
     }
 }
