@@ -288,3 +288,62 @@ fn missing_scene_file_is_named() {
     let error = Scene::load("/nonexistent/dir/scene.toml").unwrap_err();
     assert!(error.to_string().contains("/nonexistent/dir/scene.toml"));
 }
+
+#[test]
+fn mtl_materials_keep_the_files_phong_weights() {
+    // k_d R_d = Kd and k_s R_s = Ks, split by the largest components; n = Ns.
+    let dir = temp_dir("mtl");
+    std::fs::write(
+        dir.join("pot.obj"),
+        "mtllib pot.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl glaze\nf 1 2 3\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("pot.mtl"),
+        "newmtl glaze\nKd 0.6 0.3 0.15\nKs 0.2 0.2 0.2\nNs 32\n",
+    )
+    .unwrap();
+    let text = format!("{GOOD}\n[[objects]]\ntype = \"mesh\"\nfile = \"pot.obj\"\n");
+    let scene = load_in(&dir, &text).unwrap();
+    let m = &scene.materials[scene.meshes[1].material];
+    assert!((m.kd + m.ks - 1.0).abs() < 1e-15);
+    assert!((m.kd * m.diffuse - glam::DVec3::new(0.6, 0.3, 0.15)).length() < 1e-6);
+    assert!((m.ks * m.specular - glam::DVec3::splat(0.2)).length() < 1e-6);
+    assert_eq!(m.exponent, 32.0);
+    // Without MTL and without `material`: an error naming the field.
+    std::fs::write(dir.join("bare.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let text = format!("{GOOD}\n[[objects]]\ntype = \"mesh\"\nfile = \"bare.obj\"\n");
+    let message = load_in(&dir, &text).unwrap_err().to_string();
+    assert!(message.contains("objects[1].material"), "{message}");
+}
+
+#[test]
+fn boxes_polygons_and_transforms_build_meshes() {
+    let text = format!(
+        "{GOOD}\n[[objects]]\ntype = \"box\"\nmaterial = \"grey\"\nmin = [0, 0, 0]\nmax = [1, 2, 3]\n\
+         translate = [10, 0, 0]\nscale = 2.0\n\
+         \n[[objects]]\ntype = \"polygon\"\nmaterial = \"grey\"\n\
+         vertices = [[0, 0, 0], [2, 0, 0], [2, 2, 0], [1, 1, 0], [0, 2, 0]]\nrotate = [90, 0, 0]\n"
+    );
+    let scene = load(&text).unwrap();
+    let cube = &scene.meshes[1];
+    assert_eq!(cube.triangles.len(), 12);
+    let hi = cube
+        .positions
+        .iter()
+        .copied()
+        .fold(glam::DVec3::MIN, glam::DVec3::max);
+    assert!(
+        (hi - glam::DVec3::new(12.0, 4.0, 6.0)).length() < 1e-12,
+        "{hi}"
+    );
+    let polygon = &scene.meshes[2];
+    assert_eq!(polygon.triangles.len(), 3);
+    // Rotated 90° about x: the polygon's y becomes z.
+    assert!(polygon.positions.iter().all(|p| p.y.abs() < 1e-12));
+    // A box with max ≤ min is named.
+    let bad = GOOD.to_string()
+        + "\n[[objects]]\ntype = \"box\"\nmaterial = \"grey\"\nmin = [0, 0, 0]\nmax = [1, 0, 3]\n";
+    let message = load(&bad).unwrap_err().to_string();
+    assert!(message.contains("objects[1].max"), "{message}");
+}
