@@ -8,7 +8,7 @@
 //! * [`Scene`]: camera, materials (the paper's `k_d R_d D + k_s R_s S`
 //!   model), meshes (built-in primitives, OBJ/MTL, Bézier patches) and
 //!   lights, read from a TOML file (format in `scenes/README.md`);
-//! * [`render`]: primary visibility through an `obvhs` BVH with a watertight
+//! * [`render()`]: primary visibility through an `obvhs` BVH with a watertight
 //!   triangle test, a fixed stratified sub-pixel pattern, and the kernel at
 //!   every hit;
 //! * [`write_png`] / [`write_exr`]: atomic image output;
@@ -52,6 +52,7 @@
 pub mod accel;
 pub mod bezier;
 pub mod camera;
+pub mod compare;
 pub mod error;
 mod format;
 mod load;
