@@ -2,7 +2,9 @@
 //!
 //! Point lights (Tanaka–Takahashi 1991, §4.4: 84, 108 and 243 points on the
 //! flag of Fig. 10) and Monte Carlo with stratified solid-angle sampling
-//! (Arvo 1995), on a rectangular light and on the star of Fig. 7–8.
+//! (Arvo 1995), on a rectangular light and on the star of Fig. 7–8, next
+//! to the analytic methods. Phong exponent 16, 64 floor points per
+//! iteration.
 //! Run with `cargo bench -p arealight --bench baselines`.
 
 use std::f64::consts::TAU;
@@ -56,6 +58,18 @@ fn run(bencher: divan::Bencher, light_name: &str, method: Method) {
                 .map(|p| kernel.shade(divan::black_box(&light), p).specular)
                 .sum::<f64>()
         });
+}
+
+/// The analytic methods on the same points, for comparison.
+#[divan::bench(args = ["flag", "star"])]
+fn analytic_chebyshev(bencher: divan::Bencher, light: &str) {
+    run(bencher, light, Method::default());
+}
+
+/// The exact recurrence (integer n).
+#[divan::bench(args = ["flag", "star"])]
+fn analytic_exact(bencher: divan::Bencher, light: &str) {
+    run(bencher, light, Method::Exact);
 }
 
 /// K point lights.
