@@ -41,6 +41,7 @@
 //! # Ok::<(), arealight::Error>(())
 //! ```
 
+pub mod chebyshev;
 pub mod diffuse;
 pub mod error;
 pub mod exact;
@@ -50,6 +51,7 @@ pub mod geometry;
 pub mod integrand;
 pub mod kernel;
 pub mod light;
+pub mod lobe;
 pub mod method;
 pub mod montecarlo;
 pub mod points;
