@@ -10,6 +10,7 @@ use glam::DVec3;
 
 use crate::error::{Error, Result};
 use crate::geometry::newell_normal;
+use crate::triangulate::{triangulate, Triangle, Triangles};
 
 /// Largest distance of a vertex from the polygon's plane, relative to the
 /// polygon's diameter, that is still accepted as planar. Lights read from
@@ -31,6 +32,8 @@ pub struct PolygonLight {
     vertices: Vec<DVec3>,
     normal: DVec3,
     area: f64,
+    /// Ear-clipping triangulation, made once here for the sampling methods.
+    triangles: Triangles,
 }
 
 impl PolygonLight {
@@ -54,11 +57,14 @@ impl PolygonLight {
         }
         let normal = twice_area.normalize();
         check_planar(&vertices, normal, diameter)?;
-        Ok(Self {
+        let mut light = Self {
             area: 0.5 * twice_area.length(),
             vertices,
             normal,
-        })
+            triangles: Triangles::new(),
+        };
+        light.triangles = triangulate(&light);
+        Ok(light)
     }
 
     /// The vertices, counter-clockwise seen from the front.
@@ -76,6 +82,12 @@ impl PolygonLight {
         self.area
     }
 
+    /// The polygon cut into triangles of its plane (ear clipping), each
+    /// counter-clockwise about the front normal; their areas sum to the area.
+    pub fn triangles(&self) -> &[Triangle] {
+        &self.triangles
+    }
+
     /// Signed distance of `point` from the light's plane, positive in front.
     pub fn signed_distance(&self, point: DVec3) -> f64 {
         (point - self.vertices[0]).dot(self.normal)
@@ -83,10 +95,12 @@ impl PolygonLight {
 
     /// The same polygon moved by `offset`.
     pub fn translated(&self, offset: DVec3) -> Self {
-        Self {
+        let mut light = Self {
             vertices: self.vertices.iter().map(|&v| v + offset).collect(),
             ..self.clone()
-        }
+        };
+        light.triangles = triangulate(&light);
+        light
     }
 }
 

@@ -49,7 +49,7 @@ use crate::sampling::{
     sample_spherical_triangle, sample_triangle_area, solid_angle_pdf_from_area, SphericalTriangle,
     MIN_SPHERICAL_SAMPLING_SOLID_ANGLE,
 };
-use crate::triangulate::{triangulate, Triangle, INLINE_TRIANGLES};
+use crate::triangulate::{Triangle, INLINE_TRIANGLES};
 
 /// How one triangle of the light is sampled.
 #[derive(Debug, Clone, Copy)]
@@ -91,7 +91,7 @@ impl LightSampler {
     fn new(light: &PolygonLight, origin: DVec3) -> Self {
         let mut parts: SmallVec<[Part; INLINE_TRIANGLES]> = SmallVec::new();
         let mut total = 0.0;
-        for t in triangulate(light) {
+        for &t in light.triangles() {
             let Some(part) = Part::new(&t, origin) else {
                 continue;
             };

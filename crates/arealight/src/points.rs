@@ -44,7 +44,7 @@ use crate::frame::ShadingPoint;
 use crate::integrand::Integrand;
 use crate::kernel::Shading;
 use crate::light::PolygonLight;
-use crate::triangulate::{corners, triangulate, Triangle, INLINE_TRIANGLES};
+use crate::triangulate::{corners, Triangle, INLINE_TRIANGLES};
 
 /// A quadrilateral whose diagonals' midpoints differ by less than this
 /// fraction of its size is a parallelogram and gets a regular grid (the
@@ -105,11 +105,11 @@ impl PointLights {
                 scale: 1.0,
             };
         }
-        let triangles = triangulate(light);
+        let triangles = light.triangles();
         let total: f64 = triangles.iter().map(Triangle::area).sum();
         let mut parts = SmallVec::new();
         let mut before = 0.0;
-        for t in &triangles {
+        for t in triangles {
             let area = t.area();
             let k = apportion(count, before / total, (before + area) / total);
             before += area;
@@ -312,7 +312,7 @@ mod tests {
         );
         // The area-weighted centroid of the cells is the light's centroid.
         let c: DVec3 = points.iter().map(|p| p.area * p.position).sum::<DVec3>() / total;
-        let tris = triangulate(light);
+        let tris = crate::triangulate::triangulate(light);
         let exact: DVec3 = tris
             .iter()
             .map(|t| t.area() * (t.a + t.b + t.c) / 3.0)
