@@ -11,9 +11,7 @@
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
-use arealight::diffuse::lambert;
-use arealight::spherical::{clip_to_hemisphere, SphericalPolygon};
-use arealight::{Kernel, Method, PolygonLight, Shading, ShadingPoint};
+use arealight::{Kernel, Method, Shading, ShadingPoint};
 use glam::{DVec3, Vec3A};
 use rayon::prelude::*;
 
@@ -192,23 +190,6 @@ pub struct Progress {
     pub rows_total: usize,
 }
 
-/// D alone, for materials without a specular term: the kernel's steps for
-/// D (Tanaka–Takahashi 1991, eq. 12: the light projected onto the sphere
-/// around P, clipped to N's hemisphere, then Lambert's closed form),
-/// skipping S.
-pub fn diffuse_factor(light: &PolygonLight, point: &ShadingPoint) -> f64 {
-    let p = point.position();
-    if light.signed_distance(p) <= 0.0 {
-        return 0.0;
-    }
-    let omega = SphericalPolygon::project(light.vertices(), p);
-    let lit = SphericalPolygon::from_unit_vertices(clip_to_hemisphere(&omega, point.normal()));
-    if lit.is_empty() {
-        return 0.0;
-    }
-    lambert(&lit, point.normal())
-}
-
 /// A scene prepared for rendering: BVH, one kernel per distinct exponent.
 #[derive(Debug)]
 pub struct Renderer<'s> {
@@ -349,7 +330,7 @@ impl<'s> Renderer<'s> {
             let s = match kernel {
                 Some(kernel) => kernel.shade(&light.polygon, &shading_point),
                 None => Shading {
-                    diffuse: diffuse_factor(&light.polygon, &shading_point),
+                    diffuse: arealight::diffuse(&light.polygon, &shading_point),
                     specular: 0.0,
                 },
             };

@@ -118,16 +118,8 @@ impl Kernel {
 
 /// Lambert's D (Tanaka–Takahashi 1991, eq. 12) and the analytic S.
 fn shade_analytic(evaluator: &Specular, light: &PolygonLight, point: &ShadingPoint) -> Shading {
-    let p = point.position();
-    if light.signed_distance(p) <= 0.0 {
-        return Shading::default();
-    }
-    // Ω: the light projected onto the unit sphere around P (eq. 14).
-    let omega = SphericalPolygon::project(light.vertices(), p);
-    // Ω⁺: clipped to the upper hemisphere of N.
     let mut lit = SphericalPolygon::default();
-    lit.set_clipped(&omega, point.normal());
-    if lit.is_empty() {
+    if !lit_region(light, point, &mut lit) {
         return Shading::default();
     }
     let diffuse = lambert(&lit, point.normal());
@@ -141,6 +133,32 @@ fn shade_analytic(evaluator: &Specular, light: &PolygonLight, point: &ShadingPoi
         evaluator.evaluate(&lobe, w)
     };
     Shading { diffuse, specular }
+}
+
+/// Fills `lit` with Ω⁺, the light seen from P: projected onto the unit
+/// sphere around P (eq. 14) and clipped to N's upper hemisphere. False when
+/// nothing is left (P behind or on the light's plane, light below the
+/// horizon). Filled in place: the polygon is large and on the hot path.
+#[inline]
+fn lit_region(light: &PolygonLight, point: &ShadingPoint, lit: &mut SphericalPolygon) -> bool {
+    let p = point.position();
+    if light.signed_distance(p) <= 0.0 {
+        return false;
+    }
+    let omega = SphericalPolygon::project(light.vertices(), p);
+    lit.set_clipped(&omega, point.normal());
+    !lit.is_empty()
+}
+
+/// D alone, by Lambert's closed form (Tanaka–Takahashi 1991, eq. 12), for
+/// materials without a specular term: no kernel needed.
+pub fn diffuse(light: &PolygonLight, point: &ShadingPoint) -> f64 {
+    let mut lit = SphericalPolygon::default();
+    if lit_region(light, point, &mut lit) {
+        lambert(&lit, point.normal())
+    } else {
+        0.0
+    }
 }
 
 /// One-off convenience: builds a [`Kernel`] and shades a single point.

@@ -62,7 +62,7 @@ pub mod triangulate;
 
 pub use error::{Error, Result};
 pub use frame::ShadingPoint;
-pub use kernel::{shade, Kernel, Shading, MAX_EXPONENT};
+pub use kernel::{diffuse, shade, Kernel, Shading, MAX_EXPONENT};
 pub use light::PolygonLight;
 pub use method::{Method, DEFAULT_TOLERANCE};
 
