@@ -3,9 +3,10 @@
 //! * an independent reference integrator for D and S, written without the
 //!   library's clipping, projection or closed forms: it integrates over the
 //!   light's *area* (dω = cos ψ dA / r², front side only), clips the
-//!   light's fan triangles in 3D against the planes `N·(x−P) = 0` and
-//!   `E_r·(x−P) = 0`, and integrates each convex piece by nested adaptive
-//!   double-exponential quadrature;
+//!   light's fan triangles (fanned from the foot of P on the light's plane)
+//!   in 3D against the planes `N·(x−P) = 0` and `E_r·(x−P) = 0`, and
+//!   integrates each convex piece in polar coordinates around that foot by
+//!   nested adaptive double-exponential quadrature;
 //! * random configurations for proptest: convex quads, five-pointed stars,
 //!   polygons with collinear and duplicate vertices, shading points whose
 //!   horizon or lobe hemisphere cuts the light.
@@ -154,7 +155,7 @@ struct LightPlane {
     /// In-plane unit axes.
     e1: DVec3,
     e2: DVec3,
-    /// Largest extent of the light, for degeneracy thresholds.
+    /// Largest distance of a vertex from F, for degeneracy thresholds.
     size: f64,
 }
 
@@ -175,26 +176,32 @@ impl LightPlane {
             return None;
         }
         let (e1, e2) = normal.any_orthonormal_pair();
+        let foot = p - height * normal;
         let size = vertices
             .iter()
-            .map(|&v| (v - centroid).length())
+            .map(|&v| (v - foot).length())
             .fold(0.0, f64::max);
         Some(Self {
             normal,
             height,
-            foot: p - height * normal,
+            foot,
             e1,
             e2,
             size,
         })
     }
 
-    /// Signed triangles fanned from the vertex centroid, each returned
+    /// Signed triangles fanned from the foot F of P, each returned
     /// counter-clockwise about the front normal with its sign: the signed
     /// sum of integrals over them is the integral over the polygon, convex
-    /// or not (for a star, fanned from its centre, every sign is +1).
+    /// or not, wherever F lies. Fanning from F keeps the clipping accurate
+    /// when P is very close to the light's plane: the clipping planes pass
+    /// through P, so their cuts of the triangles' sides from F lie close to
+    /// F and are computed from short steps (see [`clip`]); a corner where
+    /// two cuts meet near P is then resolved to rounding relative to its
+    /// distance from P, not to the light's size.
     fn fan(&self, vertices: &[DVec3]) -> Vec<(f64, Vec<DVec3>)> {
-        let c = vertices.iter().copied().sum::<DVec3>() / vertices.len() as f64;
+        let c = self.foot;
         let mut out = Vec::new();
         for i in 0..vertices.len() {
             let (a, b) = (vertices[i], vertices[(i + 1) % vertices.len()]);
@@ -350,8 +357,16 @@ fn clip(polygon: &[DVec3], p: DVec3, m: DVec3) -> Vec<DVec3> {
             out.push(a);
         }
         if (da >= 0.0) != (db >= 0.0) {
-            let t = da / (da - db);
-            out.push(a + t * (b - a));
+            // From the end nearer the plane: the rounding of the step is
+            // then relative to the (short) distance travelled, which keeps
+            // the cut accurate when the plane passes very close to a vertex
+            // (P almost on the light's plane puts the cut near the fan's
+            // centre).
+            out.push(if da.abs() <= db.abs() {
+                a + da / (da - db) * (b - a)
+            } else {
+                b + db / (db - da) * (a - b)
+            });
         }
     }
     out
