@@ -100,25 +100,25 @@ fn exact(n: f64) -> Kernel {
 }
 
 /// Quadrilateral light, Chebyshev method, tolerance 1e-6.
-#[divan::bench(args = EXPONENTS)]
+#[divan::bench(args = EXPONENTS, sample_size = 256, sample_count = 200)]
 fn quad_chebyshev(bencher: Bencher, n: f64) {
     run(bencher, room(), chebyshev(n));
 }
 
 /// Quadrilateral light, exact recurrence.
-#[divan::bench(args = EXPONENTS)]
+#[divan::bench(args = EXPONENTS, sample_size = 256, sample_count = 200)]
 fn quad_exact(bencher: Bencher, n: f64) {
     run(bencher, room(), exact(n));
 }
 
 /// Star light, Chebyshev method, tolerance 1e-6.
-#[divan::bench(args = EXPONENTS)]
+#[divan::bench(args = EXPONENTS, sample_size = 256, sample_count = 200)]
 fn star_chebyshev(bencher: Bencher, n: f64) {
     run(bencher, star(), chebyshev(n));
 }
 
 /// Star light, exact recurrence.
-#[divan::bench(args = EXPONENTS)]
+#[divan::bench(args = EXPONENTS, sample_size = 256, sample_count = 200)]
 fn star_exact(bencher: Bencher, n: f64) {
     run(bencher, star(), exact(n));
 }

@@ -8,9 +8,10 @@
 //!
 //! 1. octant: `t = min(|x|,|y|) / max(|x|,|y|)` in [0, 1];
 //! 2. nearest centre `c_k = tan(kπ/16)`, k = 0..4, and
-//!    `atan t = kπ/16 + atan z`, `z = (t − c_k) / (1 + t c_k)`, |z| ≤ tan(π/32);
-//! 3. `atan z = z − z³/3 + … − z¹⁷/17` (Taylor, degree 17; the first omitted
-//!    term is below 2e-19 for |z| ≤ tan(π/32) ≈ 0.0985).
+//!    `atan t = kπ/16 + atan z`, `z = (t − c_k) / (1 + t c_k)`, |z| ≤ tan(π/32)
+//!    (both steps with a single division);
+//! 3. `atan z = z + … + z¹⁷/17` (Taylor, degree 17, summed by Estrin's
+//!    scheme; the first omitted term is below 2e-19 for |z| ≤ tan(π/32) ≈ 0.0985).
 //!
 //! Measured maximum absolute error against `f64::atan2` over 10⁶ random
 //! arguments of all signs and magnitudes: below 5e-16 (the test
@@ -55,6 +56,18 @@ const SERIES: [f64; 9] = [
     1.0 / 17.0,
 ];
 
+/// `a · b + c`, fused where the target has FMA (x86-64-v3, the default
+/// build) and as a plain multiply-add elsewhere, where `f64::mul_add`
+/// would be a slow library call.
+#[inline(always)]
+pub fn fma(a: f64, b: f64, c: f64) -> f64 {
+    if cfg!(target_feature = "fma") {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
+}
+
 /// `atan2(y, x)` in [−π, π], with the signs and zeros of `f64::atan2`
 /// for finite arguments. Absolute error below 5e-16.
 #[inline]
@@ -67,7 +80,7 @@ pub fn atan2(y: f64, x: f64) -> f64 {
         let a = if x.is_sign_negative() { PI } else { 0.0 };
         return a.copysign(y);
     }
-    let mut a = atan_unit(num / den);
+    let mut a = atan_ratio(num, den);
     if swap {
         a = FRAC_PI_2 - a;
     }
@@ -77,15 +90,29 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     a.copysign(y)
 }
 
-/// atan t for t in [0, 1].
+/// atan(num / den) for 0 ≤ num ≤ den, den > 0, with one division:
+/// `z = (t − c) / (1 + t c) = (num − c den) / (den + c num)`.
 #[inline]
-fn atan_unit(t: f64) -> f64 {
-    let k = SPLITS.iter().filter(|&&s| t > s).count();
+fn atan_ratio(num: f64, den: f64) -> f64 {
+    let k = SPLITS.iter().filter(|&&s| num > s * den).count();
     let c = CENTRES[k];
-    let z = (t - c) / (1.0 + t * c);
-    let z2 = z * z;
-    let series = SERIES.iter().rev().fold(0.0, |acc, &s| acc * z2 + s);
-    CENTRE_ANGLES[k] + z * series
+    let z = (num - c * den) / fma(c, num, den);
+    CENTRE_ANGLES[k] + z * series(z * z)
+}
+
+/// `Σ SERIES[k] z2^k` by Estrin's scheme (depth 4 instead of Horner's 8:
+/// the kernel's atan2 sits on the critical path of its dependency chains).
+#[inline]
+fn series(z2: f64) -> f64 {
+    let z4 = z2 * z2;
+    let z8 = z4 * z4;
+    let p01 = fma(SERIES[1], z2, SERIES[0]);
+    let p23 = fma(SERIES[3], z2, SERIES[2]);
+    let p45 = fma(SERIES[5], z2, SERIES[4]);
+    let p67 = fma(SERIES[7], z2, SERIES[6]);
+    let q0 = fma(p23, z4, p01);
+    let q1 = fma(p67, z4, p45);
+    fma(fma(SERIES[8], z8, q1), z8, q0)
 }
 
 #[cfg(test)]

@@ -54,6 +54,7 @@ use wide::f64x4;
 
 use crate::chebyshev;
 use crate::error::{Error, Result};
+use crate::fastmath::fma;
 
 /// Degree of each patch in each variable (8 coefficients: two 4-lane
 /// vectors per row in [`PhongTable::evaluate`]).
@@ -166,7 +167,7 @@ impl Coordinates {
     #[inline]
     pub fn coordinate(self, sin: f64, cos: f64) -> f64 {
         match self {
-            Coordinates::Angular { tan_half_cone } => sin / (1.0 + cos) / tan_half_cone,
+            Coordinates::Angular { tan_half_cone } => sin / ((1.0 + cos) * tan_half_cone),
             Coordinates::Logarithmic { root_log_cone } => {
                 // −ln cos θ, by ln_1p(−sin²)/2 where that is the accurate form.
                 let s2 = sin * sin;
@@ -290,6 +291,7 @@ impl PhongTable {
         let (j, ty) = cell(y, g, self.grid);
         let c = &self.patches[i * self.grid + j];
         // Horner in Y for every X-power at once (independent lanes), then in X.
+        // Horner in Y for all eight X-powers at once (two 4-lane vectors).
         let t = f64x4::splat(ty);
         let lanes = |row: &[f64; ORDER]| {
             [
@@ -303,9 +305,13 @@ impl PhongTable {
             lo = lo.mul_add(t, r_lo);
             hi = hi.mul_add(t, r_hi);
         }
-        let (lo, hi) = (lo.to_array(), hi.to_array());
-        let by_x = [lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]];
-        by_x.iter().rev().fold(0.0, |acc, &b| acc * tx + b)
+        // Σ_k b_k tx^k by Estrin's scheme (depth 3: look-ups sit on the
+        // kernel's critical path).
+        let (b, h) = (lo.to_array(), hi.to_array());
+        let (t2, t4) = (tx * tx, tx * tx * tx * tx);
+        let low = fma(fma(b[3], tx, b[2]), t2, fma(b[1], tx, b[0]));
+        let high = fma(fma(h[3], tx, h[2]), t2, fma(h[1], tx, h[0]));
+        fma(high, t4, low)
     }
 
     fn fit(integrand: &Integrand, grid: usize, tolerance: f64, target: f64) -> Self {

@@ -151,7 +151,7 @@ fn edge_term(table: &PhongTable, e: &Edge, w: DVec3) -> f64 {
         // The great circle stays outside the cone: H = 0 in eq. (21).
         return azimuth_span(e, w);
     }
-    let r = r / cos_alpha;
+    let r = r * cos_alpha.recip();
     let foot = Foot {
         sin_alpha,
         cos_alpha,

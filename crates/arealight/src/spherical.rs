@@ -100,8 +100,13 @@ impl SphericalPolygon {
             .iter()
             .map(|&v| {
                 let d = v - centre;
-                // Scale first so the length neither overflows nor underflows.
-                (d / d.abs().max_element()).normalize()
+                let inverse = d.length_recip();
+                if inverse.is_finite() && inverse > 0.0 {
+                    d * inverse
+                } else {
+                    // |d| overflows or underflows in f64: scale it first.
+                    (d / d.abs().max_element()).normalize()
+                }
             })
             .collect()
     }
@@ -124,7 +129,7 @@ impl Edge {
         Some(Self {
             a,
             b,
-            normal: c / sine,
+            normal: c * sine.recip(),
             angle: fastmath::atan2(sine, a.dot(b)),
         })
     }
