@@ -1,0 +1,189 @@
+//! Timing renders and measuring their error against the reference.
+
+use std::time::Instant;
+
+use anyhow::Context;
+use arealight::Method;
+use arealight_render::compare::{compare, ErrorMetrics};
+use arealight_render::{Image, RenderSettings, Renderer, Scene};
+use serde::Serialize;
+
+use super::plan::Family;
+
+/// Wall times of the repeated renders of one row.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Timing {
+    /// Median render time in seconds (the row's time).
+    pub median_s: f64,
+    /// Fastest render.
+    pub min_s: f64,
+    /// Slowest render.
+    pub max_s: f64,
+    /// Every render, in order.
+    pub runs_s: Vec<f64>,
+    /// Preparing the renderer once (BVH, and the Chebyshev table of each
+    /// exponent), not included in the render times.
+    pub setup_s: f64,
+}
+
+/// One rendered image and its timings.
+#[derive(Debug, Clone)]
+pub struct Measurement {
+    /// The image of the first render (every render gives the same image).
+    pub image: Image,
+    /// Times.
+    pub timing: Timing,
+    /// Kernel evaluations of one render.
+    pub evaluations: u64,
+}
+
+/// Prepares a renderer for `scene` once, then renders `repeats` times
+/// (at least once) and times each render.
+pub fn measure(
+    scene: &Scene,
+    settings: &RenderSettings,
+    repeats: u32,
+) -> anyhow::Result<Measurement> {
+    let started = Instant::now();
+    let renderer = Renderer::new(scene, settings).with_context(|| {
+        format!(
+            "preparing {} with {}",
+            scene.file.display(),
+            settings.method
+        )
+    })?;
+    let setup_s = started.elapsed().as_secs_f64();
+    let mut runs_s = Vec::new();
+    let mut first = None;
+    for _ in 0..repeats.max(1) {
+        let started = Instant::now();
+        let rendering = renderer.render(&|_| {})?;
+        runs_s.push(started.elapsed().as_secs_f64());
+        first.get_or_insert(rendering);
+    }
+    let rendering = first.context("no render was made")?;
+    Ok(Measurement {
+        image: rendering.image,
+        timing: Timing {
+            median_s: median(&runs_s),
+            min_s: runs_s.iter().copied().fold(f64::INFINITY, f64::min),
+            max_s: runs_s.iter().copied().fold(0.0, f64::max),
+            runs_s,
+            setup_s,
+        },
+        evaluations: rendering.stats.evaluations,
+    })
+}
+
+/// The median of `values` (the mean of the middle two for an even count;
+/// NaN for none).
+pub fn median(values: &[f64]) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    match sorted.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => sorted[n / 2],
+        n => 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
+    }
+}
+
+/// The text that selects `method` on the command line (`points:28`).
+pub fn spec(method: &Method) -> String {
+    match method {
+        Method::Chebyshev { tolerance } => format!("chebyshev:{tolerance:e}"),
+        Method::Exact => "exact".into(),
+        Method::Points { count } => format!("points:{count}"),
+        Method::MonteCarlo { samples, seed } => format!("mc:{samples}:{seed}"),
+    }
+}
+
+/// One row of the table: a method, its time and its error.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Row {
+    /// The method's family.
+    pub family: Family,
+    /// The method, as `--method` would take it (per light).
+    pub method: String,
+    /// K or N in total over the scene's lights (`None` for the analytic
+    /// methods).
+    pub parameter: Option<u32>,
+    /// K or N per light.
+    pub per_light: Option<u32>,
+    /// Render times.
+    pub timing: Timing,
+    /// Kernel evaluations of one render (shading points × lights).
+    pub evaluations: u64,
+    /// Root mean square error of the linear radiance.
+    pub rmse: f64,
+    /// Maximum absolute error of the linear radiance.
+    pub max_abs: f64,
+    /// Pixel `[x, y]` of the maximum error.
+    pub max_abs_at: [u32; 2],
+    /// `rmse / peak`.
+    pub rel_rmse: f64,
+    /// `max_abs / peak`.
+    pub rel_max_abs: f64,
+}
+
+/// What a row is: its family and per-light parameter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowSpec {
+    /// The family.
+    pub family: Family,
+    /// The kernel method.
+    pub method: Method,
+    /// K or N per light, for the sampled families.
+    pub per_light: Option<u32>,
+    /// The scene's number of lights.
+    pub lights: u32,
+}
+
+impl Row {
+    /// The row for `measurement`, compared with `reference`.
+    pub fn new(what: RowSpec, measurement: &Measurement, reference: &Image) -> anyhow::Result<Row> {
+        let metrics: ErrorMetrics = compare(reference, &measurement.image)
+            .with_context(|| format!("comparing {} with the reference", what.method))?;
+        let peak = metrics.reference_peak.max(f64::MIN_POSITIVE);
+        Ok(Row {
+            family: what.family,
+            method: spec(&what.method),
+            parameter: what.per_light.map(|k| k * what.lights),
+            per_light: what.per_light,
+            timing: measurement.timing.clone(),
+            evaluations: measurement.evaluations,
+            rmse: metrics.rmse,
+            max_abs: metrics.max_abs,
+            max_abs_at: [metrics.max_abs_at.x, metrics.max_abs_at.y],
+            rel_rmse: metrics.rmse / peak,
+            rel_max_abs: metrics.max_abs / peak,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn median_of_odd_and_even_counts() {
+        assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&[4.0, 1.0, 3.0, 2.0]), 2.5);
+        assert_eq!(median(&[7.0]), 7.0);
+        assert!(median(&[]).is_nan());
+    }
+
+    #[test]
+    fn specs_parse_back_to_the_method() {
+        for method in [
+            Method::Exact,
+            Method::Chebyshev { tolerance: 1e-6 },
+            Method::Points { count: 28 },
+            Method::MonteCarlo {
+                samples: 16,
+                seed: 3,
+            },
+        ] {
+            assert_eq!(spec(&method).parse::<Method>().unwrap(), method);
+        }
+    }
+}

@@ -1,0 +1,413 @@
+//! The bench's outputs: the table on stdout, bench.json, bench.csv and
+//! bench.md, each written atomically.
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::Path;
+
+use anyhow::Context;
+use serde::Serialize;
+
+use super::cases::Case;
+use super::measure::Row;
+use super::plan::{Family, Plan, QUALITY_FLOOR};
+use super::run::{CaseResult, Stop};
+use super::speedup::{format_ratio, Metric, Speedup};
+
+/// A target from the issue that the bench checks.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Goal {
+    /// The case.
+    pub case: Case,
+    /// The baseline.
+    pub family: Family,
+    /// The matched error.
+    pub metric: Metric,
+    /// The required speedup.
+    pub required: f64,
+    /// Whether the measurement shows it.
+    pub verdict: Verdict,
+    /// What the speedup is.
+    pub speedup: String,
+}
+
+/// Whether a goal is met.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// The measured lower bound is at least the goal.
+    Met,
+    /// The interpolated or extrapolated estimate is, not the measured lower bound.
+    MetByEstimate,
+    /// Neither.
+    NotMet,
+    /// The case was not run.
+    NotMeasured,
+}
+
+impl Verdict {
+    fn of(speedup: &Speedup, required: f64) -> Self {
+        match (speedup.at_least, speedup.estimate) {
+            (Some(low), _) if low >= required => Verdict::Met,
+            (_, Some(estimate)) if estimate >= required => Verdict::MetByEstimate,
+            _ => Verdict::NotMet,
+        }
+    }
+
+    fn label(self) -> &'static str {
+        match self {
+            Verdict::Met => "met",
+            Verdict::MetByEstimate => "met by the estimate only",
+            Verdict::NotMet => "NOT met",
+            Verdict::NotMeasured => "not measured",
+        }
+    }
+}
+
+/// The issue's targets: over point lights at equal maximum error on Fig. 9
+/// (30×), over Monte Carlo at equal RMSE on each scene (100×).
+pub const GOALS: [(Case, Family, Metric, f64); 4] = [
+    (Case::Fig9, Family::Points, Metric::MaxAbs, 30.0),
+    (Case::Fig9, Family::MonteCarlo, Metric::Rmse, 100.0),
+    (Case::Fig8N64, Family::MonteCarlo, Metric::Rmse, 100.0),
+    (Case::Fig8N1000, Family::MonteCarlo, Metric::Rmse, 100.0),
+];
+
+/// The whole run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    /// The command that made it.
+    pub command: String,
+    /// How it was measured.
+    pub plan: Plan,
+    /// Cores the process could use.
+    pub cores: usize,
+    /// /proc/loadavg when the bench started (the machine may be shared).
+    pub load_average: Option<String>,
+    /// Wall time of the whole bench, seconds.
+    pub total_s: f64,
+    /// Each case.
+    pub cases: Vec<CaseResult>,
+    /// The targets and whether they are met.
+    pub goals: Vec<Goal>,
+}
+
+impl Report {
+    /// The goals' verdicts for `cases`. Monte Carlo is judged at the RMSE
+    /// target with the floor (the larger, harder target).
+    pub fn goals(cases: &[CaseResult]) -> Vec<Goal> {
+        GOALS
+            .iter()
+            .map(|&(case, family, metric, required)| {
+                let speedup = cases
+                    .iter()
+                    .find(|c| c.case == case)
+                    .and_then(|c| c.speedups.iter().find(|s| s.family == family));
+                Goal {
+                    case,
+                    family,
+                    metric,
+                    required,
+                    verdict: speedup.map_or(Verdict::NotMeasured, |s| Verdict::of(s, required)),
+                    speedup: speedup.map_or_else(|| "-".into(), Speedup::summary),
+                }
+            })
+            .collect()
+    }
+}
+
+/// Column titles of the text table.
+pub fn header_line() -> String {
+    format!(
+        "  {:<12} {:>7} {:>10} {:>17} {:>9} {:>10} {:>10} {:>10} {:>10}",
+        "method",
+        "K/N",
+        "time [s]",
+        "min–max [s]",
+        "setup [s]",
+        "RMSE",
+        "max abs",
+        "RMSE/pk",
+        "max/pk"
+    )
+}
+
+/// One row of the text table.
+pub fn row_line(row: &Row) -> String {
+    let t = &row.timing;
+    format!(
+        "  {:<12} {:>7} {:>10.4} {:>8.4}–{:<8.4} {:>9.4} {:>10.3e} {:>10.3e} {:>10.3e} {:>10.3e}",
+        row.family.label(),
+        row.parameter.map_or("-".into(), |k| k.to_string()),
+        t.median_s,
+        t.min_s,
+        t.max_s,
+        t.setup_s,
+        row.rmse,
+        row.max_abs,
+        row.rel_rmse,
+        row.rel_max_abs,
+    )
+}
+
+/// How a family ended, in words.
+fn stop_text(stop: &Stop, family: Family) -> String {
+    let k = family.parameter_symbol();
+    match *stop {
+        Stop::Reached { parameter } => format!("equal quality reached at {k} = {parameter}"),
+        Stop::ListDone => "fixed list done".into(),
+        Stop::ParameterLimit { next } => format!("stopped: {k} = {next} is past the largest tried"),
+        Stop::TimeLimit {
+            next,
+            predicted_s,
+            limit_s,
+        } => format!(
+            "stopped: {k} = {next} would take ≈ {predicted_s:.1} s per render (limit {limit_s} s)"
+        ),
+    }
+}
+
+/// The speedup lines of one case.
+pub fn speedup_lines(case: &CaseResult) -> Vec<String> {
+    case.speedups
+        .iter()
+        .map(|s| {
+            format!(
+                "{} over {} at equal {} (≤ {:.3e}{}): {}",
+                case.case.name(),
+                s.family.label(),
+                s.metric.label(),
+                s.target,
+                target_note(case, s),
+                s.summary()
+            )
+        })
+        .collect()
+}
+
+fn target_note(case: &CaseResult, s: &Speedup) -> &'static str {
+    if s.target == case.targets.rmse_strict && s.metric == Metric::Rmse {
+        ", strictly the Chebyshev RMSE"
+    } else if s.target == case.targets.floor {
+        ", the 1/1000-of-peak floor"
+    } else {
+        ", the Chebyshev error"
+    }
+}
+
+/// The summary printed at the end.
+pub fn summary(report: &Report) -> String {
+    let mut text =
+        String::from("\nEqual-error speedups of the Chebyshev method (render times, medians):\n");
+    for case in &report.cases {
+        for line in speedup_lines(case) {
+            let _ = writeln!(text, "  {line}");
+        }
+        for run in &case.families {
+            let _ = writeln!(
+                text,
+                "  {} {}: {}",
+                case.case.name(),
+                run.family.label(),
+                stop_text(&run.stop, run.family)
+            );
+        }
+    }
+    let _ = writeln!(text, "\nTargets:");
+    for goal in &report.goals {
+        let _ = writeln!(
+            text,
+            "  {} over {} at equal {}, ≥ {}: {} ({})",
+            goal.case.name(),
+            goal.family.label(),
+            goal.metric.label(),
+            format_ratio(goal.required),
+            goal.verdict.label(),
+            goal.speedup
+        );
+    }
+    let _ = writeln!(text, "\nTotal bench time: {:.1} s", report.total_s);
+    text
+}
+
+/// bench.csv: one line per row.
+pub fn csv(report: &Report) -> String {
+    let mut text = String::from(
+        "case,family,method,parameter,per_light,median_s,min_s,max_s,repeats,setup_s,\
+         evaluations,rmse,max_abs,max_abs_x,max_abs_y,peak,rel_rmse,rel_max_abs\n",
+    );
+    let opt = |v: Option<u32>| v.map_or(String::new(), |k| k.to_string());
+    for case in &report.cases {
+        for r in &case.rows {
+            let t = &r.timing;
+            let _ = writeln!(
+                text,
+                "{},{:?},{},{},{},{:.6},{:.6},{:.6},{},{:.6},{},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6e}",
+                case.case.name(),
+                r.family.label(),
+                r.method,
+                opt(r.parameter),
+                opt(r.per_light),
+                t.median_s,
+                t.min_s,
+                t.max_s,
+                t.runs_s.len(),
+                t.setup_s,
+                r.evaluations,
+                r.rmse,
+                r.max_abs,
+                r.max_abs_at[0],
+                r.max_abs_at[1],
+                case.peak,
+                r.rel_rmse,
+                r.rel_max_abs
+            );
+        }
+    }
+    text
+}
+
+/// bench.md: the command, the tables, the speedups, the plot and the notes.
+pub fn markdown(report: &Report) -> String {
+    let plan = &report.plan;
+    let mut md = String::from(
+        "# `arealight bench`: the analytic method against point lights and Monte Carlo\n\n",
+    );
+    let _ = writeln!(md, "Made by\n\n```sh\n{}\n```\n", report.command);
+    let _ = writeln!(
+        md,
+        "{}×{} pixels, {} sample per pixel, {} timed renders per row (the median is shown), \
+         Chebyshev tolerance {:e} on S, {} cores{}; whole bench {:.1} s.\n",
+        plan.width,
+        plan.height,
+        plan.spp,
+        plan.repeats,
+        plan.tolerance,
+        report.cores,
+        report
+            .load_average
+            .as_deref()
+            .map_or(String::new(), |l| format!(", load average at start {l}")),
+        report.total_s
+    );
+    md.push_str("![Error against render time](bench.png)\n\n");
+    for case in &report.cases {
+        case_markdown(&mut md, case);
+    }
+    md.push_str("## Targets\n\n| case | baseline | metric | required | verdict | speedup |\n|---|---|---|---|---|---|\n");
+    for g in &report.goals {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | ≥ {} | {} | {} |",
+            g.case.name(),
+            g.family.label(),
+            g.metric.label(),
+            format_ratio(g.required),
+            g.verdict.label(),
+            g.speedup
+        );
+    }
+    md.push_str(&notes(report));
+    md
+}
+
+fn case_markdown(md: &mut String, case: &CaseResult) {
+    let _ = writeln!(
+        md,
+        "## {} — {}\n\nReference: exact mode; peak {:.4}; a priori bound on the Chebyshev error {:.2e}. \
+         Equal quality: max abs error ≤ {:.3e}, RMSE ≤ {:.3e} (the larger of the Chebyshev error and \
+         {QUALITY_FLOOR} × peak). K and N are totals over the {} light{} (per light in the method column).\n",
+        case.case.name(),
+        case.description,
+        case.peak,
+        case.chebyshev_bound,
+        case.targets.max_abs,
+        case.targets.rmse,
+        case.lights,
+        if case.lights == 1 { "" } else { "s" }
+    );
+    md.push_str("| method | K/N | time [s] | min–max [s] | setup [s] | RMSE | max abs | RMSE / peak | max / peak |\n");
+    md.push_str("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    for r in &case.rows {
+        let t = &r.timing;
+        let _ = writeln!(
+            md,
+            "| `{}` | {} | {:.4} | {:.4}–{:.4} | {:.4} | {:.3e} | {:.3e} | {:.3e} | {:.3e} |",
+            r.method,
+            r.parameter.map_or("-".into(), |k| k.to_string()),
+            t.median_s,
+            t.min_s,
+            t.max_s,
+            t.setup_s,
+            r.rmse,
+            r.max_abs,
+            r.rel_rmse,
+            r.rel_max_abs
+        );
+    }
+    md.push('\n');
+    for line in speedup_lines(case) {
+        let _ = writeln!(md, "- {line}");
+    }
+    for run in &case.families {
+        let _ = writeln!(
+            md,
+            "- {}: {}",
+            run.family.label(),
+            stop_text(&run.stop, run.family)
+        );
+    }
+    md.push('\n');
+}
+
+fn notes(report: &Report) -> String {
+    format!(
+        "\n## How it is measured\n\n\
+         - Each row renders the same view with one method: a renderer is prepared once (BVH, \
+         and for the Chebyshev method its table per exponent: the *setup* column, not in the \
+         times), then the image is rendered {} times in the same process and the median wall \
+         time is the row's time. The machine may be shared with other work, so times are noisy; \
+         the min–max column shows the spread.\n\
+         - Errors are against the exact-mode image (Arvo's recurrence), on linear radiance over \
+         every pixel and RGB channel. The Chebyshev error is bounded a priori by its tolerance.\n\
+         - Point lights and Monte Carlo replace both D and S; materials without a specular term \
+         (Fig. 9's floor) are shaded by Lambert's closed form in every row.\n\
+         - Point-light rows follow the paper's K = 84, 108, 243 (Tanaka–Takahashi 1991, §4.4), then \
+         double K; Monte Carlo rows take N = 1, 4, 16 per light, then ×4; each family stops at \
+         equal quality, or when its next row would take over {} s.\n\
+         - Equal-error speedup = (baseline time at the target error) / (Chebyshev time). Between \
+         two rows the baseline's time is interpolated linearly in log time against log error, \
+         with the two rows' ratios as the bracket. When no row reaches the target the last \
+         row's ratio is a lower bound (\"> X×\"), and a least-squares line through the last rows \
+         gives an extrapolated estimate, marked as such.\n",
+        report.plan.repeats, report.plan.max_row_seconds
+    )
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same
+/// directory, renamed over `path` only once complete.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".bench-").suffix(".partial");
+    // Temporary files are private by default; the outputs are ordinary
+    // files (read-write for all, less the umask).
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    let mut file = builder
+        .tempfile_in(dir)
+        .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
+    file.write_all(bytes)
+        .and_then(|()| file.as_file().sync_all())
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    file.persist(path)
+        .map_err(|e| e.error)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}

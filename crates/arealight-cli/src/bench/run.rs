@@ -1,0 +1,346 @@
+//! Measuring one case: the exact reference, the Chebyshev method, and the
+//! two baseline families until they match its error or hit a limit.
+
+use arealight_render::compare::peak;
+use arealight_render::{Image, RenderSettings, Scene};
+use serde::Serialize;
+
+use super::cases::Case;
+use super::measure::{measure, Row, RowSpec};
+use super::plan::{Family, Plan, Sequence, QUALITY_FLOOR};
+use super::report;
+use super::speedup::{Metric, Point, Speedup};
+
+/// The errors a baseline must reach to count as equal in quality to the
+/// Chebyshev image.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Targets {
+    /// `QUALITY_FLOOR × peak`.
+    pub floor: f64,
+    /// max(Chebyshev max abs error, floor): the point-light target.
+    pub max_abs: f64,
+    /// max(Chebyshev RMSE, floor): the Monte Carlo target.
+    pub rmse: f64,
+    /// The Chebyshev RMSE itself (strict equal RMSE).
+    pub rmse_strict: f64,
+}
+
+impl Targets {
+    fn new(peak: f64, chebyshev: &Row) -> Self {
+        let floor = QUALITY_FLOOR * peak;
+        Self {
+            floor,
+            max_abs: chebyshev.max_abs.max(floor),
+            rmse: chebyshev.rmse.max(floor),
+            rmse_strict: chebyshev.rmse,
+        }
+    }
+
+    /// The metric and target that end `family`'s sequence.
+    fn stopping(&self, family: Family) -> (Metric, f64) {
+        match family {
+            Family::Points => (Metric::MaxAbs, self.max_abs),
+            Family::MonteCarlo | Family::Exact | Family::Chebyshev => (Metric::Rmse, self.rmse),
+        }
+    }
+}
+
+/// Why a family has no more rows.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "reason", rename_all = "snake_case")]
+pub enum Stop {
+    /// Its error reached the target at this K or N (total).
+    Reached {
+        /// K or N.
+        parameter: u32,
+    },
+    /// The fixed list (of `--quick`) is done.
+    ListDone,
+    /// The next K or N would exceed the largest tried.
+    ParameterLimit {
+        /// The next K or N (total).
+        next: u32,
+    },
+    /// The next row was predicted to take longer than the per-row limit.
+    TimeLimit {
+        /// The next K or N (total).
+        next: u32,
+        /// Its predicted render time.
+        predicted_s: f64,
+        /// The limit.
+        limit_s: f64,
+    },
+}
+
+/// A baseline family's rows in one case and why they end.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FamilyRun {
+    /// The family.
+    pub family: Family,
+    /// Why there are no more rows.
+    pub stop: Stop,
+}
+
+/// Everything measured for one case.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CaseResult {
+    /// The case.
+    pub case: Case,
+    /// What it is.
+    pub description: &'static str,
+    /// Number of lights (K and N are totals over them).
+    pub lights: u32,
+    /// Phong exponents of the specular materials.
+    pub exponents: Vec<f64>,
+    /// Brightest value of the reference.
+    pub peak: f64,
+    /// A priori bound on the Chebyshev image's error:
+    /// `tolerance × max_c Σ_lights L_c × max_materials k_s R_s,c`.
+    pub chebyshev_bound: f64,
+    /// The equal-quality targets.
+    pub targets: Targets,
+    /// All rows: exact, Chebyshev, then the families.
+    pub rows: Vec<Row>,
+    /// How each baseline family ended.
+    pub families: Vec<FamilyRun>,
+    /// Equal-error speedups of the Chebyshev method.
+    pub speedups: Vec<Speedup>,
+}
+
+impl CaseResult {
+    /// The rows of `family`, in order.
+    pub fn family_rows(&self, family: Family) -> impl Iterator<Item = &Row> {
+        self.rows.iter().filter(move |r| r.family == family)
+    }
+
+    /// The Chebyshev row.
+    pub fn chebyshev(&self) -> Option<&Row> {
+        self.family_rows(Family::Chebyshev).next()
+    }
+}
+
+/// What the rows of a case share.
+struct Context<'a> {
+    plan: &'a Plan,
+    scene: &'a Scene,
+    settings: RenderSettings,
+    lights: u32,
+}
+
+impl Context<'_> {
+    /// Renders with `family` at `per_light`, prints and returns the row.
+    fn row(
+        &self,
+        family: Family,
+        per_light: Option<u32>,
+        reference: &Image,
+    ) -> anyhow::Result<Row> {
+        let method = self.plan.method(family, per_light.unwrap_or(0));
+        let settings = RenderSettings {
+            method,
+            ..self.settings
+        };
+        let measurement = measure(self.scene, &settings, self.plan.repeats)?;
+        let what = RowSpec {
+            family,
+            method,
+            per_light,
+            lights: self.lights,
+        };
+        let row = Row::new(what, &measurement, reference)?;
+        println!("{}", report::row_line(&row));
+        Ok(row)
+    }
+}
+
+/// Measures `case` by `plan`.
+pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
+    let scene = case.load()?;
+    let settings = RenderSettings {
+        width: plan.width,
+        height: plan.height,
+        spp: plan.spp,
+        threads: plan.threads,
+        exposure: 0.0,
+        ..RenderSettings::for_scene(&scene)
+    };
+    let lights = scene.lights.len() as u32;
+    let context = Context {
+        plan,
+        scene: &scene,
+        settings,
+        lights,
+    };
+    println!("\n{} — {}", case.name(), case.description());
+    println!("{}", report::header_line());
+    // Step 1: the exact reference, itself a row (of zero error).
+    let exact = measure(
+        &scene,
+        &RenderSettings {
+            method: plan.method(Family::Exact, 0),
+            ..settings
+        },
+        plan.repeats,
+    )?;
+    let reference = exact.image.clone();
+    let exact_row = Row::new(
+        RowSpec {
+            family: Family::Exact,
+            method: plan.method(Family::Exact, 0),
+            per_light: None,
+            lights,
+        },
+        &exact,
+        &reference,
+    )?;
+    println!("{}", report::row_line(&exact_row));
+    let peak = peak(&reference);
+    // Step 2: the analytic method, and the targets it sets.
+    let chebyshev = context.row(Family::Chebyshev, None, &reference)?;
+    let targets = Targets::new(peak, &chebyshev);
+    let mut rows = vec![exact_row, chebyshev.clone()];
+    let mut families = Vec::new();
+    // Step 3: each baseline family until equal quality or a limit.
+    for family in [Family::Points, Family::MonteCarlo] {
+        let Some(sequence) = plan.sequence(family, lights) else {
+            continue;
+        };
+        let stop = run_family(&context, family, &sequence, &targets, &reference, &mut rows)?;
+        families.push(FamilyRun { family, stop });
+    }
+    let speedups = speedups(&rows, &targets, chebyshev.timing.median_s);
+    Ok(CaseResult {
+        case,
+        description: case.description(),
+        lights,
+        exponents: scene
+            .materials
+            .iter()
+            .filter(|m| m.ks > 0.0)
+            .map(|m| m.exponent)
+            .collect(),
+        peak,
+        chebyshev_bound: chebyshev_bound(&scene, plan.tolerance),
+        targets,
+        rows,
+        families,
+        speedups,
+    })
+}
+
+/// Measures the rows of one family, appending them to `rows`.
+fn run_family(
+    context: &Context<'_>,
+    family: Family,
+    sequence: &Sequence,
+    targets: &Targets,
+    reference: &Image,
+    rows: &mut Vec<Row>,
+) -> anyhow::Result<Stop> {
+    let (metric, target) = targets.stopping(family);
+    let lights = context.lights;
+    let mut last: Option<(u32, Row)> = None;
+    let mut index = 0;
+    loop {
+        let per_light = match sequence.start.get(index) {
+            Some(&k) => k,
+            None => match next_row(context.plan, sequence, metric, target, lights, &last) {
+                Ok(k) => k,
+                Err(stop) => return Ok(stop),
+            },
+        };
+        let row = context.row(family, Some(per_light), reference)?;
+        rows.push(row.clone());
+        last = Some((per_light, row));
+        index += 1;
+    }
+}
+
+/// The next per-light parameter past the start list, or why there is none.
+fn next_row(
+    plan: &Plan,
+    sequence: &Sequence,
+    metric: Metric,
+    target: f64,
+    lights: u32,
+    last: &Option<(u32, Row)>,
+) -> Result<u32, Stop> {
+    let Some((per_light, row)) = last else {
+        return Err(Stop::ListDone);
+    };
+    if let Some(first) = first_meeting(sequence, metric, target, row) {
+        return Err(first);
+    }
+    if !sequence.extend {
+        return Err(Stop::ListDone);
+    }
+    let next = per_light.saturating_mul(sequence.growth);
+    if next > sequence.max {
+        return Err(Stop::ParameterLimit {
+            next: next.saturating_mul(lights),
+        });
+    }
+    let predicted_s = row.timing.median_s * next as f64 / *per_light as f64;
+    if predicted_s > plan.max_row_seconds {
+        return Err(Stop::TimeLimit {
+            next: next.saturating_mul(lights),
+            predicted_s,
+            limit_s: plan.max_row_seconds,
+        });
+    }
+    Ok(next)
+}
+
+/// `Stop::Reached` when the last row meets the target (and the family
+/// would be extended at all).
+fn first_meeting(sequence: &Sequence, metric: Metric, target: f64, row: &Row) -> Option<Stop> {
+    (sequence.extend && metric.of(row) <= target).then(|| Stop::Reached {
+        parameter: row.parameter.unwrap_or(0),
+    })
+}
+
+/// The equal-error speedups: point lights at equal maximum error, Monte
+/// Carlo at equal RMSE (with the floor, and strictly).
+fn speedups(rows: &[Row], targets: &Targets, chebyshev_s: f64) -> Vec<Speedup> {
+    let points_of = |family: Family, metric: Metric| -> Vec<Point> {
+        rows.iter()
+            .filter(|r| r.family == family)
+            .map(|r| Point {
+                parameter: r.parameter.unwrap_or(0),
+                time_s: r.timing.median_s,
+                error: metric.of(r),
+            })
+            .collect()
+    };
+    let cases = [
+        (Family::Points, Metric::MaxAbs, targets.max_abs),
+        (Family::MonteCarlo, Metric::Rmse, targets.rmse),
+        (Family::MonteCarlo, Metric::Rmse, targets.rmse_strict),
+    ];
+    cases
+        .into_iter()
+        .map(|(family, metric, target)| {
+            Speedup::new(
+                family,
+                metric,
+                target,
+                chebyshev_s,
+                &points_of(family, metric),
+            )
+        })
+        .collect()
+}
+
+/// The largest error the Chebyshev tolerance allows in one pixel: per
+/// channel c, `Σ_lights L_c · k_s R_s,c · |S − S_exact|` with
+/// `|S − S_exact| ≤ tolerance` for each light, maximised over materials.
+/// D is Lambert's closed form in both modes.
+pub fn chebyshev_bound(scene: &Scene, tolerance: f64) -> f64 {
+    let radiance: glam::DVec3 = scene.lights.iter().map(|l| l.radiance).sum();
+    let weight = scene
+        .materials
+        .iter()
+        .map(|m| m.ks * m.specular)
+        .fold(glam::DVec3::ZERO, |a, b| a.max(b));
+    tolerance * (radiance * weight).max_element()
+}
