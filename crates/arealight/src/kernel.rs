@@ -129,7 +129,7 @@ fn shade_analytic(evaluator: &Specular, light: &PolygonLight, point: &ShadingPoi
         evaluator.evaluate(&lit, w)
     } else {
         let mut lobe = SphericalPolygon::default();
-        lobe.set_clipped(&lit.vertices, w);
+        lobe.set_clipped_after(&lit.vertices, w, point.normal());
         evaluator.evaluate(&lobe, w)
     };
     Shading { diffuse, specular }

@@ -75,7 +75,21 @@ impl SphericalPolygon {
     pub fn set_clipped(&mut self, vertices: &[DVec3], m: DVec3) {
         self.vertices.clear();
         self.edges.clear();
-        clip_into(vertices, m, &mut self.vertices);
+        clip_into(vertices, m, None, &mut self.vertices);
+        self.build_edges();
+    }
+
+    /// As [`Self::set_clipped`], for `vertices` already clipped to the
+    /// hemisphere `earlier · u ≥ 0`: an edge lying on that hemisphere's
+    /// boundary circle is cut exactly at `±(m × earlier)/|m × earlier|`, the
+    /// corner where the two circles meet. Interpolating along such an edge
+    /// instead loses ~1e-16/|chord| of accuracy, which is 1e-7 rad when P
+    /// lies 1e-9 from the light and both circles cut the light near P.
+    #[inline]
+    pub fn set_clipped_after(&mut self, vertices: &[DVec3], m: DVec3, earlier: DVec3) {
+        self.vertices.clear();
+        self.edges.clear();
+        clip_into(vertices, m, Some(earlier), &mut self.vertices);
         self.build_edges();
     }
 
@@ -142,12 +156,21 @@ impl Edge {
 #[inline]
 pub fn clip_to_hemisphere(vertices: &[DVec3], m: DVec3) -> Vertices {
     let mut out = Vertices::new();
-    clip_into(vertices, m, &mut out);
+    clip_into(vertices, m, None, &mut out);
     out
 }
 
+/// A vertex within this distance (in radians) of a clipping circle lies on
+/// it: vertices made by clipping are on it to rounding (~1e-16 divided by
+/// the chord they were interpolated on), original ones may be exactly on it.
+pub const ON_CIRCLE: f64 = 1e-10;
+
+/// Two clipping circles whose planes' normals make an angle below this
+/// (sine) have no well-defined corner; the crossing is interpolated.
+const MIN_CORNER_SINE: f64 = 1e-6;
+
 #[inline]
-fn clip_into(vertices: &[DVec3], m: DVec3, out: &mut Vertices) {
+fn clip_into(vertices: &[DVec3], m: DVec3, earlier: Option<DVec3>, out: &mut Vertices) {
     let count = vertices.len();
     for i in 0..count {
         let (a, b) = (vertices[i], vertices[(i + 1) % count]);
@@ -157,12 +180,32 @@ fn clip_into(vertices: &[DVec3], m: DVec3, out: &mut Vertices) {
         }
         // Strictly opposite sides only: a vertex on the plane is kept once.
         if (da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0) {
-            let t = da / (da - db);
-            let p = a + t * (b - a);
-            // The chord stays ≥ |sin| away from the centre for edges < π.
-            out.push(p.normalize());
+            out.push(crossing(a, b, da, db, m, earlier));
         }
     }
+}
+
+/// Where the arc `a → b` crosses the plane `m · u = 0`.
+#[inline]
+fn crossing(a: DVec3, b: DVec3, da: f64, db: f64, m: DVec3, earlier: Option<DVec3>) -> DVec3 {
+    if let Some(g) = earlier {
+        let axis = m.cross(g);
+        let on_circle = g.dot(a).abs() <= ON_CIRCLE && g.dot(b).abs() <= ON_CIRCLE;
+        // Nearly coincident circles have no well-defined corner: interpolate.
+        if on_circle && axis.length_squared() > MIN_CORNER_SINE * MIN_CORNER_SINE {
+            // The arc lies on the circle g · u = 0: the two circles' corner,
+            // on the arc's side (arcs are shorter than π).
+            let corner = axis.normalize();
+            return if corner.dot(a + b) >= 0.0 {
+                corner
+            } else {
+                -corner
+            };
+        }
+    }
+    let t = da / (da - db);
+    // The chord stays ≥ |sin| away from the centre for edges < π.
+    (a + t * (b - a)).normalize()
 }
 
 /// True when every vertex lies in the closed hemisphere `m · u ≥ 0`.
@@ -206,6 +249,30 @@ mod tests {
         let none = clip_to_hemisphere(&quad_above(), -DVec3::Z);
         assert!(none.is_empty());
         assert!(inside_hemisphere(&quad_above(), DVec3::Z));
+    }
+
+    #[test]
+    fn second_clip_cuts_an_edge_on_the_first_circle_at_the_corner() {
+        // Planes x = −0.3 z and y = −0.3 z cut the diamond; they meet at
+        // (−0.3, −0.3, 1), inside it.
+        let n = DVec3::new(1.0, 0.0, 0.3).normalize();
+        let w = DVec3::new(0.0, 1.0, 0.3).normalize();
+        let mut lit = SphericalPolygon::default();
+        lit.set_clipped(&quad_above(), n);
+        let mut lobe = SphericalPolygon::default();
+        lobe.set_clipped_after(&lit.vertices, w, n);
+        let corner = w.cross(n).normalize();
+        let corner = if corner.z > 0.0 { corner } else { -corner };
+        let nearest = lobe
+            .vertices
+            .iter()
+            .map(|u| (*u - corner).length())
+            .fold(f64::INFINITY, f64::min);
+        assert!(nearest < 1e-15, "corner missed by {nearest:e}");
+        // Coincident circles fall back to interpolation: no NaN.
+        let mut same = SphericalPolygon::default();
+        same.set_clipped_after(&lit.vertices, n, n);
+        assert!(same.vertices.iter().all(|u| u.is_finite()));
     }
 
     #[test]
