@@ -43,7 +43,7 @@ pub struct Args {
     /// Run only these cases: fig9, fig8-n64, fig8-n1000 (repeatable).
     #[arg(long)]
     pub only: Vec<String>,
-    /// Image width in pixels (default 256; 48 with --quick).
+    /// Image width in pixels (default 192; 48 with --quick).
     #[arg(long)]
     pub width: Option<u32>,
     /// Image height in pixels (default: width × 3/4).
@@ -56,11 +56,14 @@ pub struct Args {
     #[arg(long)]
     pub threads: Option<usize>,
     /// Absolute error bound on S for the Chebyshev method.
-    #[arg(long, default_value_t = arealight::method::DEFAULT_TOLERANCE)]
+    #[arg(long, default_value_t = arealight::method::DEFAULT_TOLERANCE, allow_hyphen_values = true)]
     pub tolerance: f64,
     /// Do not extend a baseline past a row when the next one would take
-    /// longer than this many seconds per render.
-    #[arg(long, default_value_t = plan::DEFAULT_MAX_ROW_SECONDS)]
+    /// longer than this many times the Chebyshev render...
+    #[arg(long, default_value_t = plan::DEFAULT_MAX_ROW_RATIO, allow_hyphen_values = true)]
+    pub max_row_ratio: f64,
+    /// ... or longer than this many seconds, whichever is smaller.
+    #[arg(long, default_value_t = plan::DEFAULT_MAX_ROW_SECONDS, allow_hyphen_values = true)]
     pub max_row_seconds: f64,
 }
 
@@ -92,11 +95,13 @@ impl Args {
         if self.threads == Some(0) {
             bail!("--threads must be at least 1 (omit it to use every core)");
         }
-        if self.max_row_seconds.is_nan() || self.max_row_seconds <= 0.0 {
-            bail!(
-                "--max-row-seconds must be positive, got {}",
-                self.max_row_seconds
-            );
+        for (name, value) in [
+            ("--max-row-ratio", self.max_row_ratio),
+            ("--max-row-seconds", self.max_row_seconds),
+        ] {
+            if value.is_nan() || value <= 0.0 {
+                bail!("{name} must be positive, got {value}");
+            }
         }
         let method = Method::Chebyshev {
             tolerance: self.tolerance,
@@ -109,6 +114,7 @@ impl Args {
             threads: self.threads.unwrap_or(0),
             repeats,
             tolerance: self.tolerance,
+            max_row_ratio: self.max_row_ratio,
             max_row_seconds: self.max_row_seconds,
             quick: self.quick,
         })
@@ -159,12 +165,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         cases: results,
         goals,
     };
-    print!("{}", report::summary(&report));
+    report::say(&report::summary(&report));
     write_outputs(&report, &args.out)?;
-    println!(
+    report::say(&format!(
         "Wrote bench.json, bench.csv, bench.md and bench.png to {}",
         args.out.display()
-    );
+    ));
     Ok(ExitCode::SUCCESS)
 }
 

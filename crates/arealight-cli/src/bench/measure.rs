@@ -1,11 +1,14 @@
 //! Timing renders and measuring their error against the reference.
 
+use std::hint::black_box;
 use std::time::Instant;
 
 use anyhow::Context;
 use arealight::Method;
 use arealight_render::compare::{compare, ErrorMetrics};
-use arealight_render::{Image, RenderSettings, Renderer, Scene};
+use arealight_render::sampling::pixel_offsets;
+use arealight_render::{Image, RenderSettings, Renderer, Scene, Visible};
+use rayon::prelude::*;
 use serde::Serialize;
 
 use super::plan::Family;
@@ -64,15 +67,70 @@ pub fn measure(
     let rendering = first.context("no render was made")?;
     Ok(Measurement {
         image: rendering.image,
-        timing: Timing {
-            median_s: median(&runs_s),
-            min_s: runs_s.iter().copied().fold(f64::INFINITY, f64::min),
-            max_s: runs_s.iter().copied().fold(0.0, f64::max),
-            runs_s,
-            setup_s,
-        },
+        timing: timing(runs_s, setup_s),
         evaluations: rendering.stats.evaluations,
     })
+}
+
+/// Times casting the primary rays alone, without shading, the same way
+/// the renderer does (every pixel's sub-pixel offsets, rows in parallel):
+/// the cost every method shares. The renderer is prepared once for
+/// `settings.method`; its kernels are not used.
+pub fn measure_visibility(
+    scene: &Scene,
+    settings: &RenderSettings,
+    repeats: u32,
+) -> anyhow::Result<Timing> {
+    let started = Instant::now();
+    let renderer = Renderer::new(scene, settings)?;
+    let setup_s = started.elapsed().as_secs_f64();
+    let offsets = pixel_offsets(settings.spp);
+    let cast = || -> u64 {
+        (0..settings.height)
+            .into_par_iter()
+            .map(|y| {
+                let mut hits = 0;
+                for x in 0..settings.width {
+                    for o in &offsets {
+                        let seen = renderer.trace(x as f64 + o.x, y as f64 + o.y);
+                        hits += u64::from(matches!(black_box(seen), Visible::Surface(_)));
+                    }
+                }
+                hits
+            })
+            .sum()
+    };
+    let pool = match settings.threads {
+        0 => None,
+        threads => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .context("building the thread pool")?,
+        ),
+    };
+    let mut runs_s = Vec::new();
+    for _ in 0..repeats.max(1) {
+        let started = Instant::now();
+        let hits = match &pool {
+            Some(pool) => pool.install(cast),
+            None => cast(),
+        };
+        runs_s.push(started.elapsed().as_secs_f64());
+        black_box(hits);
+    }
+    Ok(timing(runs_s, setup_s))
+}
+
+/// The statistics of `runs_s`.
+fn timing(runs_s: Vec<f64>, setup_s: f64) -> Timing {
+    Timing {
+        median_s: median(&runs_s),
+        min_s: runs_s.iter().copied().fold(f64::INFINITY, f64::min),
+        max_s: runs_s.iter().copied().fold(0.0, f64::max),
+        runs_s,
+        setup_s,
+    }
 }
 
 /// The median of `values` (the mean of the middle two for an even count;

@@ -26,9 +26,10 @@ pub const MC_GROWTH: u32 = 4;
 /// Largest samples per light per shading point tried.
 pub const MAX_MC_PER_LIGHT: u32 = 1 << 20;
 
-/// Default image size: every row of the three cases, repeated, fits in a
-/// few minutes on two cores.
-pub const DEFAULT_SIZE: (u32, u32) = (256, 192);
+/// Default image size: every row of the three cases, repeated, fits in
+/// about two minutes on two idle cores (the row limits below scale with
+/// the machine's speed, so a loaded machine takes proportionally longer).
+pub const DEFAULT_SIZE: (u32, u32) = (192, 144);
 
 /// Image size of `--quick`.
 pub const QUICK_SIZE: (u32, u32) = (48, 36);
@@ -40,8 +41,15 @@ pub const DEFAULT_REPEATS: u32 = 3;
 pub const QUICK_REPEATS: u32 = 2;
 
 /// A family is not extended past a row when the next one is predicted
-/// (linearly in K or N from the last row) to take longer than this.
-pub const DEFAULT_MAX_ROW_SECONDS: f64 = 8.0;
+/// (linearly in K or N from the last row) to take longer than this many
+/// times the Chebyshev render: enough for a measured lower bound to decide
+/// a 100× target whatever the growth factor (×4 at most) leaves as the
+/// last row.
+pub const DEFAULT_MAX_ROW_RATIO: f64 = 400.0;
+
+/// ... or longer than this many seconds, whichever is smaller (keeps the
+/// whole bench within minutes when the analytic render is slow).
+pub const DEFAULT_MAX_ROW_SECONDS: f64 = 20.0;
 
 /// The equal-quality floor: an error below this fraction of the
 /// reference's peak counts as equal to the analytic image's, whichever is
@@ -73,6 +81,16 @@ impl Family {
         }
     }
 
+    /// The name in bench.json and bench.csv.
+    pub fn key(self) -> &'static str {
+        match self {
+            Family::Exact => "exact",
+            Family::Chebyshev => "chebyshev",
+            Family::Points => "points",
+            Family::MonteCarlo => "monte_carlo",
+        }
+    }
+
     /// The symbol of a family's parameter.
     pub fn parameter_symbol(self) -> &'static str {
         match self {
@@ -98,6 +116,8 @@ pub struct Plan {
     pub repeats: u32,
     /// Chebyshev tolerance on S.
     pub tolerance: f64,
+    /// See [`DEFAULT_MAX_ROW_RATIO`].
+    pub max_row_ratio: f64,
     /// See [`DEFAULT_MAX_ROW_SECONDS`].
     pub max_row_seconds: f64,
     /// `--quick`: fixed short lists, no extension.
@@ -154,6 +174,12 @@ impl Plan {
         }
     }
 
+    /// The longest predicted render a family is extended to, given the
+    /// Chebyshev render's time.
+    pub fn row_limit_s(&self, chebyshev_s: f64) -> f64 {
+        (self.max_row_ratio * chebyshev_s).min(self.max_row_seconds)
+    }
+
     /// The kernel method of `family` with per-light parameter `parameter`.
     pub fn method(&self, family: Family, parameter: u32) -> Method {
         match family {
@@ -187,6 +213,7 @@ mod tests {
             threads: 1,
             repeats: 1,
             tolerance: 1e-6,
+            max_row_ratio: 10.0,
             max_row_seconds: 1.0,
             quick,
         }
@@ -200,6 +227,13 @@ mod tests {
         let s = plan(false).sequence(Family::Points, 1).unwrap();
         assert_eq!(s.start, vec![84, 108, 243]);
         assert!(s.extend);
+    }
+
+    #[test]
+    fn the_row_limit_is_the_smaller_of_ratio_and_seconds() {
+        let p = plan(false);
+        assert_eq!(p.row_limit_s(0.05), 0.5);
+        assert_eq!(p.row_limit_s(0.5), 1.0);
     }
 
     #[test]

@@ -121,7 +121,17 @@ where
         .iter()
         .filter(|r| r.family != Family::Exact)
         .collect();
-    let x = range(shown.iter().map(|r| coordinates(r, metric, peak).0), 1.6);
+    let exact_s = case
+        .family_rows(Family::Exact)
+        .next()
+        .map(|r| r.timing.median_s);
+    let x = range(
+        shown
+            .iter()
+            .map(|r| coordinates(r, metric, peak).0)
+            .chain(exact_s),
+        1.6,
+    );
     let y = range(
         shown
             .iter()
@@ -137,7 +147,7 @@ where
         .margin(12)
         .x_label_area_size(42)
         .y_label_area_size(64)
-        .build_cartesian_2d(x.clone().log_scale(), y.log_scale())?;
+        .build_cartesian_2d(x.clone().log_scale(), y.clone().log_scale())?;
     chart
         .configure_mesh()
         .x_desc("render time [s]")
@@ -158,6 +168,18 @@ where
         ))?
         .label("equal-quality target")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.mix(0.6)));
+    // The reference's own time: exact mode has no error to plot.
+    if let Some(t) = exact_s {
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(t, y.start), (t, y.end)],
+                3,
+                4,
+                BLACK.stroke_width(1),
+            ))?
+            .label("exact mode's time (the reference)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK));
+    }
     for family in [Family::Points, Family::MonteCarlo] {
         family_series(&mut chart, case, family, metric, peak)?;
     }

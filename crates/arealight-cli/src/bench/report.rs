@@ -9,10 +9,10 @@ use anyhow::Context;
 use serde::Serialize;
 
 use super::cases::Case;
-use super::measure::Row;
+use super::measure::{Row, Timing};
 use super::plan::{Family, Plan, QUALITY_FLOOR};
 use super::run::{CaseResult, Stop};
-use super::speedup::{format_ratio, Metric, Speedup};
+use super::speedup::{format_ratio, Equality, Metric, Speedup};
 
 /// A target from the issue that the bench checks.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -23,6 +23,8 @@ pub struct Goal {
     pub family: Family,
     /// The matched error.
     pub metric: Metric,
+    /// Its definition of equal.
+    pub equality: Equality,
     /// The required speedup.
     pub required: f64,
     /// Whether the measurement shows it.
@@ -47,7 +49,7 @@ pub enum Verdict {
 
 impl Verdict {
     fn of(speedup: &Speedup, required: f64) -> Self {
-        match (speedup.at_least, speedup.estimate) {
+        match (speedup.render.at_least, speedup.render.estimate) {
             (Some(low), _) if low >= required => Verdict::Met,
             (_, Some(estimate)) if estimate >= required => Verdict::MetByEstimate,
             _ => Verdict::NotMet,
@@ -65,12 +67,59 @@ impl Verdict {
 }
 
 /// The issue's targets: over point lights at equal maximum error on Fig. 9
-/// (30×), over Monte Carlo at equal RMSE on each scene (100×).
-pub const GOALS: [(Case, Family, Metric, f64); 4] = [
-    (Case::Fig9, Family::Points, Metric::MaxAbs, 30.0),
-    (Case::Fig9, Family::MonteCarlo, Metric::Rmse, 100.0),
-    (Case::Fig8N64, Family::MonteCarlo, Metric::Rmse, 100.0),
-    (Case::Fig8N1000, Family::MonteCarlo, Metric::Rmse, 100.0),
+/// (30×, equal quality as defined with the 1/1000-of-peak floor), over
+/// Monte Carlo at equal RMSE on each scene (100×), judged both with the
+/// floor and strictly.
+pub const GOALS: [(Case, Family, Metric, Equality, f64); 7] = [
+    (
+        Case::Fig9,
+        Family::Points,
+        Metric::MaxAbs,
+        Equality::WithFloor,
+        30.0,
+    ),
+    (
+        Case::Fig9,
+        Family::MonteCarlo,
+        Metric::Rmse,
+        Equality::Strict,
+        100.0,
+    ),
+    (
+        Case::Fig9,
+        Family::MonteCarlo,
+        Metric::Rmse,
+        Equality::WithFloor,
+        100.0,
+    ),
+    (
+        Case::Fig8N64,
+        Family::MonteCarlo,
+        Metric::Rmse,
+        Equality::Strict,
+        100.0,
+    ),
+    (
+        Case::Fig8N64,
+        Family::MonteCarlo,
+        Metric::Rmse,
+        Equality::WithFloor,
+        100.0,
+    ),
+    (
+        Case::Fig8N1000,
+        Family::MonteCarlo,
+        Metric::Rmse,
+        Equality::Strict,
+        100.0,
+    ),
+    (
+        Case::Fig8N1000,
+        Family::MonteCarlo,
+        Metric::Rmse,
+        Equality::WithFloor,
+        100.0,
+    ),
 ];
 
 /// The whole run.
@@ -93,20 +142,23 @@ pub struct Report {
 }
 
 impl Report {
-    /// The goals' verdicts for `cases`. Monte Carlo is judged at the RMSE
-    /// target with the floor (the larger, harder target).
+    /// The goals' verdicts for `cases`.
     pub fn goals(cases: &[CaseResult]) -> Vec<Goal> {
         GOALS
             .iter()
-            .map(|&(case, family, metric, required)| {
-                let speedup = cases
-                    .iter()
-                    .find(|c| c.case == case)
-                    .and_then(|c| c.speedups.iter().find(|s| s.family == family));
+            .map(|&(case, family, metric, equality, required)| {
+                let speedup = cases.iter().find(|c| c.case == case).and_then(|c| {
+                    c.speedups.iter().find(|s| {
+                        s.family == family
+                            && s.target.metric == metric
+                            && s.target.equality == equality
+                    })
+                });
                 Goal {
                     case,
                     family,
                     metric,
+                    equality,
                     required,
                     verdict: speedup.map_or(Verdict::NotMeasured, |s| Verdict::of(s, required)),
                     speedup: speedup.map_or_else(|| "-".into(), Speedup::summary),
@@ -114,6 +166,13 @@ impl Report {
             })
             .collect()
     }
+}
+
+/// Prints `text` and a newline on stdout. A closed stdout (the table piped
+/// into `head`) does not stop the bench: the files are still written.
+pub fn say(text: &str) {
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(out, "{text}").and_then(|()| out.flush());
 }
 
 /// Column titles of the text table.
@@ -150,6 +209,14 @@ pub fn row_line(row: &Row) -> String {
     )
 }
 
+/// The primary-rays-only line of the text table.
+pub fn visibility_line(t: &Timing) -> String {
+    format!(
+        "  {:<12} {:>7} {:>10.4} {:>8.4}–{:<8.4} {:>9.4}   (primary rays only, no shading)",
+        "rays only", "-", t.median_s, t.min_s, t.max_s, t.setup_s,
+    )
+}
+
 /// How a family ended, in words.
 fn stop_text(stop: &Stop, family: Family) -> String {
     let k = family.parameter_symbol();
@@ -162,7 +229,7 @@ fn stop_text(stop: &Stop, family: Family) -> String {
             predicted_s,
             limit_s,
         } => format!(
-            "stopped: {k} = {next} would take ≈ {predicted_s:.1} s per render (limit {limit_s} s)"
+            "stopped: {k} = {next} would take ≈ {predicted_s:.1} s per render (limit {limit_s:.1} s)"
         ),
     }
 }
@@ -173,26 +240,16 @@ pub fn speedup_lines(case: &CaseResult) -> Vec<String> {
         .iter()
         .map(|s| {
             format!(
-                "{} over {} at equal {} (≤ {:.3e}{}): {}",
+                "{} over {} at equal {} ({}: ≤ {:.3e}): {}",
                 case.case.name(),
                 s.family.label(),
-                s.metric.label(),
-                s.target,
-                target_note(case, s),
+                s.target.metric.label(),
+                s.target.equality.label(),
+                s.target.value,
                 s.summary()
             )
         })
         .collect()
-}
-
-fn target_note(case: &CaseResult, s: &Speedup) -> &'static str {
-    if s.target == case.targets.rmse_strict && s.metric == Metric::Rmse {
-        ", strictly the Chebyshev RMSE"
-    } else if s.target == case.targets.floor {
-        ", the 1/1000-of-peak floor"
-    } else {
-        ", the Chebyshev error"
-    }
 }
 
 /// The summary printed at the end.
@@ -217,10 +274,11 @@ pub fn summary(report: &Report) -> String {
     for goal in &report.goals {
         let _ = writeln!(
             text,
-            "  {} over {} at equal {}, ≥ {}: {} ({})",
+            "  {} over {} at equal {} ({}), ≥ {}: {} ({})",
             goal.case.name(),
             goal.family.label(),
             goal.metric.label(),
+            goal.equality.label(),
             format_ratio(goal.required),
             goal.verdict.label(),
             goal.speedup
@@ -238,13 +296,25 @@ pub fn csv(report: &Report) -> String {
     );
     let opt = |v: Option<u32>| v.map_or(String::new(), |k| k.to_string());
     for case in &report.cases {
+        let v = &case.visibility;
+        let _ = writeln!(
+            text,
+            "{},primary_rays,,,,{:.6},{:.6},{:.6},{},{:.6},,,,,,{:.6e},,",
+            case.case.name(),
+            v.median_s,
+            v.min_s,
+            v.max_s,
+            v.runs_s.len(),
+            v.setup_s,
+            case.peak
+        );
         for r in &case.rows {
             let t = &r.timing;
             let _ = writeln!(
                 text,
-                "{},{:?},{},{},{},{:.6},{:.6},{:.6},{},{:.6},{},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6e}",
+                "{},{},{},{},{},{:.6},{:.6},{:.6},{},{:.6},{},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6e}",
                 case.case.name(),
-                r.family.label(),
+                r.family.key(),
                 r.method,
                 opt(r.parameter),
                 opt(r.per_light),
@@ -294,14 +364,15 @@ pub fn markdown(report: &Report) -> String {
     for case in &report.cases {
         case_markdown(&mut md, case);
     }
-    md.push_str("## Targets\n\n| case | baseline | metric | required | verdict | speedup |\n|---|---|---|---|---|---|\n");
+    md.push_str("## Targets\n\n| case | baseline | equal | required | verdict | speedup |\n|---|---|---|---|---|---|\n");
     for g in &report.goals {
         let _ = writeln!(
             md,
-            "| {} | {} | {} | ≥ {} | {} | {} |",
+            "| {} | {} | {} {} | ≥ {} | {} | {} |",
             g.case.name(),
             g.family.label(),
             g.metric.label(),
+            g.equality.label(),
             format_ratio(g.required),
             g.verdict.label(),
             g.speedup
@@ -328,6 +399,12 @@ fn case_markdown(md: &mut String, case: &CaseResult) {
     );
     md.push_str("| method | K/N | time [s] | min–max [s] | setup [s] | RMSE | max abs | RMSE / peak | max / peak |\n");
     md.push_str("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    let v = &case.visibility;
+    let _ = writeln!(
+        md,
+        "| primary rays only (no shading) | - | {:.4} | {:.4}–{:.4} | {:.4} | | | | |",
+        v.median_s, v.min_s, v.max_s, v.setup_s
+    );
     for r in &case.rows {
         let t = &r.timing;
         let _ = writeln!(
@@ -373,14 +450,16 @@ fn notes(report: &Report) -> String {
          - Point lights and Monte Carlo replace both D and S; materials without a specular term \
          (Fig. 9's floor) are shaded by Lambert's closed form in every row.\n\
          - Point-light rows follow the paper's K = 84, 108, 243 (Tanaka–Takahashi 1991, §4.4), then \
-         double K; Monte Carlo rows take N = 1, 4, 16 per light, then ×4; each family stops at \
-         equal quality, or when its next row would take over {} s.\n\
+         double K, until equal quality (max abs error). Monte Carlo rows take N = 1, 4, 16 per \
+         light, then ×4, until the strict Chebyshev RMSE (so in practice until the time limit). \
+         A family also stops when its next row is predicted to take longer than {}× the \
+         Chebyshev render or {} s, whichever is smaller.\n\
          - Equal-error speedup = (baseline time at the target error) / (Chebyshev time). Between \
          two rows the baseline's time is interpolated linearly in log time against log error, \
          with the two rows' ratios as the bracket. When no row reaches the target the last \
          row's ratio is a lower bound (\"> X×\"), and a least-squares line through the last rows \
          gives an extrapolated estimate, marked as such.\n",
-        report.plan.repeats, report.plan.max_row_seconds
+        report.plan.repeats, report.plan.max_row_ratio, report.plan.max_row_seconds
     )
 }
 

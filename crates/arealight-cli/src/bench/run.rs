@@ -6,10 +6,10 @@ use arealight_render::{Image, RenderSettings, Scene};
 use serde::Serialize;
 
 use super::cases::Case;
-use super::measure::{measure, Row, RowSpec};
+use super::measure::{measure, measure_visibility, Row, RowSpec, Timing};
 use super::plan::{Family, Plan, Sequence, QUALITY_FLOOR};
 use super::report;
-use super::speedup::{Metric, Point, Speedup};
+use super::speedup::{Equality, Metric, Point, Speedup, Target, Times};
 
 /// The errors a baseline must reach to count as equal in quality to the
 /// Chebyshev image.
@@ -36,12 +36,40 @@ impl Targets {
         }
     }
 
-    /// The metric and target that end `family`'s sequence.
+    /// The metric and error that end `family`'s sequence: point lights
+    /// stop at equal quality (the floor included); Monte Carlo goes on to
+    /// the strict Chebyshev RMSE, in practice to the row-time limit, so
+    /// that its rows bound the strict speedup as far as they can.
     fn stopping(&self, family: Family) -> (Metric, f64) {
         match family {
             Family::Points => (Metric::MaxAbs, self.max_abs),
-            Family::MonteCarlo | Family::Exact | Family::Chebyshev => (Metric::Rmse, self.rmse),
+            Family::MonteCarlo | Family::Exact | Family::Chebyshev => {
+                (Metric::Rmse, self.rmse_strict)
+            }
         }
+    }
+
+    /// The errors the speedups are computed at, per baseline family.
+    fn speedup_targets(&self) -> [(Family, Target); 3] {
+        let target = |metric, equality, value| Target {
+            metric,
+            equality,
+            value,
+        };
+        [
+            (
+                Family::Points,
+                target(Metric::MaxAbs, Equality::WithFloor, self.max_abs),
+            ),
+            (
+                Family::MonteCarlo,
+                target(Metric::Rmse, Equality::WithFloor, self.rmse),
+            ),
+            (
+                Family::MonteCarlo,
+                target(Metric::Rmse, Equality::Strict, self.rmse_strict),
+            ),
+        ]
     }
 }
 
@@ -99,6 +127,9 @@ pub struct CaseResult {
     pub chebyshev_bound: f64,
     /// The equal-quality targets.
     pub targets: Targets,
+    /// Casting the primary rays alone, without shading: the part of every
+    /// row's time that does not depend on the method.
+    pub visibility: Timing,
     /// All rows: exact, Chebyshev, then the families.
     pub rows: Vec<Row>,
     /// How each baseline family ended.
@@ -148,7 +179,7 @@ impl Context<'_> {
             lights: self.lights,
         };
         let row = Row::new(what, &measurement, reference)?;
-        println!("{}", report::row_line(&row));
+        report::say(&report::row_line(&row));
         Ok(row)
     }
 }
@@ -171,8 +202,8 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
         settings,
         lights,
     };
-    println!("\n{} — {}", case.name(), case.description());
-    println!("{}", report::header_line());
+    report::say(&format!("\n{} — {}", case.name(), case.description()));
+    report::say(&report::header_line());
     // Step 1: the exact reference, itself a row (of zero error).
     let exact = measure(
         &scene,
@@ -193,7 +224,9 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
         &exact,
         &reference,
     )?;
-    println!("{}", report::row_line(&exact_row));
+    report::say(&report::row_line(&exact_row));
+    let visibility = measure_visibility(&scene, &settings, plan.repeats)?;
+    report::say(&report::visibility_line(&visibility));
     let peak = peak(&reference);
     // Step 2: the analytic method, and the targets it sets.
     let chebyshev = context.row(Family::Chebyshev, None, &reference)?;
@@ -205,10 +238,22 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
         let Some(sequence) = plan.sequence(family, lights) else {
             continue;
         };
-        let stop = run_family(&context, family, &sequence, &targets, &reference, &mut rows)?;
+        let (metric, target) = targets.stopping(family);
+        let rule = Rule {
+            sequence,
+            metric,
+            target,
+            limit_s: plan.row_limit_s(chebyshev.timing.median_s),
+            lights,
+        };
+        let stop = run_family(&context, family, &rule, &reference, &mut rows)?;
         families.push(FamilyRun { family, stop });
     }
-    let speedups = speedups(&rows, &targets, chebyshev.timing.median_s);
+    let times = Times {
+        chebyshev_s: chebyshev.timing.median_s,
+        visibility_s: visibility.median_s,
+    };
+    let speedups = speedups(&rows, &targets, times);
     Ok(CaseResult {
         case,
         description: case.description(),
@@ -222,29 +267,39 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
         peak,
         chebyshev_bound: chebyshev_bound(&scene, plan.tolerance),
         targets,
+        visibility,
         rows,
         families,
         speedups,
     })
 }
 
+/// When a family's sequence ends.
+#[derive(Debug, Clone)]
+struct Rule {
+    sequence: Sequence,
+    /// The error that ends it, and its metric.
+    metric: Metric,
+    target: f64,
+    /// The longest predicted render to extend it to.
+    limit_s: f64,
+    lights: u32,
+}
+
 /// Measures the rows of one family, appending them to `rows`.
 fn run_family(
     context: &Context<'_>,
     family: Family,
-    sequence: &Sequence,
-    targets: &Targets,
+    rule: &Rule,
     reference: &Image,
     rows: &mut Vec<Row>,
 ) -> anyhow::Result<Stop> {
-    let (metric, target) = targets.stopping(family);
-    let lights = context.lights;
     let mut last: Option<(u32, Row)> = None;
     let mut index = 0;
     loop {
-        let per_light = match sequence.start.get(index) {
+        let per_light = match rule.sequence.start.get(index) {
             Some(&k) => k,
-            None => match next_row(context.plan, sequence, metric, target, lights, &last) {
+            None => match next_row(rule, &last) {
                 Ok(k) => k,
                 Err(stop) => return Ok(stop),
             },
@@ -257,51 +312,40 @@ fn run_family(
 }
 
 /// The next per-light parameter past the start list, or why there is none.
-fn next_row(
-    plan: &Plan,
-    sequence: &Sequence,
-    metric: Metric,
-    target: f64,
-    lights: u32,
-    last: &Option<(u32, Row)>,
-) -> Result<u32, Stop> {
+fn next_row(rule: &Rule, last: &Option<(u32, Row)>) -> Result<u32, Stop> {
     let Some((per_light, row)) = last else {
         return Err(Stop::ListDone);
     };
-    if let Some(first) = first_meeting(sequence, metric, target, row) {
-        return Err(first);
-    }
+    let sequence = &rule.sequence;
     if !sequence.extend {
         return Err(Stop::ListDone);
+    }
+    if rule.metric.of(row) <= rule.target {
+        return Err(Stop::Reached {
+            parameter: row.parameter.unwrap_or(0),
+        });
     }
     let next = per_light.saturating_mul(sequence.growth);
     if next > sequence.max {
         return Err(Stop::ParameterLimit {
-            next: next.saturating_mul(lights),
+            next: next.saturating_mul(rule.lights),
         });
     }
+    // Render time grows linearly in K or N.
     let predicted_s = row.timing.median_s * next as f64 / *per_light as f64;
-    if predicted_s > plan.max_row_seconds {
+    if predicted_s > rule.limit_s {
         return Err(Stop::TimeLimit {
-            next: next.saturating_mul(lights),
+            next: next.saturating_mul(rule.lights),
             predicted_s,
-            limit_s: plan.max_row_seconds,
+            limit_s: rule.limit_s,
         });
     }
     Ok(next)
 }
 
-/// `Stop::Reached` when the last row meets the target (and the family
-/// would be extended at all).
-fn first_meeting(sequence: &Sequence, metric: Metric, target: f64, row: &Row) -> Option<Stop> {
-    (sequence.extend && metric.of(row) <= target).then(|| Stop::Reached {
-        parameter: row.parameter.unwrap_or(0),
-    })
-}
-
 /// The equal-error speedups: point lights at equal maximum error, Monte
 /// Carlo at equal RMSE (with the floor, and strictly).
-fn speedups(rows: &[Row], targets: &Targets, chebyshev_s: f64) -> Vec<Speedup> {
+fn speedups(rows: &[Row], targets: &Targets, times: Times) -> Vec<Speedup> {
     let points_of = |family: Family, metric: Metric| -> Vec<Point> {
         rows.iter()
             .filter(|r| r.family == family)
@@ -312,21 +356,11 @@ fn speedups(rows: &[Row], targets: &Targets, chebyshev_s: f64) -> Vec<Speedup> {
             })
             .collect()
     };
-    let cases = [
-        (Family::Points, Metric::MaxAbs, targets.max_abs),
-        (Family::MonteCarlo, Metric::Rmse, targets.rmse),
-        (Family::MonteCarlo, Metric::Rmse, targets.rmse_strict),
-    ];
-    cases
+    targets
+        .speedup_targets()
         .into_iter()
-        .map(|(family, metric, target)| {
-            Speedup::new(
-                family,
-                metric,
-                target,
-                chebyshev_s,
-                &points_of(family, metric),
-            )
+        .map(|(family, target)| {
+            Speedup::new(family, target, times, &points_of(family, target.metric))
         })
         .collect()
 }

@@ -53,6 +53,38 @@ impl Metric {
     }
 }
 
+/// Which definition of "equal" a target follows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Equality {
+    /// No larger than the Chebyshev image's error, or below the
+    /// 1/1000-of-peak floor, whichever is larger.
+    WithFloor,
+    /// No larger than the Chebyshev image's error.
+    Strict,
+}
+
+impl Equality {
+    /// Words for tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            Equality::WithFloor => "≤ max(Chebyshev's, peak/1000)",
+            Equality::Strict => "≤ Chebyshev's",
+        }
+    }
+}
+
+/// An error to match.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Target {
+    /// The metric.
+    pub metric: Metric,
+    /// Its definition.
+    pub equality: Equality,
+    /// The error value.
+    pub value: f64,
+}
+
 /// One measured row of a family: cost and error.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Point {
@@ -173,19 +205,9 @@ fn extrapolate(points: &[Point], target: f64) -> Option<f64> {
     Some((mean_x + (target.ln() - mean_y) / slope).exp())
 }
 
-/// The analytic method's advantage over one baseline family at equal error.
+/// A speedup with the bounds the measured rows give it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Speedup {
-    /// The baseline.
-    pub family: Family,
-    /// The matched error.
-    pub metric: Metric,
-    /// The error to match.
-    pub target: f64,
-    /// The Chebyshev method's median render time.
-    pub chebyshev_time_s: f64,
-    /// Where the baseline meets the target.
-    pub cost: EqualCost,
+pub struct Bounds {
     /// The speedup the measured rows establish (if the error falls
     /// monotonically between rows).
     pub at_least: Option<f64>,
@@ -195,19 +217,10 @@ pub struct Speedup {
     pub estimate: Option<f64>,
 }
 
-impl Speedup {
-    /// The speedup of a Chebyshev render of `chebyshev_time_s` over the
-    /// family with `points`, at error `target`.
-    pub fn new(
-        family: Family,
-        metric: Metric,
-        target: f64,
-        chebyshev_time_s: f64,
-        points: &[Point],
-    ) -> Self {
-        let cost = equal_cost(points, target);
-        let ratio = |t: f64| t / chebyshev_time_s;
-        let (at_least, at_most, estimate) = match cost {
+impl Bounds {
+    /// The bounds of `cost` as ratios by `ratio` (a time to a speedup).
+    fn new(cost: &EqualCost, ratio: impl Fn(f64) -> f64) -> Self {
+        let (at_least, at_most, estimate) = match *cost {
             EqualCost::AtMost { first } => (None, Some(ratio(first.time_s)), None),
             EqualCost::Between {
                 missed,
@@ -226,30 +239,71 @@ impl Speedup {
             } => (
                 Some(ratio(last.time_s)),
                 None,
-                extrapolated_time_s.map(ratio),
+                extrapolated_time_s.map(&ratio),
             ),
             EqualCost::NoRows => (None, None, None),
         };
         Self {
-            family,
-            metric,
-            target,
-            chebyshev_time_s,
-            cost,
             at_least,
             at_most,
             estimate,
+        }
+    }
+}
+
+/// The analytic method's advantage over one baseline family at equal error.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Speedup {
+    /// The baseline.
+    pub family: Family,
+    /// The error to match.
+    pub target: Target,
+    /// The Chebyshev method's median render time.
+    pub chebyshev_time_s: f64,
+    /// Casting the primary rays alone, which every method pays.
+    pub visibility_time_s: f64,
+    /// Where the baseline meets the target.
+    pub cost: EqualCost,
+    /// Ratio of render times: `t_baseline / t_chebyshev`.
+    pub render: Bounds,
+    /// Ratio of shading times, the primary rays' time taken off both:
+    /// `(t_baseline − t_rays) / (t_chebyshev − t_rays)` (`None` when the
+    /// Chebyshev render is not measurably slower than the rays alone).
+    pub shading: Option<Bounds>,
+}
+
+impl Speedup {
+    /// The speedup of the Chebyshev method over the family with `points`
+    /// (in order of growing cost), at the `target` error.
+    pub fn new(family: Family, target: Target, times: Times, points: &[Point]) -> Self {
+        let cost = equal_cost(points, target.value);
+        let Times {
+            chebyshev_s: tc,
+            visibility_s: tv,
+        } = times;
+        let render = Bounds::new(&cost, |t| t / tc);
+        let shading = (tc > tv).then(|| Bounds::new(&cost, |t| (t - tv) / (tc - tv)));
+        Self {
+            family,
+            target,
+            chebyshev_time_s: tc,
+            visibility_time_s: tv,
+            cost,
+            render,
+            shading,
         }
     }
 
     /// One line: the speedup with its bounds and how it was found.
     pub fn summary(&self) -> String {
         let k = self.family.parameter_symbol();
+        let b = &self.render;
         let x = |v: Option<f64>| v.map_or("?".to_string(), format_ratio);
+        let shading = self.shading_text();
         match self.cost {
             EqualCost::AtMost { first } => format!(
-                "at most {} (already reached at {k} = {})",
-                x(self.at_most),
+                "at most {} (already reached at {k} = {}){shading}",
+                x(b.at_most),
                 first.parameter
             ),
             EqualCost::Between {
@@ -258,11 +312,11 @@ impl Speedup {
                 parameter,
                 ..
             } => format!(
-                "{} (log-log interpolated at {k} ≈ {:.0}; measured bracket {}–{} between {k} = {} and {})",
-                x(self.estimate),
+                "{} (log-log interpolated at {k} ≈ {:.0}; measured bracket {}–{} between {k} = {} and {}){shading}",
+                x(b.estimate),
                 parameter,
-                x(self.at_least),
-                x(self.at_most),
+                x(b.at_least),
+                x(b.at_most),
                 missed.parameter,
                 met.parameter
             ),
@@ -271,7 +325,7 @@ impl Speedup {
                 extrapolated_parameter,
                 ..
             } => {
-                let extrapolated = match (self.estimate, extrapolated_parameter) {
+                let extrapolated = match (b.estimate, extrapolated_parameter) {
                     (Some(e), Some(p)) => format!(
                         "; extrapolated ≈ {} at {k} ≈ {}",
                         format_ratio(e),
@@ -280,16 +334,49 @@ impl Speedup {
                     _ => String::new(),
                 };
                 format!(
-                    "> {} (not reached at {k} = {}, error {:.3e} > {:.3e}{extrapolated})",
-                    x(self.at_least),
+                    "> {} (not reached at {k} = {}, error {:.3e} > {:.3e}{extrapolated}){shading}",
+                    x(b.at_least),
                     last.parameter,
                     last.error,
-                    self.target
+                    self.target.value
                 )
             }
             EqualCost::NoRows => "no rows".into(),
         }
     }
+}
+
+impl Speedup {
+    /// `; shading time alone ≈ X×` with the bounds that apply.
+    fn shading_text(&self) -> String {
+        let Some(b) = self.shading else {
+            return String::new();
+        };
+        let text = match (self.cost, b.at_least, b.at_most, b.estimate) {
+            (EqualCost::Between { .. }, Some(lo), Some(hi), Some(e)) => format!(
+                "≈ {} ({}–{})",
+                format_ratio(e),
+                format_ratio(lo),
+                format_ratio(hi)
+            ),
+            (EqualCost::NotReached { .. }, Some(lo), _, Some(e)) => {
+                format!("> {}, extrapolated ≈ {}", format_ratio(lo), format_ratio(e))
+            }
+            (EqualCost::NotReached { .. }, Some(lo), _, None) => format!("> {}", format_ratio(lo)),
+            (EqualCost::AtMost { .. }, _, Some(hi), _) => format!("≤ {}", format_ratio(hi)),
+            _ => return String::new(),
+        };
+        format!("; shading time alone {text}")
+    }
+}
+
+/// The times a speedup is relative to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Times {
+    /// The Chebyshev method's median render time.
+    pub chebyshev_s: f64,
+    /// The primary rays' median time alone.
+    pub visibility_s: f64,
 }
 
 /// `12.3×`, `4.56×`, `1234×`, `1.2e6×`.
@@ -320,6 +407,21 @@ fn format_count(p: f64) -> String {
 mod tests {
     use super::*;
 
+    fn rmse(value: f64) -> Target {
+        Target {
+            metric: Metric::Rmse,
+            equality: Equality::Strict,
+            value,
+        }
+    }
+
+    fn times(chebyshev_s: f64, visibility_s: f64) -> Times {
+        Times {
+            chebyshev_s,
+            visibility_s,
+        }
+    }
+
     fn p(parameter: u32, time_s: f64, error: f64) -> Point {
         Point {
             parameter,
@@ -344,17 +446,22 @@ mod tests {
         assert_eq!((missed.parameter, met.parameter), (4, 64));
         assert!((time_s - 16.0).abs() < 1e-9, "{time_s}");
         assert!((parameter - 16.0).abs() < 1e-9, "{parameter}");
-        let s = Speedup::new(Family::MonteCarlo, Metric::Rmse, 0.25, 0.5, &rows);
-        assert!((s.estimate.unwrap() - 32.0).abs() < 1e-9);
-        assert_eq!(s.at_least, Some(8.0));
-        assert_eq!(s.at_most, Some(128.0));
+        let s = Speedup::new(Family::MonteCarlo, rmse(0.25), times(0.5, 0.0), &rows);
+        assert!((s.render.estimate.unwrap() - 32.0).abs() < 1e-9);
+        assert_eq!(s.render.at_least, Some(8.0));
+        assert_eq!(s.render.at_most, Some(128.0));
+        // Shading alone: the rays' 0.25 s off every time.
+        let s = Speedup::new(Family::MonteCarlo, rmse(0.25), times(0.5, 0.25), &rows);
+        let shading = s.shading.unwrap();
+        assert!((shading.estimate.unwrap() - 63.0).abs() < 1e-9);
+        assert_eq!(shading.at_least, Some(15.0));
     }
 
     #[test]
     fn extrapolation_follows_the_fitted_rate_and_is_only_a_lower_bound() {
         // e = t^(-1/2) again, target 1/32 → t = 1024, beyond the last row.
         let rows = [p(1, 1.0, 1.0), p(4, 4.0, 0.5), p(16, 16.0, 0.25)];
-        let s = Speedup::new(Family::MonteCarlo, Metric::Rmse, 1.0 / 32.0, 2.0, &rows);
+        let s = Speedup::new(Family::MonteCarlo, rmse(1.0 / 32.0), times(2.0, 0.0), &rows);
         let EqualCost::NotReached {
             last,
             extrapolated_time_s,
@@ -366,8 +473,8 @@ mod tests {
         assert_eq!(last.parameter, 16);
         assert!((extrapolated_time_s.unwrap() - 1024.0).abs() < 1e-6);
         assert!((extrapolated_parameter.unwrap() - 1024.0).abs() < 1e-6);
-        assert_eq!(s.at_least, Some(8.0));
-        assert_eq!(s.at_most, None);
+        assert_eq!(s.render.at_least, Some(8.0));
+        assert_eq!(s.render.at_most, None);
         assert!(s.summary().starts_with("> 8.00×"), "{}", s.summary());
     }
 
@@ -387,9 +494,12 @@ mod tests {
     #[test]
     fn a_first_row_that_meets_the_target_gives_only_an_upper_bound() {
         let rows = [p(84, 2.0, 0.01), p(108, 3.0, 0.005)];
-        let s = Speedup::new(Family::Points, Metric::MaxAbs, 0.02, 1.0, &rows);
+        let s = Speedup::new(Family::Points, rmse(0.02), times(1.0, 1.0), &rows);
         assert!(matches!(s.cost, EqualCost::AtMost { .. }));
-        assert_eq!((s.at_least, s.at_most, s.estimate), (None, Some(2.0), None));
+        let b = s.render;
+        assert_eq!((b.at_least, b.at_most, b.estimate), (None, Some(2.0), None));
+        // No shading ratio when the Chebyshev render is no slower than the rays.
+        assert_eq!(s.shading, None);
         assert_eq!(equal_cost(&[], 1.0), EqualCost::NoRows);
     }
 
