@@ -212,8 +212,8 @@ pub fn row_line(row: &Row) -> String {
 /// The primary-rays-only line of the text table.
 pub fn visibility_line(t: &Timing) -> String {
     format!(
-        "  {:<12} {:>7} {:>10.4} {:>8.4}–{:<8.4} {:>9.4}   (primary rays only, no shading)",
-        "rays only", "-", t.median_s, t.min_s, t.max_s, t.setup_s,
+        "  {:<12} {:>7} {:>10.4} {:>8.4}–{:<8.4} {:>9}   (primary rays only, no shading)",
+        "rays only", "-", t.median_s, t.min_s, t.max_s, "-",
     )
 }
 
@@ -236,20 +236,29 @@ fn stop_text(stop: &Stop, family: Family) -> String {
 
 /// The speedup lines of one case.
 pub fn speedup_lines(case: &CaseResult) -> Vec<String> {
-    case.speedups
-        .iter()
-        .map(|s| {
+    let exact = case
+        .family_rows(Family::Exact)
+        .next()
+        .zip(case.chebyshev())
+        .map(|(e, c)| {
             format!(
-                "{} over {} at equal {} ({}: ≤ {:.3e}): {}",
+                "{}: exact mode (the reference) takes {} the Chebyshev render's time",
                 case.case.name(),
-                s.family.label(),
-                s.target.metric.label(),
-                s.target.equality.label(),
-                s.target.value,
-                s.summary()
+                format_ratio(e.timing.median_s / c.timing.median_s)
             )
-        })
-        .collect()
+        });
+    let speedups = case.speedups.iter().map(|s| {
+        format!(
+            "{} over {} at equal {} (target {:.3e} = {}): {}",
+            case.case.name(),
+            s.family.label(),
+            s.target.metric.label(),
+            s.target.value,
+            s.target.equality.label(),
+            s.summary()
+        )
+    });
+    speedups.chain(exact).collect()
 }
 
 /// The summary printed at the end.
@@ -274,7 +283,7 @@ pub fn summary(report: &Report) -> String {
     for goal in &report.goals {
         let _ = writeln!(
             text,
-            "  {} over {} at equal {} ({}), ≥ {}: {} ({})",
+            "  {} over {} at equal {} (≤ {}), ≥ {}: {} ({})",
             goal.case.name(),
             goal.family.label(),
             goal.metric.label(),
@@ -368,7 +377,7 @@ pub fn markdown(report: &Report) -> String {
     for g in &report.goals {
         let _ = writeln!(
             md,
-            "| {} | {} | {} {} | ≥ {} | {} | {} |",
+            "| {} | {} | {} ≤ {} | ≥ {} | {} | {} |",
             g.case.name(),
             g.family.label(),
             g.metric.label(),
@@ -397,22 +406,27 @@ fn case_markdown(md: &mut String, case: &CaseResult) {
         case.lights,
         if case.lights == 1 { "" } else { "s" }
     );
-    md.push_str("| method | K/N | time [s] | min–max [s] | setup [s] | RMSE | max abs | RMSE / peak | max / peak |\n");
-    md.push_str("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    md.push_str("| method | K/N | time [s] | × Chebyshev | min–max [s] | setup [s] | RMSE | max abs | RMSE / peak | max / peak |\n");
+    md.push_str("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    let chebyshev_s = case.chebyshev().map_or(f64::NAN, |c| c.timing.median_s);
     let v = &case.visibility;
     let _ = writeln!(
         md,
-        "| primary rays only (no shading) | - | {:.4} | {:.4}–{:.4} | {:.4} | | | | |",
-        v.median_s, v.min_s, v.max_s, v.setup_s
+        "| primary rays only (no shading) | - | {:.4} | {:.2} | {:.4}–{:.4} | - | | | | |",
+        v.median_s,
+        v.median_s / chebyshev_s,
+        v.min_s,
+        v.max_s
     );
     for r in &case.rows {
         let t = &r.timing;
         let _ = writeln!(
             md,
-            "| `{}` | {} | {:.4} | {:.4}–{:.4} | {:.4} | {:.3e} | {:.3e} | {:.3e} | {:.3e} |",
+            "| `{}` | {} | {:.4} | {:.2} | {:.4}–{:.4} | {:.4} | {:.3e} | {:.3e} | {:.3e} | {:.3e} |",
             r.method,
             r.parameter.map_or("-".into(), |k| k.to_string()),
             t.median_s,
+            t.median_s / chebyshev_s,
             t.min_s,
             t.max_s,
             t.setup_s,

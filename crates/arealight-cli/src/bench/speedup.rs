@@ -68,8 +68,8 @@ impl Equality {
     /// Words for tables.
     pub fn label(self) -> &'static str {
         match self {
-            Equality::WithFloor => "≤ max(Chebyshev's, peak/1000)",
-            Equality::Strict => "≤ Chebyshev's",
+            Equality::WithFloor => "max(Chebyshev's, peak/1000)",
+            Equality::Strict => "Chebyshev's",
         }
     }
 }
