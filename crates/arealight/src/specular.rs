@@ -159,32 +159,81 @@ fn edge_term(table: &PhongTable, e: &Edge, w: DVec3) -> f64 {
         t: r.cross(e.normal),
         x: table.coordinates().coordinate(sin_alpha.abs(), cos_alpha),
     };
-    let k_b = edge_integral(table, &foot, e.b);
-    let k_a = edge_integral(table, &foot, e.a);
-    sin_alpha.signum() * (k_b - k_a)
+    let (a, b) = (ArcPoint::new(&foot, e.a), ArcPoint::new(&foot, e.b));
+    let inside = |p: &ArcPoint| foot.cos_alpha * p.cos_s >= table.cos_cone();
+    let k = match (inside(&a), inside(&b)) {
+        (true, true) => table_integral(table, &foot, &b) - table_integral(table, &foot, &a),
+        // Both beyond the cone on one side of R: the K(s_c) and φ(s_c)
+        // terms cancel and only the azimuthal span is left.
+        (false, false) if a.sign == b.sign => return azimuth_span(e, w),
+        (in_a, in_b) => {
+            let boundary = ConeBoundary::new(table, &foot);
+            let k_at = |p: &ArcPoint, inside: bool| {
+                if inside {
+                    table_integral(table, &foot, p)
+                } else {
+                    boundary.beyond(&foot, p)
+                }
+            };
+            k_at(&b, in_b) - k_at(&a, in_a)
+        }
+    };
+    sin_alpha.signum() * k
 }
 
-/// K̃(α, s) at the arc position of `u` (odd in s): the table inside the
-/// cone; beyond it, K at the cone's boundary s_c plus the azimuth
-/// `φ(s) − φ(s_c)` with `φ(s) = atan2(sin s, sin α cos s)`.
-#[inline]
-fn edge_integral(table: &PhongTable, foot: &Foot, u: DVec3) -> f64 {
-    let (cos_s, sin_s) = (u.dot(foot.r), u.dot(foot.t));
-    let sign = sin_s.signum();
-    let (sin_s, abs_sin_alpha) = (sin_s.abs(), foot.sin_alpha.abs());
-    if foot.cos_alpha * cos_s >= table.cos_cone() {
-        let y = table.coordinates().coordinate(sin_s, cos_s);
-        return sign * table.evaluate(foot.x, y);
+/// An edge end point in the foot's frame: `cos s`, `|sin s|` and the sign of s.
+struct ArcPoint {
+    cos_s: f64,
+    sin_s: f64,
+    sign: f64,
+}
+
+impl ArcPoint {
+    #[inline]
+    fn new(foot: &Foot, u: DVec3) -> Self {
+        let sin_s = u.dot(foot.t);
+        Self {
+            cos_s: u.dot(foot.r),
+            sin_s: sin_s.abs(),
+            sign: sin_s.signum(),
+        }
     }
-    // Cone boundary: cos s_c = cos θ_c / cos α.
-    let c = table.cos_cone();
-    let k_c = table.evaluate(foot.x, table.boundary_coordinate(foot.x, foot.cos_alpha));
-    let sin_s_c = ((foot.cos_alpha - c) * (foot.cos_alpha + c))
-        .max(0.0)
-        .sqrt();
-    let phi_c = fastmath::atan2(sin_s_c, abs_sin_alpha * c);
-    let phi_u = fastmath::atan2(sin_s, abs_sin_alpha * cos_s);
-    sign * (k_c + phi_u - phi_c)
+}
+
+/// K(α, s) from the table, for a point inside the cone (odd in s).
+#[inline]
+fn table_integral(table: &PhongTable, foot: &Foot, p: &ArcPoint) -> f64 {
+    let y = table.coordinates().coordinate(p.sin_s, p.cos_s);
+    p.sign * table.evaluate(foot.x, y)
+}
+
+/// K and φ at the cone's boundary on one edge, `cos s_c = cos θ_c / cos α`.
+struct ConeBoundary {
+    k_c: f64,
+    phi_c: f64,
+}
+
+impl ConeBoundary {
+    #[inline]
+    fn new(table: &PhongTable, foot: &Foot) -> Self {
+        let c = table.cos_cone();
+        let y_c = table.boundary_coordinate(foot.x, foot.cos_alpha);
+        let sin_s_c = ((foot.cos_alpha - c) * (foot.cos_alpha + c))
+            .max(0.0)
+            .sqrt();
+        Self {
+            k_c: table.evaluate(foot.x, y_c),
+            phi_c: fastmath::atan2(sin_s_c, foot.sin_alpha.abs() * c),
+        }
+    }
+
+    /// K̃ beyond the cone: `K(s_c) + φ(s) − φ(s_c)` with
+    /// `φ(s) = atan2(sin s, sin α cos s)`, odd in s.
+    #[inline]
+    fn beyond(&self, foot: &Foot, p: &ArcPoint) -> f64 {
+        let phi = fastmath::atan2(p.sin_s, foot.sin_alpha.abs() * p.cos_s);
+        p.sign * (self.k_c + phi - self.phi_c)
+    }
 }
 
 /// Signed azimuth from `a` to `b` around the pole `w`: the pole
