@@ -28,7 +28,7 @@ pub struct SettingsArgs {
     /// Worker threads (default: all cores). The image does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Method for the specular factor: "chebyshev", "chebyshev:TOL" or "exact".
+    /// Shading method: "chebyshev", "chebyshev:TOL", "exact", "points:K" or "mc:N[:SEED]".
     #[arg(long)]
     pub method: Option<String>,
     /// Absolute error bound on S for the Chebyshev method.
