@@ -197,7 +197,8 @@ pub struct Renderer<'s> {
     settings: RenderSettings,
     accel: Accel,
     kernels: Vec<Kernel>,
-    /// For each material, its kernel in `kernels` (`None` when `k_s = 0`).
+    /// For each material, its kernel in `kernels` (`None` when `k_s = 0`
+    /// and the method is analytic).
     material_kernel: Vec<Option<usize>>,
     offsets: Vec<Offset>,
 }
@@ -212,14 +213,16 @@ pub fn render(
 }
 
 impl<'s> Renderer<'s> {
-    /// Builds the BVH and one kernel per distinct exponent. A material with
-    /// `k_s = 0` needs no specular factor and gets no kernel.
+    /// Builds the BVH and one kernel per distinct exponent. With an analytic
+    /// method a material with `k_s = 0` needs no specular factor and gets no
+    /// kernel (D by Lambert's closed form); the sampling baselines
+    /// approximate D too, so there every material gets one.
     pub fn new(scene: &'s Scene, settings: &RenderSettings) -> Result<Self, RenderError> {
         settings.validate()?;
         let mut kernels: Vec<Kernel> = Vec::new();
         let mut material_kernel = Vec::with_capacity(scene.materials.len());
         for m in &scene.materials {
-            if m.ks == 0.0 {
+            if m.ks == 0.0 && !settings.method.is_sampled() {
                 material_kernel.push(None);
                 continue;
             }

@@ -248,3 +248,40 @@ fn diffuse_only_materials_match_the_kernel_diffuse_factor() {
         assert_eq!(image.specular[i], [0.0; 3]);
     }
 }
+
+#[test]
+fn sampling_baselines_also_approximate_d_on_diffuse_only_materials() {
+    // Points and Monte Carlo replace the light for D as well as S, so a
+    // diffuse-only material must not fall back to Lambert's closed form.
+    let text = SCENE.replace("kd = 0.6\nks = 0.4", "kd = 1.0");
+    let scene = Scene::from_toml_str(&text, ".", "diffuse.toml").unwrap();
+    let reference = Reference::new(&scene);
+    let method = Method::Points { count: 4 };
+    let kernel = Kernel::new(1.0, method).unwrap();
+    let mut settings = RenderSettings::for_scene(&scene);
+    settings.method = method;
+    let image = render(&scene, &settings, &|_| {}).unwrap().image;
+    let (x, y) = (32u32, 30u32);
+    let p = reference
+        .floor_point(x as f64 + 0.5, y as f64 + 0.5, 64, 48)
+        .unwrap();
+    let point = ShadingPoint::new(p, DVec3::Y, reference.eye - p).unwrap();
+    let shade = |d: &dyn Fn(&arealight::PolygonLight) -> f64| -> DVec3 {
+        reference
+            .lights
+            .iter()
+            .map(|(light, l)| *l * d(light) * DVec3::new(0.8, 0.5, 0.3))
+            .sum()
+    };
+    let points = shade(&|light| kernel.shade(light, &point).diffuse);
+    let lambert = shade(&|light| arealight::diffuse(light, &point));
+    assert!(
+        (points - lambert).length() > 1e-6,
+        "4 points should differ from Lambert"
+    );
+    close(
+        image.radiance[image.index(x, y)],
+        points,
+        "points:4 diffuse-only",
+    );
+}

@@ -461,8 +461,8 @@ fn notes(report: &Report) -> String {
          the min–max column shows the spread.\n\
          - Errors are against the exact-mode image (Arvo's recurrence), on linear radiance over \
          every pixel and RGB channel. The Chebyshev error is bounded a priori by its tolerance.\n\
-         - Point lights and Monte Carlo replace both D and S; materials without a specular term \
-         (Fig. 9's floor) are shaded by Lambert's closed form in every row.\n\
+         - Point lights and Monte Carlo replace both D and S, on every material (also on Fig. 9's \
+         diffuse-only floor).\n\
          - Point-light rows follow the paper's K = 84, 108, 243 (Tanaka–Takahashi 1991, §4.4), then \
          double K, until equal quality (max abs error). Monte Carlo rows take N = 1, 4, 16 per \
          light, then ×4, until the strict Chebyshev RMSE (so in practice until the time limit). \
