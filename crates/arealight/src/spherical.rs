@@ -60,15 +60,6 @@ impl SphericalPolygon {
         polygon
     }
 
-    /// The polygon with unit `vertices` clipped to the hemisphere `m · u ≥ 0`
-    /// (see [`clip_to_hemisphere`]).
-    #[inline]
-    pub fn clipped(vertices: &[DVec3], m: DVec3) -> Self {
-        let mut polygon = Self::default();
-        polygon.set_clipped(vertices, m);
-        polygon
-    }
-
     /// Replaces this polygon by `vertices` clipped to `m · u ≥ 0`, reusing
     /// its storage (the hot path fills one polygon on the stack in place).
     #[inline]
