@@ -145,8 +145,7 @@ fn lit_region(light: &PolygonLight, point: &ShadingPoint, lit: &mut SphericalPol
     if light.signed_distance(p) <= 0.0 {
         return false;
     }
-    let omega = SphericalPolygon::project(light.vertices(), p);
-    lit.set_clipped(&omega, point.normal());
+    lit.set_projected_clipped(light.vertices(), p, point.normal());
     !lit.is_empty()
 }
 

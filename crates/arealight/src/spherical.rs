@@ -84,6 +84,28 @@ impl SphericalPolygon {
         self.build_edges();
     }
 
+    /// Replaces this polygon by the planar `polygon` projected onto the
+    /// unit sphere around `centre` (eq. 14) and clipped to `m · u ≥ 0`.
+    /// The common case, every vertex already in the hemisphere, skips the
+    /// clipper and its copy: the result is the same, as clipping keeps a
+    /// polygon that lies wholly inside unchanged.
+    #[inline]
+    pub fn set_projected_clipped(&mut self, polygon: &[DVec3], centre: DVec3, m: DVec3) {
+        self.vertices.clear();
+        self.edges.clear();
+        let mut inside = true;
+        for &v in polygon {
+            let u = project_point(v, centre);
+            inside &= m.dot(u) >= 0.0;
+            self.vertices.push(u);
+        }
+        if !inside {
+            let omega = std::mem::take(&mut self.vertices);
+            clip_into(&omega, m, None, &mut self.vertices);
+        }
+        self.build_edges();
+    }
+
     #[inline]
     fn build_edges(&mut self) {
         let m = self.vertices.len();
@@ -91,8 +113,8 @@ impl SphericalPolygon {
             return;
         }
         for i in 0..m {
-            let (a, b) = (self.vertices[i], self.vertices[(i + 1) % m]);
-            if let Some(edge) = Edge::new(a, b) {
+            let j = if i + 1 == m { 0 } else { i + 1 };
+            if let Some(edge) = Edge::new(self.vertices[i], self.vertices[j]) {
                 self.edges.push(edge);
             }
         }
@@ -101,24 +123,25 @@ impl SphericalPolygon {
     /// Projects a planar polygon onto the unit sphere around `centre`.
     #[inline]
     pub fn project(polygon: &[DVec3], centre: DVec3) -> Vertices {
-        polygon
-            .iter()
-            .map(|&v| {
-                let d = v - centre;
-                let inverse = d.length_recip();
-                if inverse.is_finite() && inverse > 0.0 {
-                    d * inverse
-                } else {
-                    // |d| overflows or underflows in f64: scale it first.
-                    (d / d.abs().max_element()).normalize()
-                }
-            })
-            .collect()
+        polygon.iter().map(|&v| project_point(v, centre)).collect()
     }
 
     /// True when no edge survived (empty or degenerate region).
     pub fn is_empty(&self) -> bool {
         self.edges.is_empty()
+    }
+}
+
+/// `(v − centre)/|v − centre|`, overflow- and underflow-safe.
+#[inline]
+fn project_point(v: DVec3, centre: DVec3) -> DVec3 {
+    let d = v - centre;
+    let inverse = d.length_recip();
+    if inverse.is_finite() && inverse > 0.0 {
+        d * inverse
+    } else {
+        // |d| overflows or underflows in f64: scale it first.
+        (d / d.abs().max_element()).normalize()
     }
 }
 
