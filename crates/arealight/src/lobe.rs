@@ -65,8 +65,12 @@ const ORDER: usize = DEGREE + 1;
 /// Y-power so that the inner loop runs over X-powers contiguously.
 type Patch = [[f64; ORDER]; ORDER];
 
-/// Grid sizes tried in turn, coarsest first.
-pub const GRIDS: [usize; 7] = [1, 2, 4, 8, 16, 32, 64];
+/// Grid sizes tried in turn, coarsest first. Steps of at most ~1.33×
+/// rather than doubling: the patch error falls like G^−(DEGREE+1), so a
+/// doubling overshoots the target by up to 2⁸, and a table larger than
+/// needed costs cache misses at every look-up (at G = 8 one exponent's
+/// table is 32 KiB, a core's whole L1 data cache on many machines).
+pub const GRIDS: [usize; 17] = [1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 20, 24, 32, 48, 64];
 
 /// Verification points per patch and per dimension.
 pub const VERIFY_PER_PATCH: usize = 12;
