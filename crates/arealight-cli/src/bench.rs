@@ -49,7 +49,8 @@ pub struct Args {
     /// Image height in pixels (default: width × 3/4).
     #[arg(long)]
     pub height: Option<u32>,
-    /// Timed renders per row; the median is reported (default 3; 2 with --quick).
+    /// Timed renders per row, at least; the median is reported (default 3,
+    /// and more until 0.5 s of rendering, at most 31; 2 with --quick).
     #[arg(long)]
     pub repeats: Option<u32>,
     /// Worker threads (default: every core).
@@ -113,6 +114,11 @@ impl Args {
             spp: 1,
             threads: self.threads.unwrap_or(0),
             repeats,
+            min_timed_seconds: if self.quick {
+                0.0
+            } else {
+                plan::DEFAULT_MIN_TIMED_SECONDS
+            },
             tolerance: self.tolerance,
             max_row_ratio: self.max_row_ratio,
             max_row_seconds: self.max_row_seconds,

@@ -11,7 +11,36 @@ use arealight_render::{Image, RenderSettings, Renderer, Scene, Visible};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::plan::Family;
+use super::plan::{Family, Plan, MAX_RUNS};
+
+/// How many times a row is rendered: at least `min_runs`, then more until
+/// the renders add up to `min_seconds`, never more than `max_runs`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Repeats {
+    /// Renders always made.
+    pub min_runs: u32,
+    /// Total render time to reach with extra renders.
+    pub min_seconds: f64,
+    /// Cap on the renders.
+    pub max_runs: u32,
+}
+
+impl Repeats {
+    /// The plan's repeats.
+    pub fn of(plan: &Plan) -> Self {
+        Self {
+            min_runs: plan.repeats.max(1),
+            min_seconds: plan.min_timed_seconds,
+            max_runs: MAX_RUNS.max(plan.repeats),
+        }
+    }
+
+    /// Whether to render again after `runs_s`.
+    fn again(&self, runs_s: &[f64]) -> bool {
+        let n = runs_s.len() as u32;
+        n < self.min_runs || (n < self.max_runs && runs_s.iter().sum::<f64>() < self.min_seconds)
+    }
+}
 
 /// Wall times of the repeated renders of one row.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -40,12 +69,12 @@ pub struct Measurement {
     pub evaluations: u64,
 }
 
-/// Prepares a renderer for `scene` once, then renders `repeats` times
-/// (at least once) and times each render.
+/// Prepares a renderer for `scene` once, then renders as often as
+/// `repeats` asks and times each render.
 pub fn measure(
     scene: &Scene,
     settings: &RenderSettings,
-    repeats: u32,
+    repeats: Repeats,
 ) -> anyhow::Result<Measurement> {
     let started = Instant::now();
     let renderer = Renderer::new(scene, settings).with_context(|| {
@@ -58,7 +87,7 @@ pub fn measure(
     let setup_s = started.elapsed().as_secs_f64();
     let mut runs_s = Vec::new();
     let mut first = None;
-    for _ in 0..repeats.max(1) {
+    while repeats.again(&runs_s) {
         let started = Instant::now();
         let rendering = renderer.render(&|_| {})?;
         runs_s.push(started.elapsed().as_secs_f64());
@@ -79,7 +108,7 @@ pub fn measure(
 pub fn measure_visibility(
     scene: &Scene,
     settings: &RenderSettings,
-    repeats: u32,
+    repeats: Repeats,
 ) -> anyhow::Result<Timing> {
     let started = Instant::now();
     let renderer = Renderer::new(scene, settings)?;
@@ -110,7 +139,7 @@ pub fn measure_visibility(
         ),
     };
     let mut runs_s = Vec::new();
-    for _ in 0..repeats.max(1) {
+    while repeats.again(&runs_s) {
         let started = Instant::now();
         let hits = match &pool {
             Some(pool) => pool.install(cast),
@@ -228,6 +257,30 @@ mod tests {
         assert_eq!(median(&[4.0, 1.0, 3.0, 2.0]), 2.5);
         assert_eq!(median(&[7.0]), 7.0);
         assert!(median(&[]).is_nan());
+    }
+
+    #[test]
+    fn fast_rows_render_again_until_the_time_is_reached_or_the_cap() {
+        let repeats = Repeats {
+            min_runs: 3,
+            min_seconds: 0.5,
+            max_runs: 31,
+        };
+        // Slow renders stop at the minimum count.
+        assert!(repeats.again(&[0.4, 0.4]));
+        assert!(!repeats.again(&[0.4, 0.4, 0.4]));
+        // Fast ones go on until they add up to 0.5 s...
+        assert!(repeats.again(&[0.1; 4]));
+        assert!(!repeats.again(&[0.1; 5]));
+        // ... but never past the cap.
+        assert!(repeats.again(&[0.001; 30]));
+        assert!(!repeats.again(&[0.001; 31]));
+        // With no time asked for, the count alone decides.
+        let fixed = Repeats {
+            min_seconds: 0.0,
+            ..repeats
+        };
+        assert!(!fixed.again(&[0.001; 3]));
     }
 
     #[test]

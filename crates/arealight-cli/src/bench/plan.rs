@@ -40,6 +40,15 @@ pub const DEFAULT_REPEATS: u32 = 3;
 /// Timed renders per row in `--quick`.
 pub const QUICK_REPEATS: u32 = 2;
 
+/// A row renders again, past its repeats, until its renders add up to
+/// this many seconds: a 15 ms render timed three times gives a median
+/// that moves by tens of percent with the machine's load, thirty renders
+/// one that is stable to a few percent. Slow rows are unaffected.
+pub const DEFAULT_MIN_TIMED_SECONDS: f64 = 0.5;
+
+/// The cap on those extra renders.
+pub const MAX_RUNS: u32 = 31;
+
 /// A family is not extended past a row when the next one is predicted
 /// (linearly in K or N from the last row) to take longer than this many
 /// times the Chebyshev render: enough for a measured lower bound to decide
@@ -112,8 +121,11 @@ pub struct Plan {
     pub spp: u32,
     /// Worker threads (0: every core).
     pub threads: usize,
-    /// Timed renders per row.
+    /// Timed renders per row, at least.
     pub repeats: u32,
+    /// More renders, up to [`MAX_RUNS`], until they add up to this many
+    /// seconds (0 in `--quick`).
+    pub min_timed_seconds: f64,
     /// Chebyshev tolerance on S.
     pub tolerance: f64,
     /// See [`DEFAULT_MAX_ROW_RATIO`].
@@ -212,6 +224,7 @@ mod tests {
             spp: 1,
             threads: 1,
             repeats: 1,
+            min_timed_seconds: 0.0,
             tolerance: 1e-6,
             max_row_ratio: 10.0,
             max_row_seconds: 1.0,

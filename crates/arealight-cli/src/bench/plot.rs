@@ -60,8 +60,8 @@ fn draw(report: &Report, rgb: &mut [u8], size: (u32, u32)) -> DrawResult {
     let root = BitMapBackend::with_buffer(rgb, size).into_drawing_area();
     root.fill(&WHITE)?;
     let title = format!(
-        "Error against render time ({}×{}, median of {} renders; errors against exact mode)",
-        report.plan.width, report.plan.height, report.plan.repeats
+        "Error against render time ({}×{}, median render time; errors against exact mode)",
+        report.plan.width, report.plan.height
     );
     let root = root.titled(&title, (FONT_FAMILY, 22))?;
     let columns = report.cases.len().max(1);

@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use super::cases::Case;
 use super::measure::{Row, Timing};
-use super::plan::{Family, Plan, QUALITY_FLOOR};
+use super::plan::{Family, Plan, MAX_RUNS, QUALITY_FLOOR};
 use super::run::{CaseResult, Stop};
 use super::speedup::{format_ratio, Equality, Metric, Speedup};
 
@@ -346,6 +346,24 @@ pub fn csv(report: &Report) -> String {
     text
 }
 
+/// How many renders each row's median is taken over, in words.
+pub fn repeats_text(plan: &Plan) -> String {
+    if plan.min_timed_seconds > 0.0 {
+        format!(
+            "at least {} renders per row, and more (up to {}) until they add up to \
+             {} s (the median is shown; the count is in bench.csv)",
+            plan.repeats,
+            MAX_RUNS.max(plan.repeats),
+            plan.min_timed_seconds
+        )
+    } else {
+        format!(
+            "{} timed renders per row (the median is shown)",
+            plan.repeats
+        )
+    }
+}
+
 /// bench.md: the command, the tables, the speedups, the plot and the notes.
 pub fn markdown(report: &Report) -> String {
     let plan = &report.plan;
@@ -355,12 +373,12 @@ pub fn markdown(report: &Report) -> String {
     let _ = writeln!(md, "Made by\n\n```sh\n{}\n```\n", report.command);
     let _ = writeln!(
         md,
-        "{}×{} pixels, {} sample per pixel, {} timed renders per row (the median is shown), \
+        "{}×{} pixels, {} sample per pixel, {}; \
          Chebyshev tolerance {:e} on S, {} cores{}; whole bench {:.1} s.\n",
         plan.width,
         plan.height,
         plan.spp,
-        plan.repeats,
+        repeats_text(plan),
         plan.tolerance,
         report.cores,
         report
@@ -456,7 +474,7 @@ fn notes(report: &Report) -> String {
         "\n## How it is measured\n\n\
          - Each row renders the same view with one method: a renderer is prepared once (BVH, \
          and for the Chebyshev method its table per exponent: the *setup* column, not in the \
-         times), then the image is rendered {} times in the same process and the median wall \
+         times), then the image is rendered in the same process ({}), and the median wall \
          time is the row's time. The machine may be shared with other work, so times are noisy; \
          the min–max column shows the spread.\n\
          - Errors are against the exact-mode image (Arvo's recurrence), on linear radiance over \
@@ -473,7 +491,7 @@ fn notes(report: &Report) -> String {
          with the two rows' ratios as the bracket. When no row reaches the target the last \
          row's ratio is a lower bound (\"> X×\"), and a least-squares line through the last rows \
          gives an extrapolated estimate, marked as such.\n",
-        report.plan.repeats, report.plan.max_row_ratio, report.plan.max_row_seconds
+        repeats_text(&report.plan), report.plan.max_row_ratio, report.plan.max_row_seconds
     )
 }
 

@@ -6,7 +6,7 @@ use arealight_render::{Image, RenderSettings, Scene};
 use serde::Serialize;
 
 use super::cases::Case;
-use super::measure::{measure, measure_visibility, Row, RowSpec, Timing};
+use super::measure::{measure, measure_visibility, Repeats, Row, RowSpec, Timing};
 use super::plan::{Family, Plan, Sequence, QUALITY_FLOOR};
 use super::report;
 use super::speedup::{Equality, Metric, Point, Speedup, Target, Times};
@@ -171,7 +171,7 @@ impl Context<'_> {
             method,
             ..self.settings
         };
-        let measurement = measure(self.scene, &settings, self.plan.repeats)?;
+        let measurement = measure(self.scene, &settings, Repeats::of(self.plan))?;
         let what = RowSpec {
             family,
             method,
@@ -211,7 +211,7 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
             method: plan.method(Family::Exact, 0),
             ..settings
         },
-        plan.repeats,
+        Repeats::of(plan),
     )?;
     let reference = exact.image.clone();
     let exact_row = Row::new(
@@ -225,7 +225,7 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
         &reference,
     )?;
     report::say(&report::row_line(&exact_row));
-    let visibility = measure_visibility(&scene, &settings, plan.repeats)?;
+    let visibility = measure_visibility(&scene, &settings, Repeats::of(plan))?;
     report::say(&report::visibility_line(&visibility));
     let peak = peak(&reference);
     // Step 2: the analytic method, and the targets it sets.
