@@ -120,13 +120,25 @@ fn quick_bench_writes_consistent_outputs_with_falling_errors() {
         );
         // Baselines are far coarser than that at the sizes tried.
         assert!(num(&points[0]["max_abs"]) > 100.0 * (bound + rounding));
+        // D alone was timed, on as many renders as the rows.
+        let diffuse_only = &case["diffuse_only"];
+        assert!(num(&diffuse_only["median_s"]) > 0.0);
+        assert_eq!(diffuse_only["runs_s"].as_array().unwrap().len(), 2);
         // Three speedups: points at max abs, Monte Carlo at RMSE (two targets).
         assert_eq!(case["speedups"].as_array().unwrap().len(), 3);
     }
-    // bench.csv: a header, one line per row and one per case for the rays.
+    // bench.csv: a header, one line per row and two per case (the rays
+    // alone, and D alone).
     let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
-    assert_eq!(lines.len(), 1 + row_count + cases.len(), "{csv}");
+    assert_eq!(lines.len(), 1 + row_count + 2 * cases.len(), "{csv}");
+    for family in ["primary_rays", "diffuse_only"] {
+        let tag = format!(",{family},");
+        assert_eq!(
+            lines.iter().filter(|l| l.contains(&tag)).count(),
+            cases.len()
+        );
+    }
     let columns = lines[0].split(',').count();
     assert!(lines.iter().all(|l| l.split(',').count() == columns));
     assert!(lines[0].starts_with("case,family,method,parameter"));

@@ -1,5 +1,6 @@
 //! D + S per evaluation, for a quadrilateral and a star light over shading
-//! points like the paper's scenes, Chebyshev method against exact mode.
+//! points like the paper's scenes, Chebyshev method against exact mode;
+//! and D alone, as for diffuse-only materials.
 //!
 //! `cargo bench -p arealight --bench kernel` (single thread). Each
 //! iteration is one `Kernel::shade` call; the points cycle through a fixed
@@ -121,6 +122,19 @@ fn star_chebyshev(bencher: Bencher, n: f64) {
 #[divan::bench(args = EXPONENTS, sample_size = 256, sample_count = 200)]
 fn star_exact(bencher: Bencher, n: f64) {
     run(bencher, star(), exact(n));
+}
+
+/// D alone (Lambert's closed form, no kernel): what a diffuse-only
+/// material costs per light.
+#[divan::bench(args = ["quad", "star"], sample_size = 256, sample_count = 200)]
+fn diffuse_only(bencher: Bencher, light: &str) {
+    let (light, points) = if light == "quad" { room() } else { star() };
+    let next = Cell::new(0usize);
+    bencher.bench_local(|| {
+        let i = next.get();
+        next.set((i + 1) % POINTS);
+        black_box(arealight::diffuse(black_box(&light), black_box(&points[i])))
+    });
 }
 
 /// Building the Chebyshev table for one exponent (done once per material).

@@ -151,6 +151,22 @@ pub fn measure_visibility(
     Ok(timing(runs_s, setup_s))
 }
 
+/// Times rendering `scene` with Lambert's D alone: every material's S
+/// term dropped (k_s = 0), so the analytic method computes D only. Its
+/// time is what any analytic method pays before S: the primary rays, the
+/// light's projection and clipping and one arc tangent per edge.
+pub fn measure_diffuse_only(
+    scene: &Scene,
+    settings: &RenderSettings,
+    repeats: Repeats,
+) -> anyhow::Result<Timing> {
+    let mut diffuse = scene.clone();
+    for material in &mut diffuse.materials {
+        material.ks = 0.0;
+    }
+    Ok(measure(&diffuse, settings, repeats)?.timing)
+}
+
 /// The statistics of `runs_s`.
 fn timing(runs_s: Vec<f64>, setup_s: f64) -> Timing {
     Timing {

@@ -217,6 +217,14 @@ pub fn visibility_line(t: &Timing) -> String {
     )
 }
 
+/// The D-alone line of the text table.
+pub fn diffuse_only_line(t: &Timing) -> String {
+    format!(
+        "  {:<12} {:>7} {:>10.4} {:>8.4}–{:<8.4} {:>9.4}   (Lambert's D alone, S not computed)",
+        "D only", "-", t.median_s, t.min_s, t.max_s, t.setup_s,
+    )
+}
+
 /// How a family ended, in words.
 fn stop_text(stop: &Stop, family: Family) -> String {
     let k = family.parameter_symbol();
@@ -258,7 +266,23 @@ pub fn speedup_lines(case: &CaseResult) -> Vec<String> {
             s.summary()
         )
     });
-    speedups.chain(exact).collect()
+    speedups.chain(ceiling(case)).chain(exact).collect()
+}
+
+/// What the point-light speedup would be if S cost nothing: the baseline's
+/// time at equal quality over the D-alone render's.
+fn ceiling(case: &CaseResult) -> Option<String> {
+    let points = case.speedups.iter().find(|s| s.family == Family::Points)?;
+    let scale = points.chebyshev_time_s / case.diffuse_only.median_s;
+    let estimate = points.render.estimate.or(points.render.at_least)? * scale;
+    Some(format!(
+        "{}: Lambert's D alone (S not computed) takes {:.2} of the Chebyshev render's time, so \
+         even with S for free the analytic render would be at most {} faster than point lights \
+         at equal quality",
+        case.case.name(),
+        1.0 / scale,
+        format_ratio(estimate)
+    ))
 }
 
 /// The summary printed at the end.
@@ -315,6 +339,18 @@ pub fn csv(report: &Report) -> String {
             v.max_s,
             v.runs_s.len(),
             v.setup_s,
+            case.peak
+        );
+        let d = &case.diffuse_only;
+        let _ = writeln!(
+            text,
+            "{},diffuse_only,,,,{:.6},{:.6},{:.6},{},{:.6},,,,,,{:.6e},,",
+            case.case.name(),
+            d.median_s,
+            d.min_s,
+            d.max_s,
+            d.runs_s.len(),
+            d.setup_s,
             case.peak
         );
         for r in &case.rows {
@@ -436,6 +472,16 @@ fn case_markdown(md: &mut String, case: &CaseResult) {
         v.min_s,
         v.max_s
     );
+    let d = &case.diffuse_only;
+    let _ = writeln!(
+        md,
+        "| Lambert's D alone (S not computed) | - | {:.4} | {:.2} | {:.4}–{:.4} | {:.4} | | | | |",
+        d.median_s,
+        d.median_s / chebyshev_s,
+        d.min_s,
+        d.max_s,
+        d.setup_s
+    );
     for r in &case.rows {
         let t = &r.timing;
         let _ = writeln!(
@@ -481,6 +527,10 @@ fn notes(report: &Report) -> String {
          every pixel and RGB channel. The Chebyshev error is bounded a priori by its tolerance.\n\
          - Point lights and Monte Carlo replace both D and S, on every material (also on Fig. 9's \
          diffuse-only floor).\n\
+         - *Primary rays only* casts the image's rays and shades nothing; *Lambert's D alone* is the \
+         analytic render with every material's S dropped. Both are timed like the rows. The \
+         point-light time at equal quality over the D-alone time bounds the speedup any faster S \
+         could give.\n\
          - Point-light rows follow the paper's K = 84, 108, 243 (Tanaka–Takahashi 1991, §4.4), then \
          double K, until equal quality (max abs error). Monte Carlo rows take N = 1, 4, 16 per \
          light, then ×4, until the strict Chebyshev RMSE (so in practice until the time limit). \

@@ -6,7 +6,9 @@ use arealight_render::{Image, RenderSettings, Scene};
 use serde::Serialize;
 
 use super::cases::Case;
-use super::measure::{measure, measure_visibility, Repeats, Row, RowSpec, Timing};
+use super::measure::{
+    measure, measure_diffuse_only, measure_visibility, Repeats, Row, RowSpec, Timing,
+};
 use super::plan::{Family, Plan, Sequence, QUALITY_FLOOR};
 use super::report;
 use super::speedup::{Equality, Metric, Point, Speedup, Target, Times};
@@ -130,6 +132,9 @@ pub struct CaseResult {
     /// Casting the primary rays alone, without shading: the part of every
     /// row's time that does not depend on the method.
     pub visibility: Timing,
+    /// The analytic render with every material's S dropped (Lambert's D
+    /// alone): a floor on the cost of any analytic method.
+    pub diffuse_only: Timing,
     /// All rows: exact, Chebyshev, then the families.
     pub rows: Vec<Row>,
     /// How each baseline family ended.
@@ -227,6 +232,15 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
     report::say(&report::row_line(&exact_row));
     let visibility = measure_visibility(&scene, &settings, Repeats::of(plan))?;
     report::say(&report::visibility_line(&visibility));
+    let diffuse_only = measure_diffuse_only(
+        &scene,
+        &RenderSettings {
+            method: plan.method(Family::Chebyshev, 0),
+            ..settings
+        },
+        Repeats::of(plan),
+    )?;
+    report::say(&report::diffuse_only_line(&diffuse_only));
     let peak = peak(&reference);
     // Step 2: the analytic method, and the targets it sets.
     let chebyshev = context.row(Family::Chebyshev, None, &reference)?;
@@ -268,6 +282,7 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
         chebyshev_bound: chebyshev_bound(&scene, plan.tolerance),
         targets,
         visibility,
+        diffuse_only,
         rows,
         families,
         speedups,
