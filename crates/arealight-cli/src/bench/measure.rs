@@ -65,16 +65,28 @@ pub struct Measurement {
     pub image: Image,
     /// Times.
     pub timing: Timing,
+    /// The companion's renders, one after each of these (see [`measure`]).
+    pub alongside: Option<Timing>,
     /// Kernel evaluations of one render.
     pub evaluations: u64,
 }
 
+/// `t / t_companion` from the medians of renders timed in alternation, or
+/// against `fallback_s` when there was no companion.
+pub fn paired_ratio(timing: &Timing, alongside: Option<&Timing>, fallback_s: f64) -> f64 {
+    timing.median_s / alongside.map_or(fallback_s, |a| a.median_s)
+}
+
 /// Prepares a renderer for `scene` once, then renders as often as
-/// `repeats` asks and times each render.
+/// `repeats` asks and times each render. With a `companion` (the Chebyshev
+/// renderer), each render is followed by one of the companion's, so that
+/// the ratio of the two medians is taken under the same machine load: on a
+/// shared machine the speed drifts by tens of percent over a bench run.
 pub fn measure(
     scene: &Scene,
     settings: &RenderSettings,
     repeats: Repeats,
+    companion: Option<&Renderer<'_>>,
 ) -> anyhow::Result<Measurement> {
     let started = Instant::now();
     let renderer = Renderer::new(scene, settings).with_context(|| {
@@ -86,17 +98,24 @@ pub fn measure(
     })?;
     let setup_s = started.elapsed().as_secs_f64();
     let mut runs_s = Vec::new();
+    let mut companion_s = Vec::new();
     let mut first = None;
     while repeats.again(&runs_s) {
         let started = Instant::now();
         let rendering = renderer.render(&|_| {})?;
         runs_s.push(started.elapsed().as_secs_f64());
         first.get_or_insert(rendering);
+        if let Some(companion) = companion {
+            let started = Instant::now();
+            black_box(companion.render(&|_| {})?);
+            companion_s.push(started.elapsed().as_secs_f64());
+        }
     }
     let rendering = first.context("no render was made")?;
     Ok(Measurement {
         image: rendering.image,
         timing: timing(runs_s, setup_s),
+        alongside: companion.map(|_| timing(companion_s, 0.0)),
         evaluations: rendering.stats.evaluations,
     })
 }
@@ -159,12 +178,13 @@ pub fn measure_diffuse_only(
     scene: &Scene,
     settings: &RenderSettings,
     repeats: Repeats,
-) -> anyhow::Result<Timing> {
+    companion: Option<&Renderer<'_>>,
+) -> anyhow::Result<Measurement> {
     let mut diffuse = scene.clone();
     for material in &mut diffuse.materials {
         material.ks = 0.0;
     }
-    Ok(measure(&diffuse, settings, repeats)?.timing)
+    measure(&diffuse, settings, repeats, companion)
 }
 
 /// The statistics of `runs_s`.
@@ -214,6 +234,9 @@ pub struct Row {
     pub per_light: Option<u32>,
     /// Render times.
     pub timing: Timing,
+    /// The Chebyshev renders timed in alternation with this row's (none
+    /// for the Chebyshev row itself).
+    pub chebyshev_alongside: Option<Timing>,
     /// Kernel evaluations of one render (shading points × lights).
     pub evaluations: u64,
     /// Root mean square error of the linear radiance.
@@ -242,6 +265,12 @@ pub struct RowSpec {
 }
 
 impl Row {
+    /// This row's time over the Chebyshev method's, from the renders timed
+    /// in alternation with it, or against `chebyshev_s` without them.
+    pub fn ratio_to_chebyshev(&self, chebyshev_s: f64) -> f64 {
+        paired_ratio(&self.timing, self.chebyshev_alongside.as_ref(), chebyshev_s)
+    }
+
     /// The row for `measurement`, compared with `reference`.
     pub fn new(what: RowSpec, measurement: &Measurement, reference: &Image) -> anyhow::Result<Row> {
         let metrics: ErrorMetrics = compare(reference, &measurement.image)
@@ -253,6 +282,7 @@ impl Row {
             parameter: what.per_light.map(|k| k * what.lights),
             per_light: what.per_light,
             timing: measurement.timing.clone(),
+            chebyshev_alongside: measurement.alongside.clone(),
             evaluations: measurement.evaluations,
             rmse: metrics.rmse,
             max_abs: metrics.max_abs,

@@ -252,7 +252,7 @@ pub fn speedup_lines(case: &CaseResult) -> Vec<String> {
             format!(
                 "{}: exact mode (the reference) takes {} the Chebyshev render's time",
                 case.case.name(),
-                format_ratio(e.timing.median_s / c.timing.median_s)
+                format_ratio(e.ratio_to_chebyshev(c.timing.median_s))
             )
         });
     let speedups = case.speedups.iter().map(|s| {
@@ -273,7 +273,7 @@ pub fn speedup_lines(case: &CaseResult) -> Vec<String> {
 /// time at equal quality over the D-alone render's.
 fn ceiling(case: &CaseResult) -> Option<String> {
     let points = case.speedups.iter().find(|s| s.family == Family::Points)?;
-    let scale = points.chebyshev_time_s / case.diffuse_only.median_s;
+    let scale = 1.0 / case.diffuse_only_ratio();
     let estimate = points.render.estimate.or(points.render.at_least)? * scale;
     Some(format!(
         "{}: Lambert's D alone (S not computed) takes {:.2} of the Chebyshev render's time, so \
@@ -325,14 +325,14 @@ pub fn summary(report: &Report) -> String {
 pub fn csv(report: &Report) -> String {
     let mut text = String::from(
         "case,family,method,parameter,per_light,median_s,min_s,max_s,repeats,setup_s,\
-         evaluations,rmse,max_abs,max_abs_x,max_abs_y,peak,rel_rmse,rel_max_abs\n",
+         x_chebyshev,evaluations,rmse,max_abs,max_abs_x,max_abs_y,peak,rel_rmse,rel_max_abs\n",
     );
     let opt = |v: Option<u32>| v.map_or(String::new(), |k| k.to_string());
     for case in &report.cases {
         let v = &case.visibility;
         let _ = writeln!(
             text,
-            "{},primary_rays,,,,{:.6},{:.6},{:.6},{},{:.6},,,,,,{:.6e},,",
+            "{},primary_rays,,,,{:.6},{:.6},{:.6},{},{:.6},,,,,,,{:.6e},,",
             case.case.name(),
             v.median_s,
             v.min_s,
@@ -344,20 +344,22 @@ pub fn csv(report: &Report) -> String {
         let d = &case.diffuse_only;
         let _ = writeln!(
             text,
-            "{},diffuse_only,,,,{:.6},{:.6},{:.6},{},{:.6},,,,,,{:.6e},,",
+            "{},diffuse_only,,,,{:.6},{:.6},{:.6},{},{:.6},{:.4},,,,,,{:.6e},,",
             case.case.name(),
             d.median_s,
             d.min_s,
             d.max_s,
             d.runs_s.len(),
             d.setup_s,
+            case.diffuse_only_ratio(),
             case.peak
         );
+        let chebyshev_s = case.chebyshev().map_or(f64::NAN, |c| c.timing.median_s);
         for r in &case.rows {
             let t = &r.timing;
             let _ = writeln!(
                 text,
-                "{},{},{},{},{},{:.6},{:.6},{:.6},{},{:.6},{},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6e}",
+                "{},{},{},{},{},{:.6},{:.6},{:.6},{},{:.6},{:.4},{},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6e}",
                 case.case.name(),
                 r.family.key(),
                 r.method,
@@ -368,6 +370,7 @@ pub fn csv(report: &Report) -> String {
                 t.max_s,
                 t.runs_s.len(),
                 t.setup_s,
+                r.ratio_to_chebyshev(chebyshev_s),
                 r.evaluations,
                 r.rmse,
                 r.max_abs,
@@ -477,7 +480,7 @@ fn case_markdown(md: &mut String, case: &CaseResult) {
         md,
         "| Lambert's D alone (S not computed) | - | {:.4} | {:.2} | {:.4}–{:.4} | {:.4} | | | | |",
         d.median_s,
-        d.median_s / chebyshev_s,
+        case.diffuse_only_ratio(),
         d.min_s,
         d.max_s,
         d.setup_s
@@ -490,7 +493,7 @@ fn case_markdown(md: &mut String, case: &CaseResult) {
             r.method,
             r.parameter.map_or("-".into(), |k| k.to_string()),
             t.median_s,
-            t.median_s / chebyshev_s,
+            r.ratio_to_chebyshev(chebyshev_s),
             t.min_s,
             t.max_s,
             t.setup_s,
@@ -522,7 +525,9 @@ fn notes(report: &Report) -> String {
          and for the Chebyshev method its table per exponent: the *setup* column, not in the \
          times), then the image is rendered in the same process ({}), and the median wall \
          time is the row's time. The machine may be shared with other work, so times are noisy; \
-         the min–max column shows the spread.\n\
+         the min–max column shows the spread. So that ratios do not drift with the load, every \
+         render of a row is followed by one of the Chebyshev renderer, and the *× Chebyshev* \
+         column (and every speedup) is the ratio of the two medians.\n\
          - Errors are against the exact-mode image (Arvo's recurrence), on linear radiance over \
          every pixel and RGB channel. The Chebyshev error is bounded a priori by its tolerance.\n\
          - Point lights and Monte Carlo replace both D and S, on every material (also on Fig. 9's \
@@ -536,7 +541,8 @@ fn notes(report: &Report) -> String {
          light, then ×4, until the strict Chebyshev RMSE (so in practice until the time limit). \
          A family also stops when its next row is predicted to take longer than {}× the \
          Chebyshev render or {} s, whichever is smaller.\n\
-         - Equal-error speedup = (baseline time at the target error) / (Chebyshev time). Between \
+         - Equal-error speedup = (baseline time at the target error) / (Chebyshev time), each row \
+         entering by its paired ratio. Between \
          two rows the baseline's time is interpolated linearly in log time against log error, \
          with the two rows' ratios as the bracket. When no row reaches the target the last \
          row's ratio is a lower bound (\"> X×\"), and a least-squares line through the last rows \

@@ -1,13 +1,14 @@
 //! Measuring one case: the exact reference, the Chebyshev method, and the
 //! two baseline families until they match its error or hit a limit.
 
+use anyhow::Context as _;
 use arealight_render::compare::peak;
-use arealight_render::{Image, RenderSettings, Scene};
+use arealight_render::{Image, RenderSettings, Renderer, Scene};
 use serde::Serialize;
 
 use super::cases::Case;
 use super::measure::{
-    measure, measure_diffuse_only, measure_visibility, Repeats, Row, RowSpec, Timing,
+    measure, measure_diffuse_only, measure_visibility, paired_ratio, Repeats, Row, RowSpec, Timing,
 };
 use super::plan::{Family, Plan, Sequence, QUALITY_FLOOR};
 use super::report;
@@ -135,6 +136,8 @@ pub struct CaseResult {
     /// The analytic render with every material's S dropped (Lambert's D
     /// alone): a floor on the cost of any analytic method.
     pub diffuse_only: Timing,
+    /// The Chebyshev renders timed in alternation with those.
+    pub diffuse_only_chebyshev_alongside: Option<Timing>,
     /// All rows: exact, Chebyshev, then the families.
     pub rows: Vec<Row>,
     /// How each baseline family ended.
@@ -153,6 +156,17 @@ impl CaseResult {
     pub fn chebyshev(&self) -> Option<&Row> {
         self.family_rows(Family::Chebyshev).next()
     }
+
+    /// The D-alone render's time over the Chebyshev render's, from renders
+    /// timed in alternation.
+    pub fn diffuse_only_ratio(&self) -> f64 {
+        let chebyshev_s = self.chebyshev().map_or(f64::NAN, |c| c.timing.median_s);
+        paired_ratio(
+            &self.diffuse_only,
+            self.diffuse_only_chebyshev_alongside.as_ref(),
+            chebyshev_s,
+        )
+    }
 }
 
 /// What the rows of a case share.
@@ -161,6 +175,8 @@ struct Context<'a> {
     scene: &'a Scene,
     settings: RenderSettings,
     lights: u32,
+    /// The Chebyshev renderer, timed in alternation with every other row.
+    chebyshev: Renderer<'a>,
 }
 
 impl Context<'_> {
@@ -176,7 +192,8 @@ impl Context<'_> {
             method,
             ..self.settings
         };
-        let measurement = measure(self.scene, &settings, Repeats::of(self.plan))?;
+        let companion = (family != Family::Chebyshev).then_some(&self.chebyshev);
+        let measurement = measure(self.scene, &settings, Repeats::of(self.plan), companion)?;
         let what = RowSpec {
             family,
             method,
@@ -201,11 +218,17 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
         ..RenderSettings::for_scene(&scene)
     };
     let lights = scene.lights.len() as u32;
+    let chebyshev_settings = RenderSettings {
+        method: plan.method(Family::Chebyshev, 0),
+        ..settings
+    };
     let context = Context {
         plan,
         scene: &scene,
         settings,
         lights,
+        chebyshev: Renderer::new(&scene, &chebyshev_settings)
+            .with_context(|| format!("preparing {} with the Chebyshev method", case.name()))?,
     };
     report::say(&format!("\n{} — {}", case.name(), case.description()));
     report::say(&report::header_line());
@@ -217,6 +240,7 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
             ..settings
         },
         Repeats::of(plan),
+        Some(&context.chebyshev),
     )?;
     let reference = exact.image.clone();
     let exact_row = Row::new(
@@ -234,13 +258,11 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
     report::say(&report::visibility_line(&visibility));
     let diffuse_only = measure_diffuse_only(
         &scene,
-        &RenderSettings {
-            method: plan.method(Family::Chebyshev, 0),
-            ..settings
-        },
+        &chebyshev_settings,
         Repeats::of(plan),
+        Some(&context.chebyshev),
     )?;
-    report::say(&report::diffuse_only_line(&diffuse_only));
+    report::say(&report::diffuse_only_line(&diffuse_only.timing));
     let peak = peak(&reference);
     // Step 2: the analytic method, and the targets it sets.
     let chebyshev = context.row(Family::Chebyshev, None, &reference)?;
@@ -282,7 +304,8 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
         chebyshev_bound: chebyshev_bound(&scene, plan.tolerance),
         targets,
         visibility,
-        diffuse_only,
+        diffuse_only: diffuse_only.timing,
+        diffuse_only_chebyshev_alongside: diffuse_only.alongside,
         rows,
         families,
         speedups,
@@ -360,13 +383,17 @@ fn next_row(rule: &Rule, last: &Option<(u32, Row)>) -> Result<u32, Stop> {
 
 /// The equal-error speedups: point lights at equal maximum error, Monte
 /// Carlo at equal RMSE (with the floor, and strictly).
+/// Each row's time enters as its ratio to the Chebyshev renders timed
+/// alongside it, times the Chebyshev row's median: the speedups are then
+/// those paired ratios, free of the machine's drift between rows.
 fn speedups(rows: &[Row], targets: &Targets, times: Times) -> Vec<Speedup> {
+    let tc = times.chebyshev_s;
     let points_of = |family: Family, metric: Metric| -> Vec<Point> {
         rows.iter()
             .filter(|r| r.family == family)
             .map(|r| Point {
                 parameter: r.parameter.unwrap_or(0),
-                time_s: r.timing.median_s,
+                time_s: r.ratio_to_chebyshev(tc) * tc,
                 error: metric.of(r),
             })
             .collect()
