@@ -3,32 +3,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const SCENE: &str = r#"[camera]
-position = [0.0, 1.0, 3.0]
-look_at = [0.0, 0.0, 0.0]
-vertical_fov = 50.0
-resolution = [32, 24]
-
-[materials.grey]
-diffuse = [0.5, 0.5, 0.5]
-kd = 0.7
-ks = 0.3
-exponent = 10.0
-
-[[objects]]
-type = "quad"
-material = "grey"
-origin = [-1.0, 0.0, 1.0]
-edge_u = [2.0, 0.0, 0.0]
-edge_v = [0.0, 0.0, -2.0]
-
-[[lights]]
-type = "quad"
-radiance = [3.0, 3.0, 3.0]
-origin = [-0.5, 2.0, -0.5]
-edge_u = [1.0, 0.0, 0.0]
-edge_v = [0.0, 0.0, 1.0]
-"#;
+/// The shared minimal scene (a grey floor under one square light).
+const SCENE: &str = include_str!("../../arealight-render/tests/data/minimal.toml");
 
 fn arealight(args: &[&str], dir: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_arealight"))

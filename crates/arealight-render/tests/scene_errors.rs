@@ -5,32 +5,8 @@ use std::path::Path;
 
 use arealight_render::{RenderSettings, Scene, SceneError, SceneErrorCause};
 
-const GOOD: &str = r#"[camera]
-position = [0.0, 1.0, 3.0]
-look_at = [0.0, 0.0, 0.0]
-vertical_fov = 50.0
-resolution = [16, 12]
-
-[materials.grey]
-diffuse = [0.5, 0.5, 0.5]
-kd = 0.7
-ks = 0.3
-exponent = 10.0
-
-[[objects]]
-type = "quad"
-material = "grey"
-origin = [-1.0, 0.0, 1.0]
-edge_u = [2.0, 0.0, 0.0]
-edge_v = [0.0, 0.0, -2.0]
-
-[[lights]]
-type = "quad"
-radiance = [1.0, 1.0, 1.0]
-origin = [-0.5, 2.0, -0.5]
-edge_u = [1.0, 0.0, 0.0]
-edge_v = [0.0, 0.0, 1.0]
-"#;
+/// The shared minimal scene (a grey floor under one square light).
+const GOOD: &str = include_str!("data/minimal.toml");
 
 fn load(text: &str) -> Result<Scene, SceneError> {
     Scene::from_toml_str(text, Path::new(env!("CARGO_TARGET_TMPDIR")), "bad.toml")
@@ -141,8 +117,8 @@ fn unknown_material_is_named() {
 #[test]
 fn non_planar_lights_are_rejected() {
     let text = GOOD.replace(
-        "type = \"quad\"\nradiance = [1.0, 1.0, 1.0]\norigin = [-0.5, 2.0, -0.5]\nedge_u = [1.0, 0.0, 0.0]\nedge_v = [0.0, 0.0, 1.0]",
-        "radiance = [1.0, 1.0, 1.0]\nvertices = [[0.0, 2.0, 0.0], [1.0, 2.0, 0.0], [1.0, 2.3, 1.0], [0.0, 2.0, 1.0]]",
+        "type = \"quad\"\nradiance = [3.0, 3.0, 3.0]\norigin = [-0.5, 2.0, -0.5]\nedge_u = [1.0, 0.0, 0.0]\nedge_v = [0.0, 0.0, 1.0]",
+        "radiance = [3.0, 3.0, 3.0]\nvertices = [[0.0, 2.0, 0.0], [1.0, 2.0, 0.0], [1.0, 2.3, 1.0], [0.0, 2.0, 1.0]]",
     );
     expect_error(
         &text,
@@ -153,7 +129,7 @@ fn non_planar_lights_are_rejected() {
 
 #[test]
 fn zero_size_images_are_rejected() {
-    let text = GOOD.replace("resolution = [16, 12]", "resolution = [0, 12]");
+    let text = GOOD.replace("resolution = [32, 24]", "resolution = [0, 24]");
     expect_error(
         &text,
         line_of(&text, "resolution"),
