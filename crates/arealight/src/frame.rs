@@ -4,6 +4,7 @@
 use glam::DVec3;
 
 use crate::error::{Error, Result};
+use crate::geometry::normalize_scaled;
 
 /// A validated shading point with unit normal, unit view and mirror vectors.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,15 +64,11 @@ fn check_finite(what: &'static str, v: DVec3) -> Result<()> {
     }
 }
 
-/// Normalises without overflow or underflow: divides by the largest
-/// component first, so vectors from 1e-300 to 1e300 long are accepted.
+/// Normalises a finite, non-zero vector without overflow or underflow
+/// ([`normalize_scaled`]), naming `what` when it is neither.
 pub(crate) fn unit(what: &'static str, v: DVec3) -> Result<DVec3> {
     check_finite(what, v)?;
-    let scale = v.abs().max_element();
-    if scale < f64::MIN_POSITIVE {
-        return Err(Error::ZeroLength { what });
-    }
-    Ok((v / scale).normalize())
+    normalize_scaled(v).ok_or(Error::ZeroLength { what })
 }
 
 #[cfg(test)]

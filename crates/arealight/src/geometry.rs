@@ -26,6 +26,25 @@ pub fn safe_asin(x: f64) -> f64 {
     x.clamp(-1.0, 1.0).asin()
 }
 
+/// `v / |v|` for a finite `v`, without overflow or underflow: the plain
+/// reciprocal length when `|v|²` is a normal number, else `v` is first divided by its
+/// largest component, so every length from the smallest normal f64
+/// (~2.2e-308) up normalises. `None` for the zero vector, for vectors whose
+/// components are all subnormal (too few bits for a direction) and for
+/// non-finite `v`.
+#[inline]
+pub fn normalize_scaled(v: DVec3) -> Option<DVec3> {
+    // |v|² must be a normal number: below ~2.2e-308 (|v| < 1.5e-154) it
+    // has lost bits, and beyond f64::MAX (|v| > 1.3e154) it is infinite.
+    let length_squared = v.length_squared();
+    if (f64::MIN_POSITIVE..f64::INFINITY).contains(&length_squared) {
+        return Some(v * length_squared.sqrt().recip());
+    }
+    // |v|² overflows or underflows in f64: scale v first.
+    let scale = v.abs().max_element();
+    (scale >= f64::MIN_POSITIVE && scale.is_finite()).then(|| (v / scale).normalize())
+}
+
 /// Angle in `[0, π]` between two vectors of any non-zero length,
 /// as `atan2(|a × b|, a · b)`: accurate to rounding at every angle.
 #[inline]
@@ -65,6 +84,20 @@ pub fn newell_normal(vertices: &[DVec3]) -> DVec3 {
 mod tests {
     use super::*;
     use std::f64::consts::{FRAC_PI_2, PI};
+
+    #[test]
+    fn normalize_scaled_spans_the_exponent_range() {
+        for scale in [1e-300, 1e-160, 1e-154, 1.0, 1e154, 1e160, 1e300, 1.7e308] {
+            let v = DVec3::new(3.0, -4.0, 12.0) * (scale / 13.0);
+            let u = normalize_scaled(v).unwrap();
+            let expected = DVec3::new(3.0, -4.0, 12.0) / 13.0;
+            assert!((u - expected).length() < 4e-16, "{scale:e}: {u}");
+        }
+        assert_eq!(normalize_scaled(DVec3::ZERO), None);
+        // Subnormal components carry too few bits for a direction.
+        assert_eq!(normalize_scaled(DVec3::new(1e-310, 0.0, 1e-311)), None);
+        assert_eq!(normalize_scaled(DVec3::new(f64::INFINITY, 0.0, 0.0)), None);
+    }
 
     #[test]
     fn angle_between_is_accurate_near_zero_and_pi() {

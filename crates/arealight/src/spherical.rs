@@ -12,6 +12,7 @@ use glam::DVec3;
 use smallvec::SmallVec;
 
 use crate::fastmath;
+use crate::geometry::normalize_scaled;
 
 /// Inline capacity: lights up to this many vertices (after clipping) are
 /// handled without heap allocation.
@@ -132,17 +133,11 @@ impl SphericalPolygon {
     }
 }
 
-/// `(v − centre)/|v − centre|`, overflow- and underflow-safe.
+/// `(v − centre)/|v − centre|`, overflow- and underflow-safe; the zero
+/// vector when `v = centre` (its edges then have no length and are dropped).
 #[inline]
 fn project_point(v: DVec3, centre: DVec3) -> DVec3 {
-    let d = v - centre;
-    let inverse = d.length_recip();
-    if inverse.is_finite() && inverse > 0.0 {
-        d * inverse
-    } else {
-        // |d| overflows or underflows in f64: scale it first.
-        (d / d.abs().max_element()).normalize()
-    }
+    normalize_scaled(v - centre).unwrap_or(DVec3::ZERO)
 }
 
 impl Edge {
