@@ -129,7 +129,8 @@ where
         shown
             .iter()
             .map(|r| coordinates(r, metric, peak).0)
-            .chain(exact_s),
+            .chain(exact_s)
+            .chain([case.diffuse_only.median_s]),
         1.6,
     );
     let y = range(
@@ -180,6 +181,18 @@ where
             .label("exact mode's time (the reference)")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK));
     }
+    // What D alone costs: no analytic render can be faster.
+    let t = case.diffuse_only.median_s;
+    let grey = RGBColor(120, 120, 120);
+    chart
+        .draw_series(DashedLineSeries::new(
+            [(t, y.start), (t, y.end)],
+            2,
+            3,
+            grey.stroke_width(1),
+        ))?
+        .label("Lambert's D alone (S not computed)")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], grey));
     for family in [Family::Points, Family::MonteCarlo] {
         family_series(&mut chart, case, family, metric, peak)?;
     }

@@ -389,15 +389,15 @@ pub fn csv(report: &Report) -> String {
 pub fn repeats_text(plan: &Plan) -> String {
     if plan.min_timed_seconds > 0.0 {
         format!(
-            "at least {} renders per row, and more (up to {}) until they add up to \
-             {} s (the median is shown; the count is in bench.csv)",
+            "at least {} timed renders per row, more for fast rows until they add up to \
+             {} s, at most {}; the median is shown, the count is in bench.csv",
             plan.repeats,
-            MAX_RUNS.max(plan.repeats),
-            plan.min_timed_seconds
+            plan.min_timed_seconds,
+            MAX_RUNS.max(plan.repeats)
         )
     } else {
         format!(
-            "{} timed renders per row (the median is shown)",
+            "{} timed renders per row; the median is shown",
             plan.repeats
         )
     }
@@ -412,19 +412,19 @@ pub fn markdown(report: &Report) -> String {
     let _ = writeln!(md, "Made by\n\n```sh\n{}\n```\n", report.command);
     let _ = writeln!(
         md,
-        "{}×{} pixels, {} sample per pixel, {}; \
-         Chebyshev tolerance {:e} on S, {} cores{}; whole bench {:.1} s.\n",
+        "{}×{} pixels, {} sample per pixel, Chebyshev tolerance {:e} on S; {} cores{}; \
+         whole bench {:.1} s. Timing: {}.\n",
         plan.width,
         plan.height,
         plan.spp,
-        repeats_text(plan),
         plan.tolerance,
         report.cores,
         report
             .load_average
             .as_deref()
             .map_or(String::new(), |l| format!(", load average at start {l}")),
-        report.total_s
+        report.total_s,
+        repeats_text(plan)
     );
     md.push_str("![Error against render time](bench.png)\n\n");
     for case in &report.cases {
@@ -523,7 +523,7 @@ fn notes(report: &Report) -> String {
         "\n## How it is measured\n\n\
          - Each row renders the same view with one method: a renderer is prepared once (BVH, \
          and for the Chebyshev method its table per exponent: the *setup* column, not in the \
-         times), then the image is rendered in the same process ({}), and the median wall \
+         times), then the image is rendered in the same process ({}). The median wall \
          time is the row's time. The machine may be shared with other work, so times are noisy; \
          the min–max column shows the spread. So that ratios do not drift with the load, every \
          render of a row is followed by one of the Chebyshev renderer, and the *× Chebyshev* \
