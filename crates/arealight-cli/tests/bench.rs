@@ -121,14 +121,15 @@ fn quick_bench_writes_consistent_outputs_with_falling_errors() {
         // Baselines are far coarser than that at the sizes tried.
         assert!(num(&points[0]["max_abs"]) > 100.0 * (bound + rounding));
         // Every row but the Chebyshev one was timed in alternation with
-        // as many Chebyshev renders.
+        // one to five Chebyshev renders after each of its own.
         for row in case["rows"].as_array().unwrap() {
             let own = row["timing"]["runs_s"].as_array().unwrap().len();
             let alongside = &row["chebyshev_alongside"];
             if row["family"] == "chebyshev" {
                 assert!(alongside.is_null());
             } else {
-                assert_eq!(alongside["runs_s"].as_array().unwrap().len(), own, "{row}");
+                let count = alongside["runs_s"].as_array().unwrap().len();
+                assert!((own..=5 * own).contains(&count), "{own} and {count}: {row}");
             }
         }
         // D alone was timed, on as many renders as the rows.

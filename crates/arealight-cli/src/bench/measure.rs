@@ -77,10 +77,16 @@ pub fn paired_ratio(timing: &Timing, alongside: Option<&Timing>, fallback_s: f64
     timing.median_s / alongside.map_or(fallback_s, |a| a.median_s)
 }
 
+/// Companion renders after one render of a row, at most: as many as fit
+/// in that render's time, so a slow row's few renders still give the
+/// companion enough for a stable median.
+pub const MAX_COMPANION_RUNS: usize = 5;
+
 /// Prepares a renderer for `scene` once, then renders as often as
 /// `repeats` asks and times each render. With a `companion` (the Chebyshev
-/// renderer), each render is followed by one of the companion's, so that
-/// the ratio of the two medians is taken under the same machine load: on a
+/// renderer), each render is followed by companion renders (one, or as
+/// many as fit in its time, up to [`MAX_COMPANION_RUNS`]), so that the
+/// ratio of the two medians is taken under the same machine load: on a
 /// shared machine the speed drifts by tens of percent over a bench run.
 pub fn measure(
     scene: &Scene,
@@ -103,12 +109,21 @@ pub fn measure(
     while repeats.again(&runs_s) {
         let started = Instant::now();
         let rendering = renderer.render(&|_| {})?;
-        runs_s.push(started.elapsed().as_secs_f64());
+        let elapsed = started.elapsed().as_secs_f64();
+        runs_s.push(elapsed);
         first.get_or_insert(rendering);
         if let Some(companion) = companion {
-            let started = Instant::now();
-            black_box(companion.render(&|_| {})?);
-            companion_s.push(started.elapsed().as_secs_f64());
+            let mut spent = 0.0;
+            for _ in 0..MAX_COMPANION_RUNS {
+                let started = Instant::now();
+                black_box(companion.render(&|_| {})?);
+                let t = started.elapsed().as_secs_f64();
+                companion_s.push(t);
+                spent += t;
+                if spent >= elapsed {
+                    break;
+                }
+            }
         }
     }
     let rendering = first.context("no render was made")?;

@@ -526,7 +526,8 @@ fn notes(report: &Report) -> String {
          times), then the image is rendered in the same process ({}). The median wall \
          time is the row's time. The machine may be shared with other work, so times are noisy; \
          the min–max column shows the spread. So that ratios do not drift with the load, every \
-         render of a row is followed by one of the Chebyshev renderer, and the *× Chebyshev* \
+         render of a row is followed by renders of the Chebyshev renderer (one, or as many as fit \
+         in the row's render time, up to five), and the *× Chebyshev* \
          column (and every speedup) is the ratio of the two medians.\n\
          - Errors are against the exact-mode image (Arvo's recurrence), on linear radiance over \
          every pixel and RGB channel. The Chebyshev error is bounded a priori by its tolerance.\n\
