@@ -280,6 +280,7 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
             metric,
             target,
             limit_s: plan.row_limit_s(chebyshev.timing.median_s),
+            chebyshev_s: chebyshev.timing.median_s,
             lights,
         };
         let stop = run_family(&context, family, &rule, &reference, &mut rows)?;
@@ -321,6 +322,8 @@ struct Rule {
     target: f64,
     /// The longest predicted render to extend it to.
     limit_s: f64,
+    /// The Chebyshev row's median render time, the scale of the limit.
+    chebyshev_s: f64,
     lights: u32,
 }
 
@@ -369,8 +372,11 @@ fn next_row(rule: &Rule, last: &Option<(u32, Row)>) -> Result<u32, Stop> {
             next: next.saturating_mul(rule.lights),
         });
     }
-    // Render time grows linearly in K or N.
-    let predicted_s = row.timing.median_s * next as f64 / *per_light as f64;
+    // Render time grows linearly in K or N. The row's time is taken at the
+    // Chebyshev row's machine speed (its paired ratio), so that a slow
+    // spell of the machine does not stop a family short of its limit.
+    let time_s = row.ratio_to_chebyshev(rule.chebyshev_s) * rule.chebyshev_s;
+    let predicted_s = time_s * next as f64 / *per_light as f64;
     if predicted_s > rule.limit_s {
         return Err(Stop::TimeLimit {
             next: next.saturating_mul(rule.lights),
