@@ -53,8 +53,9 @@ pub const MAX_RUNS: u32 = 31;
 /// (linearly in K or N from the last row) to take longer than this many
 /// times the Chebyshev render: enough for a measured lower bound to decide
 /// a 100× target whatever the growth factor (×4 at most) leaves as the
-/// last row.
-pub const DEFAULT_MAX_ROW_RATIO: f64 = 400.0;
+/// last row (400×), with room for the prediction's noise and for the
+/// sharp case's last point-light row (~3 s at the default size).
+pub const DEFAULT_MAX_ROW_RATIO: f64 = 600.0;
 
 /// ... or longer than this many seconds, whichever is smaller (keeps the
 /// whole bench within minutes when the analytic render is slow).
