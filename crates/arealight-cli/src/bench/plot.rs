@@ -60,7 +60,7 @@ fn draw(report: &Report, rgb: &mut [u8], size: (u32, u32)) -> DrawResult {
     let root = BitMapBackend::with_buffer(rgb, size).into_drawing_area();
     root.fill(&WHITE)?;
     let title = format!(
-        "Error against render time ({}×{}, median render time; errors against exact mode)",
+        "Error against render time ({}×{}, medians; errors against exact mode)",
         report.plan.width, report.plan.height
     );
     let root = root.titled(&title, (FONT_FAMILY, 22))?;
@@ -84,10 +84,17 @@ fn style(family: Family) -> RGBColor {
     }
 }
 
-/// (time, relative error) of a row.
-fn coordinates(row: &Row, metric: Metric, peak: f64) -> (f64, f64) {
+/// A row's time at the Chebyshev row's machine speed: its paired ratio
+/// times the Chebyshev median, as the speedups take it.
+fn paired_time(case: &CaseResult, row: &Row) -> f64 {
+    let chebyshev_s = case.chebyshev().map_or(f64::NAN, |c| c.timing.median_s);
+    row.ratio_to_chebyshev(chebyshev_s) * chebyshev_s
+}
+
+/// (paired time, relative error) of a row.
+fn coordinates(case: &CaseResult, row: &Row, metric: Metric, peak: f64) -> (f64, f64) {
     (
-        row.timing.median_s.max(1e-6),
+        paired_time(case, row).max(1e-6),
         (metric.of(row) / peak).max(MIN_RELATIVE_ERROR),
     )
 }
@@ -124,19 +131,21 @@ where
     let exact_s = case
         .family_rows(Family::Exact)
         .next()
-        .map(|r| r.timing.median_s);
+        .map(|r| paired_time(case, r));
+    let chebyshev_s = case.chebyshev().map_or(f64::NAN, |c| c.timing.median_s);
+    let diffuse_only_s = case.diffuse_only_ratio() * chebyshev_s;
     let x = range(
         shown
             .iter()
-            .map(|r| coordinates(r, metric, peak).0)
+            .map(|r| coordinates(case, r, metric, peak).0)
             .chain(exact_s)
-            .chain([case.diffuse_only.median_s]),
+            .chain([diffuse_only_s]),
         1.6,
     );
     let y = range(
         shown
             .iter()
-            .map(|r| coordinates(r, metric, peak).1)
+            .map(|r| coordinates(case, r, metric, peak).1)
             .chain([target]),
         2.5,
     );
@@ -151,7 +160,7 @@ where
         .build_cartesian_2d(x.clone().log_scale(), y.clone().log_scale())?;
     chart
         .configure_mesh()
-        .x_desc("render time [s]")
+        .x_desc("render time [s] (each row scaled by the Chebyshev renders timed with it)")
         .y_desc(format!("{} / peak", metric.label()))
         .x_label_formatter(&|v| significant(*v))
         .y_label_formatter(&|v| format!("{v:.0e}"))
@@ -182,7 +191,7 @@ where
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK));
     }
     // What D alone costs: no analytic render can be faster.
-    let t = case.diffuse_only.median_s;
+    let t = diffuse_only_s;
     let grey = RGBColor(120, 120, 120);
     chart
         .draw_series(DashedLineSeries::new(
@@ -197,7 +206,7 @@ where
         family_series(&mut chart, case, family, metric, peak)?;
     }
     if let Some(row) = case.chebyshev() {
-        let at = coordinates(row, metric, peak);
+        let at = coordinates(case, row, metric, peak);
         let colour = style(Family::Chebyshev);
         chart
             .draw_series([Circle::new(at, 7, colour.filled())])?
@@ -238,7 +247,10 @@ where
         return Ok(());
     }
     let colour = style(family);
-    let points: Vec<(f64, f64)> = rows.iter().map(|r| coordinates(r, metric, peak)).collect();
+    let points: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| coordinates(case, r, metric, peak))
+        .collect();
     let name = match family {
         Family::Points => "point lights (K)",
         Family::MonteCarlo => "Monte Carlo (N)",
