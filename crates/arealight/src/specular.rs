@@ -86,13 +86,17 @@ impl Specular {
 /// `S = (1/2π) Σ_i F_i G_i` (Tanaka–Takahashi 1991, eq. 18), clamped to
 /// [0, 1] for rounding only.
 fn pole_triangle_sum(table: &PhongTable, region: &SphericalPolygon, w: DVec3) -> f64 {
-    if region.edges.iter().all(|e| outside_cone(table, e, w)) {
+    let edges = &region.edges;
+    let Some(first) = edges.iter().position(|e| !outside_cone(table, e, w)) else {
         // Every term is its azimuthal span, and the spans add up to 2π
         // times the winding number of the region around the pole.
         return if contains_pole(region, w) { 1.0 } else { 0.0 };
-    }
-    let sum: f64 = region.edges.iter().map(|e| edge_term(table, e, w)).sum();
-    (sum / TAU).clamp(0.0, 1.0)
+    };
+    // The edges before the first one entering the cone are known to stay
+    // outside it: their terms are their spans, without a second test.
+    let outside: f64 = edges[..first].iter().map(|e| azimuth_span(e, w)).sum();
+    let rest: f64 = edges[first..].iter().map(|e| edge_term(table, e, w)).sum();
+    ((outside + rest) / TAU).clamp(0.0, 1.0)
 }
 
 /// True when the edge's great circle never enters the cone around `w`:
