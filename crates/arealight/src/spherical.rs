@@ -100,11 +100,12 @@ impl SphericalPolygon {
             inside &= m.dot(u) >= 0.0;
             self.vertices.push(u);
         }
-        if !inside {
+        if inside {
+            self.build_edges();
+        } else {
             let omega = std::mem::take(&mut self.vertices);
-            clip_into(&omega, m, None, &mut self.vertices);
+            self.set_clipped(&omega, m);
         }
-        self.build_edges();
     }
 
     #[inline]
