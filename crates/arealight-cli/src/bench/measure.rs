@@ -286,6 +286,12 @@ impl Row {
         paired_ratio(&self.timing, self.chebyshev_alongside.as_ref(), chebyshev_s)
     }
 
+    /// This row's time at the Chebyshev row's machine speed: its paired
+    /// ratio times `chebyshev_s`, the Chebyshev row's median.
+    pub fn paired_time_s(&self, chebyshev_s: f64) -> f64 {
+        self.ratio_to_chebyshev(chebyshev_s) * chebyshev_s
+    }
+
     /// The row for `measurement`, compared with `reference`.
     pub fn new(what: RowSpec, measurement: &Measurement, reference: &Image) -> anyhow::Result<Row> {
         let metrics: ErrorMetrics = compare(reference, &measurement.image)

@@ -84,17 +84,10 @@ fn style(family: Family) -> RGBColor {
     }
 }
 
-/// A row's time at the Chebyshev row's machine speed: its paired ratio
-/// times the Chebyshev median, as the speedups take it.
-fn paired_time(case: &CaseResult, row: &Row) -> f64 {
-    let chebyshev_s = case.chebyshev().map_or(f64::NAN, |c| c.timing.median_s);
-    row.ratio_to_chebyshev(chebyshev_s) * chebyshev_s
-}
-
-/// (paired time, relative error) of a row.
+/// (paired time, as the speedups take it; relative error) of a row.
 fn coordinates(case: &CaseResult, row: &Row, metric: Metric, peak: f64) -> (f64, f64) {
     (
-        paired_time(case, row).max(1e-6),
+        row.paired_time_s(case.chebyshev_s()).max(1e-6),
         (metric.of(row) / peak).max(MIN_RELATIVE_ERROR),
     )
 }
@@ -131,9 +124,8 @@ where
     let exact_s = case
         .family_rows(Family::Exact)
         .next()
-        .map(|r| paired_time(case, r));
-    let chebyshev_s = case.chebyshev().map_or(f64::NAN, |c| c.timing.median_s);
-    let diffuse_only_s = case.diffuse_only_ratio() * chebyshev_s;
+        .map(|r| r.paired_time_s(case.chebyshev_s()));
+    let diffuse_only_s = case.diffuse_only_ratio() * case.chebyshev_s();
     let x = range(
         shown
             .iter()

@@ -273,14 +273,14 @@ pub fn speedup_lines(case: &CaseResult) -> Vec<String> {
 /// time at equal quality over the D-alone render's.
 fn ceiling(case: &CaseResult) -> Option<String> {
     let points = case.speedups.iter().find(|s| s.family == Family::Points)?;
-    let scale = 1.0 / case.diffuse_only_ratio();
-    let estimate = points.render.estimate.or(points.render.at_least)? * scale;
+    let share = case.diffuse_only_ratio();
+    let estimate = points.render.estimate.or(points.render.at_least)? / share;
     Some(format!(
         "{}: Lambert's D alone (S not computed) takes {:.2} of the Chebyshev render's time, so \
          even with S for free the analytic render would be at most {} faster than point lights \
          at equal quality",
         case.case.name(),
-        1.0 / scale,
+        share,
         format_ratio(estimate)
     ))
 }
@@ -354,7 +354,7 @@ pub fn csv(report: &Report) -> String {
             case.diffuse_only_ratio(),
             case.peak
         );
-        let chebyshev_s = case.chebyshev().map_or(f64::NAN, |c| c.timing.median_s);
+        let chebyshev_s = case.chebyshev_s();
         for r in &case.rows {
             let t = &r.timing;
             let _ = writeln!(
@@ -465,7 +465,7 @@ fn case_markdown(md: &mut String, case: &CaseResult) {
     );
     md.push_str("| method | K/N | time [s] | × Chebyshev | min–max [s] | setup [s] | RMSE | max abs | RMSE / peak | max / peak |\n");
     md.push_str("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-    let chebyshev_s = case.chebyshev().map_or(f64::NAN, |c| c.timing.median_s);
+    let chebyshev_s = case.chebyshev_s();
     let v = &case.visibility;
     let _ = writeln!(
         md,

@@ -157,14 +157,18 @@ impl CaseResult {
         self.family_rows(Family::Chebyshev).next()
     }
 
+    /// The Chebyshev row's median render time (NaN without the row).
+    pub fn chebyshev_s(&self) -> f64 {
+        self.chebyshev().map_or(f64::NAN, |c| c.timing.median_s)
+    }
+
     /// The D-alone render's time over the Chebyshev render's, from renders
     /// timed in alternation.
     pub fn diffuse_only_ratio(&self) -> f64 {
-        let chebyshev_s = self.chebyshev().map_or(f64::NAN, |c| c.timing.median_s);
         paired_ratio(
             &self.diffuse_only,
             self.diffuse_only_chebyshev_alongside.as_ref(),
-            chebyshev_s,
+            self.chebyshev_s(),
         )
     }
 }
@@ -375,8 +379,7 @@ fn next_row(rule: &Rule, last: &Option<(u32, Row)>) -> Result<u32, Stop> {
     // Render time grows linearly in K or N. The row's time is taken at the
     // Chebyshev row's machine speed (its paired ratio), so that a slow
     // spell of the machine does not stop a family short of its limit.
-    let time_s = row.ratio_to_chebyshev(rule.chebyshev_s) * rule.chebyshev_s;
-    let predicted_s = time_s * next as f64 / *per_light as f64;
+    let predicted_s = row.paired_time_s(rule.chebyshev_s) * next as f64 / *per_light as f64;
     if predicted_s > rule.limit_s {
         return Err(Stop::TimeLimit {
             next: next.saturating_mul(rule.lights),
@@ -399,7 +402,7 @@ fn speedups(rows: &[Row], targets: &Targets, times: Times) -> Vec<Speedup> {
             .filter(|r| r.family == family)
             .map(|r| Point {
                 parameter: r.parameter.unwrap_or(0),
-                time_s: r.ratio_to_chebyshev(tc) * tc,
+                time_s: r.paired_time_s(tc),
                 error: metric.of(r),
             })
             .collect()
