@@ -94,15 +94,43 @@ pub fn measure(
     repeats: Repeats,
     companion: Option<&Renderer<'_>>,
 ) -> anyhow::Result<Measurement> {
-    let started = Instant::now();
-    let renderer = Renderer::new(scene, settings).with_context(|| {
-        format!(
-            "preparing {} with {}",
-            scene.file.display(),
-            settings.method
-        )
-    })?;
-    let setup_s = started.elapsed().as_secs_f64();
+    measure_prepared(&Prepared::new(scene, settings)?, repeats, companion)
+}
+
+/// A renderer prepared once, with the time its preparation took.
+pub struct Prepared<'s> {
+    /// The renderer.
+    pub renderer: Renderer<'s>,
+    /// Building it (BVH, and the Chebyshev table of each exponent).
+    pub setup_s: f64,
+}
+
+impl<'s> Prepared<'s> {
+    /// Prepares a renderer for `scene` with `settings`, timing it.
+    pub fn new(scene: &'s Scene, settings: &RenderSettings) -> anyhow::Result<Self> {
+        let started = Instant::now();
+        let renderer = Renderer::new(scene, settings).with_context(|| {
+            format!(
+                "preparing {} with {}",
+                scene.file.display(),
+                settings.method
+            )
+        })?;
+        Ok(Self {
+            renderer,
+            setup_s: started.elapsed().as_secs_f64(),
+        })
+    }
+}
+
+/// [`measure`] with a renderer already prepared.
+pub fn measure_prepared(
+    prepared: &Prepared<'_>,
+    repeats: Repeats,
+    companion: Option<&Renderer<'_>>,
+) -> anyhow::Result<Measurement> {
+    let Prepared { renderer, setup_s } = prepared;
+    let setup_s = *setup_s;
     let mut runs_s = Vec::new();
     let mut companion_s = Vec::new();
     let mut first = None;

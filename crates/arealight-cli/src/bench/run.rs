@@ -1,14 +1,14 @@
 //! Measuring one case: the exact reference, the Chebyshev method, and the
 //! two baseline families until they match its error or hit a limit.
 
-use anyhow::Context as _;
 use arealight_render::compare::peak;
-use arealight_render::{Image, RenderSettings, Renderer, Scene};
+use arealight_render::{Image, RenderSettings, Scene};
 use serde::Serialize;
 
 use super::cases::Case;
 use super::measure::{
-    measure, measure_diffuse_only, measure_visibility, paired_ratio, Repeats, Row, RowSpec, Timing,
+    measure, measure_diffuse_only, measure_prepared, measure_visibility, paired_ratio, Prepared,
+    Repeats, Row, RowSpec, Timing,
 };
 use super::plan::{Family, Plan, Sequence, QUALITY_FLOOR};
 use super::report;
@@ -179,8 +179,9 @@ struct Context<'a> {
     scene: &'a Scene,
     settings: RenderSettings,
     lights: u32,
-    /// The Chebyshev renderer, timed in alternation with every other row.
-    chebyshev: Renderer<'a>,
+    /// The Chebyshev renderer: the Chebyshev row's, and timed in
+    /// alternation with every other row.
+    chebyshev: Prepared<'a>,
 }
 
 impl Context<'_> {
@@ -196,8 +197,16 @@ impl Context<'_> {
             method,
             ..self.settings
         };
-        let companion = (family != Family::Chebyshev).then_some(&self.chebyshev);
-        let measurement = measure(self.scene, &settings, Repeats::of(self.plan), companion)?;
+        let repeats = Repeats::of(self.plan);
+        let measurement = match family {
+            Family::Chebyshev => measure_prepared(&self.chebyshev, repeats, None)?,
+            Family::Exact | Family::Points | Family::MonteCarlo => measure(
+                self.scene,
+                &settings,
+                repeats,
+                Some(&self.chebyshev.renderer),
+            )?,
+        };
         let what = RowSpec {
             family,
             method,
@@ -231,8 +240,7 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
         scene: &scene,
         settings,
         lights,
-        chebyshev: Renderer::new(&scene, &chebyshev_settings)
-            .with_context(|| format!("preparing {} with the Chebyshev method", case.name()))?,
+        chebyshev: Prepared::new(&scene, &chebyshev_settings)?,
     };
     report::say(&format!("\n{} — {}", case.name(), case.description()));
     report::say(&report::header_line());
@@ -244,7 +252,7 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
             ..settings
         },
         Repeats::of(plan),
-        Some(&context.chebyshev),
+        Some(&context.chebyshev.renderer),
     )?;
     let reference = exact.image.clone();
     let exact_row = Row::new(
@@ -264,7 +272,7 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
         &scene,
         &chebyshev_settings,
         Repeats::of(plan),
-        Some(&context.chebyshev),
+        Some(&context.chebyshev.renderer),
     )?;
     report::say(&report::diffuse_only_line(&diffuse_only.timing));
     let peak = peak(&reference);
