@@ -165,16 +165,15 @@ pub fn measure_prepared(
 
 /// Times casting the primary rays alone, without shading, the same way
 /// the renderer does (every pixel's sub-pixel offsets, rows in parallel):
-/// the cost every method shares. The renderer is prepared once for
-/// `settings.method`; its kernels are not used.
+/// the cost every method shares. `prepared` (made for `settings`'s image)
+/// only casts: its kernels are not used.
 pub fn measure_visibility(
-    scene: &Scene,
+    prepared: &Prepared<'_>,
     settings: &RenderSettings,
     repeats: Repeats,
 ) -> anyhow::Result<Timing> {
-    let started = Instant::now();
-    let renderer = Renderer::new(scene, settings)?;
-    let setup_s = started.elapsed().as_secs_f64();
+    let Prepared { renderer, setup_s } = prepared;
+    let setup_s = *setup_s;
     let offsets = pixel_offsets(settings.spp);
     let cast = || -> u64 {
         (0..settings.height)
