@@ -161,39 +161,29 @@ where
         .label_style((FONT_FAMILY, 13))
         .draw()?;
     // The equal-quality target.
-    chart
-        .draw_series(DashedLineSeries::new(
-            [(x.start, target), (x.end, target)],
-            8,
-            5,
-            BLACK.mix(0.6).stroke_width(1),
-        ))?
-        .label("equal-quality target")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.mix(0.6)));
+    let (a, b) = ((x.start, target), (x.end, target));
+    dashed_line(
+        &mut chart,
+        [a, b],
+        (8, 5),
+        BLACK.mix(0.6),
+        "equal-quality target",
+    )?;
     // The reference's own time: exact mode has no error to plot.
     if let Some(t) = exact_s {
-        chart
-            .draw_series(DashedLineSeries::new(
-                [(t, y.start), (t, y.end)],
-                3,
-                4,
-                BLACK.stroke_width(1),
-            ))?
-            .label("exact mode's time (the reference)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK));
+        let ends = [(t, y.start), (t, y.end)];
+        dashed_line(
+            &mut chart,
+            ends,
+            (3, 4),
+            BLACK.to_rgba(),
+            "exact mode's time (the reference)",
+        )?;
     }
     // What D alone costs: no analytic render can be faster.
-    let t = diffuse_only_s;
-    let grey = RGBColor(120, 120, 120);
-    chart
-        .draw_series(DashedLineSeries::new(
-            [(t, y.start), (t, y.end)],
-            2,
-            3,
-            grey.stroke_width(1),
-        ))?
-        .label("Lambert's D alone (S not computed)")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], grey));
+    let (t, grey) = (diffuse_only_s, RGBColor(120, 120, 120).to_rgba());
+    let label = "Lambert's D alone (S not computed)";
+    dashed_line(&mut chart, [(t, y.start), (t, y.end)], (2, 3), grey, label)?;
     for family in [Family::Points, Family::MonteCarlo] {
         family_series(&mut chart, case, family, metric, peak)?;
     }
@@ -223,6 +213,29 @@ type Chart<'a, DB> = ChartContext<
         plotters::coord::combinators::LogCoord<f64>,
     >,
 >;
+
+/// A labelled dashed line between `ends`, `dash` = (dash, gap) in pixels.
+fn dashed_line<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    ends: [(f64, f64); 2],
+    dash: (u32, u32),
+    colour: RGBAColor,
+    label: &str,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .draw_series(DashedLineSeries::new(
+            ends,
+            dash.0,
+            dash.1,
+            colour.stroke_width(1),
+        ))?
+        .label(label)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour));
+    Ok(())
+}
 
 fn family_series<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
