@@ -76,9 +76,9 @@ impl Accel {
             }
         }
         for (l, light) in scene.lights.iter().enumerate().filter(|(_, l)| l.visible) {
-            let v = light.polygon.vertices();
-            for tri in &light.triangles {
-                let [a, b, c] = tri.map(|i| to_f32(v[i as usize]));
+            // The kernel's triangulation of the outline.
+            for tri in light.polygon.triangles() {
+                let [a, b, c] = [tri.a, tri.b, tri.c].map(to_f32);
                 let surface = Surface::Light { light: l as u32 };
                 records.push(Record { a, b, c, surface });
             }

@@ -1,4 +1,5 @@
-//! A pinhole camera: position, look-at point, up vector, vertical field of view.
+//! A pinhole camera (position, look-at point, up vector, vertical field of
+//! view) and the size of the image it makes.
 
 use glam::DVec3;
 
@@ -100,9 +101,75 @@ impl Camera {
     }
 }
 
+/// Largest accepted image side in pixels (keeps buffers below a few GiB).
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+
+/// Image size in pixels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Resolution {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+}
+
+/// Why an image size was rejected.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum ResolutionError {
+    /// A side is zero.
+    #[error("image size {width}x{height} has no pixels")]
+    NoPixels {
+        /// The width asked for.
+        width: u32,
+        /// The height asked for.
+        height: u32,
+    },
+    /// A side exceeds [`MAX_IMAGE_SIDE`].
+    #[error("image size {width}x{height} exceeds {MAX_IMAGE_SIDE} pixels per side")]
+    TooLarge {
+        /// The width asked for.
+        width: u32,
+        /// The height asked for.
+        height: u32,
+    },
+}
+
+impl Resolution {
+    /// A validated image size: both sides in `1..=MAX_IMAGE_SIDE`.
+    pub fn new(width: u32, height: u32) -> Result<Self, ResolutionError> {
+        if width == 0 || height == 0 {
+            return Err(ResolutionError::NoPixels { width, height });
+        }
+        if width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
+            return Err(ResolutionError::TooLarge { width, height });
+        }
+        Ok(Self { width, height })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn resolutions_need_pixels_and_a_bounded_side() {
+        assert_eq!(
+            Resolution::new(3, 2),
+            Ok(Resolution {
+                width: 3,
+                height: 2
+            })
+        );
+        assert!(matches!(
+            Resolution::new(0, 2),
+            Err(ResolutionError::NoPixels { .. })
+        ));
+        assert!(matches!(
+            Resolution::new(2, MAX_IMAGE_SIDE + 1),
+            Err(ResolutionError::TooLarge { .. })
+        ));
+        assert!(Resolution::new(MAX_IMAGE_SIDE, MAX_IMAGE_SIDE).is_ok());
+    }
 
     #[test]
     fn centre_ray_is_forward_and_corners_span_the_fov() {

@@ -55,7 +55,9 @@ pub mod camera;
 pub mod compare;
 pub mod error;
 mod format;
+pub mod light;
 mod load;
+pub mod material;
 pub mod mesh;
 pub mod obj;
 pub mod output;
@@ -67,13 +69,17 @@ pub mod scene;
 pub mod source;
 pub mod watertight;
 
-pub use camera::Camera;
+pub use camera::{Camera, Resolution, ResolutionError, MAX_IMAGE_SIDE};
 pub use error::{GeometryError, Location, OutputError, RenderError, SceneError, SceneErrorCause};
-pub use load::{DEFAULT_BEZIER_RESOLUTION, ENERGY_SUM_TOLERANCE, MAX_IMAGE_SIDE};
+pub use light::Light;
+pub use load::materials::ENERGY_SUM_TOLERANCE;
+pub use load::objects::DEFAULT_BEZIER_RESOLUTION;
+pub use load::SceneDefaults;
+pub use material::Material;
 pub use mesh::Mesh;
 pub use output::{write_exr, write_image, write_png, ExrLayers, ImageFormat, OutputOptions};
 pub use render::{
     render, Image, Progress, Radiance, RenderSettings, RenderStats, Renderer, Rendering,
     SurfacePoint, Visible,
 };
-pub use scene::{Light, Material, Resolution, Scene, SceneDefaults};
+pub use scene::Scene;

@@ -1,8 +1,16 @@
-//! Built-in primitives (quad, box, planar polygon) and polygon triangulation.
+//! Built-in shapes: the outlines of quads, stars and boxes, made here
+//! once for objects and lights alike, and the triangles of their meshes.
+//!
+//! Outlines run counter-clockwise seen from the front. Convex outlines
+//! (quads, box faces) become meshes by a fan from their first vertex;
+//! any other planar polygon is validated and triangulated by the kernel
+//! ([`arealight::PolygonLight`]), so an object and a light of the same
+//! outline have the same triangles.
 
-use glam::{DVec2, DVec3};
+use std::f64::consts::PI;
 
-use arealight::geometry::newell_normal;
+use arealight::PolygonLight;
+use glam::DVec3;
 
 /// Vertices and triangles of a primitive, before a material is attached.
 #[derive(Debug, Clone, PartialEq)]
@@ -14,17 +22,56 @@ pub struct Triangulated {
     pub triangles: Vec<[u32; 3]>,
 }
 
-/// The parallelogram `origin, origin + u, origin + u + v, origin + v`;
-/// its front normal is `u × v`.
-pub fn quad(origin: DVec3, u: DVec3, v: DVec3) -> Triangulated {
-    Triangulated {
-        positions: vec![origin, origin + u, origin + u + v, origin + v],
-        triangles: vec![[0, 1, 2], [0, 2, 3]],
-    }
+/// The parallelogram `origin, origin + u, origin + u + v, origin + v`:
+/// counter-clockwise seen from the side `u × v` points to.
+pub fn quad_outline(origin: DVec3, u: DVec3, v: DVec3) -> [DVec3; 4] {
+    [origin, origin + u, origin + u + v, origin + v]
 }
 
-/// The axis-aligned box between corners `min` and `max`, faces outward.
-pub fn cuboid(min: DVec3, max: DVec3) -> Triangulated {
+/// Where a star's corners are: its centre, the plane it lies in, and its
+/// radii.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StarShape {
+    /// Centre of the star.
+    pub center: DVec3,
+    /// Unit normal of the front face.
+    pub normal: DVec3,
+    /// Unit vector in the plane toward the first tip (orthogonal to
+    /// `normal`).
+    pub toward: DVec3,
+    /// Number of tips (at least 2).
+    pub points: u32,
+    /// Radius of the tips.
+    pub outer_radius: f64,
+    /// Radius of the inner corners (`0 < inner_radius < outer_radius`).
+    pub inner_radius: f64,
+}
+
+/// A star polygon: `points` tips on the outer circle alternating with
+/// inner corners, the first tip toward `toward`, counter-clockwise seen
+/// from the front (`toward, normal × toward, normal` is right-handed).
+pub fn star_outline(star: &StarShape) -> Vec<DVec3> {
+    debug_assert!(star.points >= 2);
+    debug_assert!((star.normal.length() - 1.0).abs() < 1e-9);
+    debug_assert!(star.normal.dot(star.toward).abs() < 1e-9);
+    let (a, b) = (star.toward, star.normal.cross(star.toward));
+    let n = star.points as usize;
+    (0..2 * n)
+        .map(|k| {
+            let r = if k % 2 == 0 {
+                star.outer_radius
+            } else {
+                star.inner_radius
+            };
+            let angle = k as f64 * PI / n as f64;
+            star.center + r * (angle.cos() * a + angle.sin() * b)
+        })
+        .collect()
+}
+
+/// The six faces of the axis-aligned box between `min` and `max`, each
+/// counter-clockwise seen from outside.
+pub fn box_outlines(min: DVec3, max: DVec3) -> [[DVec3; 4]; 6] {
     let corner = |i: u32| {
         DVec3::new(
             if i & 1 == 0 { min.x } else { max.x },
@@ -32,8 +79,7 @@ pub fn cuboid(min: DVec3, max: DVec3) -> Triangulated {
             if i & 4 == 0 { min.z } else { max.z },
         )
     };
-    // Each face as corner indices (bit 0 = x, bit 1 = y, bit 2 = z),
-    // counter-clockwise seen from outside.
+    // Each face as corner indices (bit 0 = x, bit 1 = y, bit 2 = z).
     const FACES: [[u32; 4]; 6] = [
         [0, 4, 6, 2], // −x
         [1, 3, 7, 5], // +x
@@ -42,213 +88,83 @@ pub fn cuboid(min: DVec3, max: DVec3) -> Triangulated {
         [0, 2, 3, 1], // −z
         [4, 5, 7, 6], // +z
     ];
-    Triangulated {
-        positions: (0..8).map(corner).collect(),
-        triangles: FACES
-            .iter()
-            .flat_map(|[a, b, c, d]| [[*a, *b, *c], [*a, *c, *d]])
-            .collect(),
-    }
+    FACES.map(|face| face.map(corner))
 }
 
-/// Why a polygon could not be triangulated.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum TriangulationError {
-    /// Fewer than three vertices.
-    #[error("a polygon needs at least 3 vertices, got {0}")]
-    TooFewVertices(usize),
-    /// The vertices enclose no area.
-    #[error("the polygon has zero area")]
-    ZeroArea,
-    /// No ear could be cut: the outline crosses itself.
-    #[error("the polygon's outline crosses itself")]
-    SelfIntersecting,
-}
-
-/// Triangulates a simple planar polygon (convex or not) by ear clipping.
-/// The triangles keep the polygon's orientation (counter-clockwise seen
-/// from the side its Newell normal points to).
-pub fn triangulate_polygon(vertices: &[DVec3]) -> Result<Vec<[u32; 3]>, TriangulationError> {
-    if vertices.len() < 3 {
-        return Err(TriangulationError::TooFewVertices(vertices.len()));
-    }
-    let normal = newell_normal(vertices);
-    if normal.length_squared() == 0.0 || !normal.is_finite() {
-        return Err(TriangulationError::ZeroArea);
-    }
-    let flat = project_counter_clockwise(vertices, normal);
-    let triangles = ear_clip(&flat)?;
-    // A simple polygon is covered exactly once: the triangles' areas add
-    // up to the polygon's. A self-intersecting outline leaves a mismatch.
-    let covered: f64 = triangles
-        .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|i| flat[i as usize]);
-            cross(a, b, c)
-        })
-        .sum();
-    let enclosed: f64 = (0..flat.len())
-        .map(|i| flat[i].perp_dot(flat[(i + 1) % flat.len()]))
-        .sum();
-    if (covered - enclosed).abs() > AREA_MISMATCH_TOLERANCE * enclosed.abs() {
-        return Err(TriangulationError::SelfIntersecting);
-    }
-    Ok(triangles)
-}
-
-/// Relative difference between the triangles' total area and the polygon's
-/// signed area beyond which the outline must cross itself (rounding in
-/// these sums is ~1e-15 relative).
-const AREA_MISMATCH_TOLERANCE: f64 = 1e-9;
-
-/// Projects onto the plane of the two axes other than the normal's dominant
-/// one, so that the polygon runs counter-clockwise in 2-D.
-fn project_counter_clockwise(vertices: &[DVec3], normal: DVec3) -> Vec<DVec2> {
-    let a = normal.abs();
-    let (drop, sign) = if a.x >= a.y && a.x >= a.z {
-        (0, normal.x)
-    } else if a.y >= a.z {
-        (1, normal.y)
-    } else {
-        (2, normal.z)
+/// Convex outlines as one mesh, each fanned from its first vertex.
+pub fn convex_mesh<const N: usize>(outlines: &[[DVec3; N]]) -> Triangulated {
+    let mut mesh = Triangulated {
+        positions: Vec::with_capacity(N * outlines.len()),
+        triangles: Vec::with_capacity(N.saturating_sub(2) * outlines.len()),
     };
-    // Keep the two remaining axes in cyclic order (x→y→z→x) so that the
-    // 2-D orientation equals the 3-D one seen from +axis; flip for −axis.
-    let (i, j) = ((drop + 1) % 3, (drop + 2) % 3);
-    vertices
-        .iter()
-        .map(|v| {
-            let p = DVec2::new(v[i], v[j]);
-            if sign < 0.0 {
-                DVec2::new(p.x, -p.y)
-            } else {
-                p
-            }
-        })
-        .collect()
-}
-
-fn cross(o: DVec2, a: DVec2, b: DVec2) -> f64 {
-    (a - o).perp_dot(b - o)
-}
-
-/// Standard ear clipping on a counter-clockwise 2-D polygon, O(m³).
-fn ear_clip(points: &[DVec2]) -> Result<Vec<[u32; 3]>, TriangulationError> {
-    let scale = points
-        .iter()
-        .fold(0.0_f64, |s, p| s.max(p.abs().max_element()));
-    // An ear whose doubled area is below this (relative to the polygon's
-    // size squared) is a collinear vertex: removed without a triangle.
-    let collinear = 1e-14 * scale * scale;
-    let mut remaining: Vec<usize> = (0..points.len()).collect();
-    let mut triangles = Vec::with_capacity(points.len().saturating_sub(2));
-    while remaining.len() > 3 {
-        let m = remaining.len();
-        let corner = |k: usize| {
-            let (a, b, c) = (
-                remaining[(k + m - 1) % m],
-                remaining[k],
-                remaining[(k + 1) % m],
-            );
-            (a, b, c, cross(points[a], points[b], points[c]))
-        };
-        let ear = (0..m).find(|&k| {
-            let (a, b, c, area) = corner(k);
-            area > collinear
-                && remaining.iter().all(|&q| {
-                    q == a
-                        || q == b
-                        || q == c
-                        || !inside_triangle(points[q], points[a], points[b], points[c])
-                })
-        });
-        match ear {
-            Some(k) => {
-                let (a, b, c, _) = corner(k);
-                triangles.push([a as u32, b as u32, c as u32]);
-                remaining.remove(k);
-            }
-            None => match (0..m).find(|&k| corner(k).3.abs() <= collinear) {
-                Some(k) => {
-                    remaining.remove(k);
-                }
-                None => return Err(TriangulationError::SelfIntersecting),
-            },
+    for outline in outlines {
+        let first = mesh.positions.len() as u32;
+        mesh.positions.extend_from_slice(outline);
+        for k in 1..N.saturating_sub(1) as u32 {
+            mesh.triangles.push([first, first + k, first + k + 1]);
         }
     }
-    let (a, b, c) = (remaining[0], remaining[1], remaining[2]);
-    if cross(points[a], points[b], points[c]) > collinear {
-        triangles.push([a as u32, b as u32, c as u32]);
-    }
-    if triangles.is_empty() {
-        return Err(TriangulationError::ZeroArea);
-    }
-    Ok(triangles)
+    mesh
 }
 
-/// Closed test: points on an edge count as inside (so reflex vertices
-/// touching an ear's edge block it).
-fn inside_triangle(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> bool {
-    cross(a, b, p) >= 0.0 && cross(b, c, p) >= 0.0 && cross(c, a, p) >= 0.0
+/// The parallelogram of [`quad_outline`] as two triangles; its front
+/// normal is `u × v`.
+pub fn quad(origin: DVec3, u: DVec3, v: DVec3) -> Triangulated {
+    convex_mesh(&[quad_outline(origin, u, v)])
+}
+
+/// The box between `min` and `max`, faces outward.
+pub fn cuboid(min: DVec3, max: DVec3) -> Triangulated {
+    convex_mesh(&box_outlines(min, max))
+}
+
+/// A validated polygon's triangles, from the kernel's triangulation
+/// ([`PolygonLight::triangles`]), three vertices per triangle.
+pub fn polygon_mesh(polygon: &PolygonLight) -> Triangulated {
+    let triangles = polygon.triangles();
+    Triangulated {
+        positions: triangles.iter().flat_map(|t| [t.a, t.b, t.c]).collect(),
+        triangles: (0..triangles.len() as u32)
+            .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+            .collect(),
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f64::consts::PI;
 
-    fn area(vertices: &[DVec3], triangles: &[[u32; 3]]) -> DVec3 {
-        triangles
+    fn vector_area(mesh: &Triangulated) -> DVec3 {
+        mesh.triangles
             .iter()
             .map(|t| {
-                let [a, b, c] = t.map(|i| vertices[i as usize]);
+                let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
                 0.5 * (b - a).cross(c - a)
             })
             .sum()
     }
 
-    fn star(points: usize, outer: f64, inner: f64) -> Vec<DVec3> {
-        (0..2 * points)
-            .map(|k| {
-                let r = if k % 2 == 0 { outer } else { inner };
-                let a = k as f64 * PI / points as f64;
-                // In the x–z plane, counter-clockwise seen from −y.
-                DVec3::new(r * a.cos(), 3.0, -r * a.sin())
-            })
-            .collect()
+    /// Twice the vector area of a closed outline (the shoelace formula in
+    /// 3-D), independent of any triangulation.
+    fn outline_area(outline: &[DVec3]) -> DVec3 {
+        let m = outline.len();
+        (0..m)
+            .map(|i| 0.5 * outline[i].cross(outline[(i + 1) % m]))
+            .sum()
     }
 
     #[test]
-    fn star_triangulation_covers_its_area_with_its_orientation() {
-        let v = star(5, 1.0, 0.4);
-        let triangles = triangulate_polygon(&v).unwrap();
-        assert_eq!(triangles.len(), v.len() - 2);
-        let expected = 0.5 * newell_normal(&v);
-        let got = area(&v, &triangles);
-        assert!((got - expected).length() < 1e-12, "{got} vs {expected}");
-        // Every triangle faces the same way as the polygon.
-        for t in &triangles {
-            let [a, b, c] = t.map(|i| v[i as usize]);
-            assert!((b - a).cross(c - a).dot(expected) > 0.0);
-        }
+    fn quad_faces_u_cross_v() {
+        let (u, v) = (DVec3::new(2.0, 0.0, 0.0), DVec3::new(0.0, 0.0, -3.0));
+        let mesh = quad(DVec3::ONE, u, v);
+        assert_eq!(mesh.triangles.len(), 2);
+        assert!((vector_area(&mesh) - u.cross(v)).length() < 1e-12);
     }
 
     #[test]
-    fn collinear_vertex_is_skipped() {
-        let v = [
-            DVec3::ZERO,
-            DVec3::new(0.5, 0.0, 0.0),
-            DVec3::X,
-            DVec3::new(1.0, 1.0, 0.0),
-            DVec3::Y,
-        ];
-        let triangles = triangulate_polygon(&v).unwrap();
-        assert!((area(&v, &triangles) - DVec3::new(0.0, 0.0, 1.0)).length() < 1e-15);
-    }
-
-    #[test]
-    fn box_has_outward_faces_and_unit_volume() {
-        let b = cuboid(DVec3::ZERO, DVec3::ONE);
+    fn box_has_outward_faces_and_its_volume() {
+        let b = cuboid(DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0));
+        assert_eq!(b.triangles.len(), 12);
         // Divergence theorem: volume = (1/3) Σ centroid · area-vector.
         let volume: f64 = b
             .triangles
@@ -258,29 +174,29 @@ mod tests {
                 (p + q + r).dot((q - p).cross(r - p)) / 18.0
             })
             .sum();
-        assert!((volume - 1.0).abs() < 1e-12);
+        assert!((volume - 6.0).abs() < 1e-12, "{volume}");
     }
 
     #[test]
-    fn bad_polygons_are_rejected() {
-        assert_eq!(
-            triangulate_polygon(&[DVec3::ZERO, DVec3::X]),
-            Err(TriangulationError::TooFewVertices(2))
-        );
-        assert_eq!(
-            triangulate_polygon(&[DVec3::ZERO, DVec3::X, DVec3::X * 2.0]),
-            Err(TriangulationError::ZeroArea)
-        );
-        // A bow tie: its outline crosses itself.
-        let bow = [
-            DVec3::ZERO,
-            DVec3::new(2.0, 1.0, 0.0),
-            DVec3::new(2.0, 0.0, 0.0),
-            DVec3::new(0.0, 2.0, 0.0),
-        ];
-        assert_eq!(
-            triangulate_polygon(&bow),
-            Err(TriangulationError::SelfIntersecting)
-        );
+    fn star_is_counter_clockwise_about_its_normal_with_its_area() {
+        let star = StarShape {
+            center: DVec3::new(0.0, 3.0, 0.0),
+            normal: DVec3::NEG_Y,
+            toward: DVec3::X,
+            points: 5,
+            outer_radius: 1.0,
+            inner_radius: 0.4,
+        };
+        let outline = star_outline(&star);
+        assert_eq!(outline.len(), 10);
+        assert!((outline[0] - DVec3::new(1.0, 3.0, 0.0)).length() < 1e-15);
+        // 2n triangles (centre, corner k, corner k+1), each of area
+        // ½ r_o r_i sin(π/n).
+        let expected = 10.0 * 0.5 * 0.4 * (PI / 5.0).sin();
+        let area = outline_area(&outline);
+        assert!((area.dot(star.normal) - expected).abs() < 1e-12, "{area}");
+        // The kernel's triangles cover the same vector area.
+        let mesh = polygon_mesh(&PolygonLight::new(outline).unwrap());
+        assert!((vector_area(&mesh) - area).length() < 1e-12);
     }
 }

@@ -16,6 +16,7 @@ use glam::{DVec3, Vec3A};
 use rayon::prelude::*;
 
 use crate::accel::{Accel, Hit, Surface};
+use crate::camera::Resolution;
 use crate::error::RenderError;
 use crate::sampling::{pixel_offsets, Offset};
 use crate::scene::Scene;
@@ -54,11 +55,9 @@ impl RenderSettings {
     }
 
     fn validate(&self) -> Result<(), RenderError> {
-        crate::load::resolution(self.width, self.height).map_err(|reason| {
-            RenderError::Setting {
-                setting: "width/height",
-                reason,
-            }
+        Resolution::new(self.width, self.height).map_err(|e| RenderError::Setting {
+            setting: "width/height",
+            reason: e.to_string(),
         })?;
         if !(1..=MAX_SPP).contains(&self.spp) {
             return Err(RenderError::Setting {

@@ -1,67 +1,16 @@
-//! The scene model: camera, materials, meshes and polygonal lights.
+//! The scene model: camera, materials, meshes and polygonal lights, and
+//! reading it from a scene file (the tables are checked in
+//! [`crate::load`], which returns the parts assembled here).
 
 use std::path::{Path, PathBuf};
 
-use arealight::PolygonLight;
-use glam::DVec3;
-
-use crate::camera::Camera;
+use crate::camera::{Camera, Resolution};
 use crate::error::{SceneError, SceneErrorCause};
-use crate::load;
+use crate::light::Light;
+use crate::load::{self, SceneDefaults};
+use crate::material::Material;
 use crate::mesh::Mesh;
 use crate::source::{Directory, FileSource};
-
-/// Image size in pixels.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Resolution {
-    /// Width in pixels.
-    pub width: u32,
-    /// Height in pixels.
-    pub height: u32,
-}
-
-/// A material of the paper's model (Tanaka–Takahashi 1991, eq. 9–11):
-/// `I_r = k_d R_d L · D + k_s R_s L · S`, with `k_d + k_s = 1`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Material {
-    /// Name (the scene's table key, or `file:newmtl` for MTL materials).
-    pub name: String,
-    /// Diffuse reflectance R_d (linear RGB).
-    pub diffuse: DVec3,
-    /// Specular reflectance R_s (linear RGB).
-    pub specular: DVec3,
-    /// Diffuse fraction k_d.
-    pub kd: f64,
-    /// Specular fraction k_s = 1 − k_d.
-    pub ks: f64,
-    /// Phong exponent n ≥ 0.
-    pub exponent: f64,
-}
-
-/// A planar polygonal light of constant radiance, emitting from its front
-/// face (Tanaka–Takahashi 1991, §2: a perfectly diffuse emitter).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Light {
-    /// Name for messages.
-    pub name: String,
-    /// The validated polygon (counter-clockwise seen from the front).
-    pub polygon: PolygonLight,
-    /// Radiance L (linear RGB).
-    pub radiance: DVec3,
-    /// Whether camera rays see the light (its front face shows L).
-    pub visible: bool,
-    /// Triangulation of `polygon.vertices()`, for ray casting the emitter.
-    pub triangles: Vec<[u32; 3]>,
-}
-
-/// Render settings a scene file may suggest; the command line overrides them.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SceneDefaults {
-    /// Samples per pixel.
-    pub spp: Option<u32>,
-    /// Exposure in stops for 8-bit output.
-    pub exposure: Option<f64>,
-}
 
 /// A loaded, validated scene.
 #[derive(Debug, Clone)]
@@ -118,7 +67,16 @@ impl Scene {
         name: &Path,
         source: &dyn FileSource,
     ) -> Result<Self, SceneError> {
-        load::load(text, name, source)
+        let parts = load::load(text, name, source)?;
+        Ok(Self {
+            file: name.to_path_buf(),
+            camera: parts.camera,
+            resolution: parts.resolution,
+            defaults: parts.defaults,
+            materials: parts.materials,
+            meshes: parts.meshes,
+            lights: parts.lights,
+        })
     }
 
     /// Number of triangles over all meshes.

@@ -127,6 +127,38 @@ fn non_planar_lights_are_rejected() {
     );
 }
 
+/// An uneven bow tie in the plane y = 2: edges 0 (v0→v1) and 2 (v2→v3)
+/// cross. Its Newell area is not zero, so only a simplicity check can
+/// refuse it.
+const BOW_TIE: &str = "[[0.0, 2.0, 0.0], [2.0, 2.0, 1.0], [2.0, 2.0, 0.0], [0.0, 2.0, 2.0]]";
+
+#[test]
+#[ignore = "needs PolygonLight's simplicity check, added on the kernel's side of this change"]
+fn self_intersecting_lights_and_polygons_are_rejected() {
+    // A light: the scene error names the file, line and field, and the
+    // kernel's error the crossing.
+    let text = GOOD.replace(
+        "type = \"quad\"\nradiance = [3.0, 3.0, 3.0]\norigin = [-0.5, 2.0, -0.5]\nedge_u = [1.0, 0.0, 0.0]\nedge_v = [0.0, 0.0, 1.0]",
+        &format!("radiance = [3.0, 3.0, 3.0]\nvertices = {BOW_TIE}"),
+    );
+    let error = expect_error(
+        &text,
+        line_of(&text, "vertices = "),
+        &["lights[0].vertices", "self-intersecting"],
+    );
+    assert!(matches!(*error.cause, SceneErrorCause::Light(_)), "{error}");
+    // A polygon object, by the same rule.
+    let text = format!(
+        "{GOOD}\n[[objects]]\ntype = \"polygon\"\nmaterial = \"grey\"\nvertices = {BOW_TIE}\n"
+    );
+    let error = expect_error(
+        &text,
+        line_of(&text, BOW_TIE),
+        &["objects[1].vertices", "self-intersecting"],
+    );
+    assert!(matches!(*error.cause, SceneErrorCause::Light(_)), "{error}");
+}
+
 #[test]
 fn zero_size_images_are_rejected() {
     let text = GOOD.replace("resolution = [32, 24]", "resolution = [0, 24]");
@@ -314,7 +346,19 @@ fn boxes_polygons_and_transforms_build_meshes() {
         "{hi}"
     );
     let polygon = &scene.meshes[2];
-    assert_eq!(polygon.triangles.len(), 3);
+    // The kernel's triangulation covers the outline's area, 3 (shoelace);
+    // vertex (1, 1) lies on the diagonal from (2, 0) to (0, 2), so no
+    // triangle needs it.
+    let area: f64 = polygon
+        .triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| polygon.positions[i as usize]);
+            0.5 * (b - a).cross(c - a).length()
+        })
+        .sum();
+    assert!((area - 3.0).abs() < 1e-12, "{area}");
+    assert!(polygon.triangles.len() <= 3);
     // Rotated 90° about x: the polygon's y becomes z.
     assert!(polygon.positions.iter().all(|p| p.y.abs() < 1e-12));
     // A box with max ≤ min is named.
