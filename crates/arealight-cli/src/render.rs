@@ -22,7 +22,8 @@ pub struct SettingsArgs {
     /// Image height in pixels (width follows the scene's aspect unless given).
     #[arg(long)]
     pub height: Option<u32>,
-    /// Samples per pixel on a fixed stratified pattern (k² gives a k×k grid).
+    /// Samples per pixel, on a per-pixel scrambled Sobol' pattern (the same
+    /// bits whatever the thread count; 1 is the pixel centre).
     #[arg(long)]
     pub spp: Option<u32>,
     /// Worker threads (default: all cores). The image does not depend on it.

@@ -8,9 +8,9 @@
 //! * [`Scene`]: camera, materials (the paper's `k_d R_d D + k_s R_s S`
 //!   model), meshes (built-in primitives, OBJ/MTL, Bézier patches) and
 //!   lights, read from a TOML file (format in `scenes/README.md`);
-//! * [`render()`]: primary visibility through an `obvhs` BVH with a watertight
-//!   triangle test, a fixed stratified sub-pixel pattern, and the kernel at
-//!   every hit;
+//! * [`render()`]: primary visibility through an `obvhs` BVH with a
+//!   watertight triangle test, a per-pixel scrambled Sobol' sub-pixel
+//!   pattern, and the kernel at every hit;
 //! * [`write_png`] / [`write_exr`]: atomic image output;
 //! * [`paper`]: the paper's figures as built-in scenes.
 //!

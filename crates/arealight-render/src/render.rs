@@ -1,7 +1,7 @@
 //! Primary visibility, shading with the exact kernel, and the film.
 //!
-//! For every pixel the camera casts one ray per sub-pixel offset
-//! ([`crate::sampling`]); at a surface hit the radiance toward the camera is
+//! For every pixel the camera casts one ray per sub-pixel sample (a
+//! per-pixel scrambled Sobol' pattern, [`crate::sampling`]); at a surface hit the radiance toward the camera is
 //! `Σ_lights L · (k_d R_d D + k_s R_s S)` (Tanaka–Takahashi 1991, eq. 9–11)
 //! with D and S from [`arealight::Kernel`]; a hit on a light's front face
 //! shows its radiance. The model has no shadows (§4.6 leaves them to
@@ -18,7 +18,7 @@ use rayon::prelude::*;
 use crate::accel::{Accel, Hit, Surface};
 use crate::camera::Resolution;
 use crate::error::RenderError;
-use crate::sampling::{pixel_offsets, Offset};
+use crate::sampling::PixelPattern;
 use crate::scene::Scene;
 
 /// Largest accepted samples per pixel.
@@ -31,7 +31,8 @@ pub struct RenderSettings {
     pub width: u32,
     /// Image height in pixels.
     pub height: u32,
-    /// Samples per pixel, on the fixed stratified pattern.
+    /// Samples per pixel, on the per-pixel scrambled Sobol' pattern
+    /// ([`crate::sampling`]).
     pub spp: u32,
     /// Worker threads; 0 uses every core.
     pub threads: usize,
@@ -199,7 +200,6 @@ pub struct Renderer<'s> {
     /// For each material, its kernel in `kernels` (`None` when `k_s = 0`
     /// and the method is analytic).
     material_kernel: Vec<Option<usize>>,
-    offsets: Vec<Offset>,
 }
 
 /// Renders `scene`; `progress` is called after every row, from any thread.
@@ -249,7 +249,6 @@ impl<'s> Renderer<'s> {
             accel: Accel::build(scene),
             kernels,
             material_kernel,
-            offsets: pixel_offsets(settings.spp),
         })
     }
 
@@ -342,33 +341,46 @@ impl<'s> Renderer<'s> {
         radiance
     }
 
+    /// The radiance toward the camera along the ray through film point
+    /// `(x, y)` (in pixels, continuous; `(0, 0)` the image's top-left
+    /// corner).
+    pub fn radiance(&self, x: f64, y: f64) -> Radiance {
+        self.sample(x, y, &mut RenderStats::default())
+    }
+
+    /// [`Renderer::radiance`], counting the work in `stats`.
+    fn sample(&self, x: f64, y: f64, stats: &mut RenderStats) -> Radiance {
+        stats.rays += 1;
+        match self.trace(x, y) {
+            Visible::Background => Radiance::default(),
+            Visible::Light { light, front } => Radiance {
+                emission: if front {
+                    self.scene.lights[light].radiance
+                } else {
+                    DVec3::ZERO
+                },
+                ..Radiance::default()
+            },
+            Visible::Surface(point) => {
+                stats.shading_points += 1;
+                stats.evaluations += self.scene.lights.len() as u64;
+                self.shade(&point)
+            }
+        }
+    }
+
     /// The mean radiance over the pixel's samples, and the work done.
     pub fn pixel(&self, x: u32, y: u32) -> PixelValue {
         let mut sum = Radiance::default();
         let mut stats = RenderStats::default();
-        for offset in &self.offsets {
-            stats.rays += 1;
-            let sample = match self.trace(x as f64 + offset.x, y as f64 + offset.y) {
-                Visible::Background => Radiance::default(),
-                Visible::Light { light, front } => Radiance {
-                    emission: if front {
-                        self.scene.lights[light].radiance
-                    } else {
-                        DVec3::ZERO
-                    },
-                    ..Radiance::default()
-                },
-                Visible::Surface(point) => {
-                    stats.shading_points += 1;
-                    stats.evaluations += self.scene.lights.len() as u64;
-                    self.shade(&point)
-                }
-            };
+        let pattern = PixelPattern::new(x, y, self.settings.spp);
+        for offset in pattern.offsets() {
+            let sample = self.sample(f64::from(x) + offset.x, f64::from(y) + offset.y, &mut stats);
             sum.diffuse += sample.diffuse;
             sum.specular += sample.specular;
             sum.emission += sample.emission;
         }
-        let k = 1.0 / self.offsets.len() as f64;
+        let k = 1.0 / f64::from(pattern.len());
         let mean = Radiance {
             diffuse: sum.diffuse * k,
             specular: sum.specular * k,
@@ -380,10 +392,55 @@ impl<'s> Renderer<'s> {
         }
     }
 
+    /// Casts the camera rays of one pixel (its samples) and shades
+    /// nothing: the counts, with `shading_points` the rays that hit a
+    /// surface and no kernel evaluations.
+    pub fn cast_pixel(&self, x: u32, y: u32) -> RenderStats {
+        let pattern = PixelPattern::new(x, y, self.settings.spp);
+        let mut stats = RenderStats::default();
+        for offset in pattern.offsets() {
+            stats.rays += 1;
+            let seen = self.trace(f64::from(x) + offset.x, f64::from(y) + offset.y);
+            stats.shading_points += u64::from(matches!(seen, Visible::Surface(_)));
+        }
+        stats
+    }
+
     /// Renders the whole image, in parallel over rows.
     pub fn render(&self, progress: &(dyn Fn(Progress) + Sync)) -> Result<Rendering, RenderError> {
+        let (rows, stats) = self.in_pool(|| {
+            self.rows(progress, |x, y| {
+                let PixelValue { radiance, stats } = self.pixel(x, y);
+                (radiance, stats)
+            })
+        })?;
+        let (width, height) = (self.settings.width, self.settings.height);
+        let to_f32 = |v: DVec3| [v.x as f32, v.y as f32, v.z as f32];
+        let pixels = rows.iter().flatten();
+        let image = Image {
+            width,
+            height,
+            radiance: pixels.clone().map(|p| to_f32(p.total())).collect(),
+            diffuse: pixels.clone().map(|p| to_f32(p.diffuse)).collect(),
+            specular: pixels.clone().map(|p| to_f32(p.specular)).collect(),
+            emission: pixels.map(|p| to_f32(p.emission)).collect(),
+        };
+        Ok(Rendering { image, stats })
+    }
+
+    /// Casts every pixel's camera rays through the same loop as
+    /// [`Renderer::render`] (rows in parallel, the same samples) and
+    /// shades nothing: the visibility cost every method shares.
+    pub fn cast(&self, progress: &(dyn Fn(Progress) + Sync)) -> Result<RenderStats, RenderError> {
+        let (_, stats) =
+            self.in_pool(|| self.rows(progress, |x, y| ((), self.cast_pixel(x, y))))?;
+        Ok(stats)
+    }
+
+    /// Runs `job` on the settings' thread count (0: rayon's global pool).
+    fn in_pool<R: Send>(&self, job: impl FnOnce() -> R + Send) -> Result<R, RenderError> {
         match self.settings.threads {
-            0 => Ok(self.render_rows(progress)),
+            0 => Ok(job()),
             threads => {
                 let pool = rayon::ThreadPoolBuilder::new()
                     .num_threads(threads)
@@ -392,28 +449,35 @@ impl<'s> Renderer<'s> {
                         threads,
                         reason: e.to_string(),
                     })?;
-                Ok(pool.install(|| self.render_rows(progress)))
+                Ok(pool.install(job))
             }
         }
     }
 
-    fn render_rows(&self, progress: &(dyn Fn(Progress) + Sync)) -> Rendering {
+    /// The render loop: `pixel` for every pixel, rows in parallel, each
+    /// row left to right, `progress` after every row; the pixels row by
+    /// row from the top and the summed counts.
+    fn rows<T: Send>(
+        &self,
+        progress: &(dyn Fn(Progress) + Sync),
+        pixel: impl Fn(u32, u32) -> (T, RenderStats) + Sync,
+    ) -> (Vec<Vec<T>>, RenderStats) {
         let (width, height) = (self.settings.width, self.settings.height);
         let done = AtomicUsize::new(0);
         let rays = AtomicU64::new(0);
         let points = AtomicU64::new(0);
         let evaluations = AtomicU64::new(0);
-        let rows: Vec<Vec<Radiance>> = (0..height)
+        let rows: Vec<Vec<T>> = (0..height)
             .into_par_iter()
             .map(|y| {
                 let mut row_stats = RenderStats::default();
                 let row = (0..width)
                     .map(|x| {
-                        let PixelValue { radiance, stats } = self.pixel(x, y);
+                        let (value, stats) = pixel(x, y);
                         row_stats.rays += stats.rays;
                         row_stats.shading_points += stats.shading_points;
                         row_stats.evaluations += stats.evaluations;
-                        radiance
+                        value
                     })
                     .collect();
                 rays.fetch_add(row_stats.rays, Ordering::Relaxed);
@@ -427,23 +491,11 @@ impl<'s> Renderer<'s> {
                 row
             })
             .collect();
-        let to_f32 = |v: DVec3| [v.x as f32, v.y as f32, v.z as f32];
-        let pixels = rows.iter().flatten();
-        let image = Image {
-            width,
-            height,
-            radiance: pixels.clone().map(|p| to_f32(p.total())).collect(),
-            diffuse: pixels.clone().map(|p| to_f32(p.diffuse)).collect(),
-            specular: pixels.clone().map(|p| to_f32(p.specular)).collect(),
-            emission: pixels.map(|p| to_f32(p.emission)).collect(),
+        let stats = RenderStats {
+            rays: rays.into_inner(),
+            shading_points: points.into_inner(),
+            evaluations: evaluations.into_inner(),
         };
-        Rendering {
-            image,
-            stats: RenderStats {
-                rays: rays.into_inner(),
-                shading_points: points.into_inner(),
-                evaluations: evaluations.into_inner(),
-            },
-        }
+        (rows, stats)
     }
 }

@@ -6,6 +6,7 @@
 //! (Tanaka–Takahashi 1991, eq. 9–11). The renderer's image must agree.
 
 use arealight::{Kernel, Method, PolygonLight, ShadingPoint};
+use arealight_render::sampling::PixelPattern;
 use arealight_render::{render, RenderSettings, Renderer, Scene, Visible};
 use glam::DVec3;
 
@@ -151,7 +152,7 @@ fn one_sample_pixels_equal_the_kernel_at_the_pixel_centre() {
 }
 
 #[test]
-fn four_samples_average_the_kernel_on_a_two_by_two_grid() {
+fn four_samples_average_the_kernel_at_the_pixels_pattern() {
     let scene = scene();
     let reference = Reference::new(&scene);
     let kernel = Kernel::new(20.0, Method::default()).unwrap();
@@ -164,13 +165,21 @@ fn four_samples_average_the_kernel_on_a_two_by_two_grid() {
     let image = render(&scene, &settings, &|_| {}).unwrap().image;
     for (x, y) in [(3u32, 20u32), (16, 18), (28, 22), (10, 12)] {
         let mut sum = DVec3::ZERO;
-        for (ox, oy) in [(0.25, 0.25), (0.75, 0.25), (0.25, 0.75), (0.75, 0.75)] {
+        // The pixel's own samples (a scrambled Sobol' net: one sample per
+        // quadrant).
+        let pattern = PixelPattern::new(x, y, 4);
+        let mut quadrants: Vec<(bool, bool)> = Vec::new();
+        for o in pattern.offsets() {
+            quadrants.push((o.x < 0.5, o.y < 0.5));
             let p = reference
-                .floor_point(x as f64 + ox, y as f64 + oy, 32, 24)
+                .floor_point(x as f64 + o.x, y as f64 + o.y, 32, 24)
                 .unwrap();
             let (d, s) = reference.shade(&kernel, p);
             sum += d + s;
         }
+        quadrants.sort();
+        quadrants.dedup();
+        assert_eq!(quadrants.len(), 4, "pixel ({x}, {y})");
         close(
             image.radiance[image.index(x, y)],
             sum / 4.0,

@@ -6,9 +6,7 @@ use std::time::Instant;
 use anyhow::Context;
 use arealight::Method;
 use arealight_render::compare::{compare, ErrorMetrics};
-use arealight_render::sampling::pixel_offsets;
-use arealight_render::{Image, RenderSettings, Renderer, Scene, Visible};
-use rayon::prelude::*;
+use arealight_render::{Image, RenderSettings, Renderer, Scene};
 use serde::Serialize;
 
 use super::plan::{Family, Plan, MAX_RUNS};
@@ -163,53 +161,20 @@ pub fn measure_prepared(
     })
 }
 
-/// Times casting the primary rays alone, without shading, the same way
-/// the renderer does (every pixel's sub-pixel offsets, rows in parallel):
-/// the cost every method shares. `prepared` (made for `settings`'s image)
-/// only casts: its kernels are not used.
-pub fn measure_visibility(
-    prepared: &Prepared<'_>,
-    settings: &RenderSettings,
-    repeats: Repeats,
-) -> anyhow::Result<Timing> {
+/// Times casting the primary rays alone, without shading, through the
+/// renderer's own loop ([`Renderer::cast`]: every pixel's samples, rows in
+/// parallel): the cost every method shares. `prepared` only casts: its
+/// kernels are not used.
+pub fn measure_visibility(prepared: &Prepared<'_>, repeats: Repeats) -> anyhow::Result<Timing> {
     let Prepared { renderer, setup_s } = prepared;
-    let setup_s = *setup_s;
-    let offsets = pixel_offsets(settings.spp);
-    let cast = || -> u64 {
-        (0..settings.height)
-            .into_par_iter()
-            .map(|y| {
-                let mut hits = 0;
-                for x in 0..settings.width {
-                    for o in &offsets {
-                        let seen = renderer.trace(x as f64 + o.x, y as f64 + o.y);
-                        hits += u64::from(matches!(black_box(seen), Visible::Surface(_)));
-                    }
-                }
-                hits
-            })
-            .sum()
-    };
-    let pool = match settings.threads {
-        0 => None,
-        threads => Some(
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .context("building the thread pool")?,
-        ),
-    };
     let mut runs_s = Vec::new();
     while repeats.again(&runs_s) {
         let started = Instant::now();
-        let hits = match &pool {
-            Some(pool) => pool.install(cast),
-            None => cast(),
-        };
+        let stats = renderer.cast(&|_| {})?;
         runs_s.push(started.elapsed().as_secs_f64());
-        black_box(hits);
+        black_box(stats);
     }
-    Ok(timing(runs_s, setup_s))
+    Ok(timing(runs_s, *setup_s))
 }
 
 /// Times rendering `scene` with Lambert's D alone: every material's S

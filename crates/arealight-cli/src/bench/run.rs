@@ -266,7 +266,7 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
         &reference,
     )?;
     report::say(&report::row_line(&exact_row));
-    let visibility = measure_visibility(&context.chebyshev, &settings, Repeats::of(plan))?;
+    let visibility = measure_visibility(&context.chebyshev, Repeats::of(plan))?;
     report::say(&report::visibility_line(&visibility));
     let diffuse_only = measure_diffuse_only(
         &scene,
