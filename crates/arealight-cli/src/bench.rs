@@ -11,6 +11,7 @@
 //! bench.csv, bench.md and bench.png (error against time) to `--out`.
 
 mod cases;
+mod console;
 mod measure;
 mod plan;
 mod plot;
@@ -25,9 +26,10 @@ use std::time::Instant;
 use anyhow::{bail, Context};
 use arealight::{Kernel, Method};
 
+use arealight_render::{write_bytes, write_srgb_png};
 use cases::Case;
 use plan::Plan;
-use report::{write_atomic, Report};
+use report::Report;
 
 /// Arguments of `arealight bench`.
 #[derive(Debug, clap::Args)]
@@ -57,7 +59,7 @@ pub struct Args {
     #[arg(long)]
     pub threads: Option<usize>,
     /// Absolute error bound on S for the Chebyshev method.
-    #[arg(long, default_value_t = arealight::method::DEFAULT_TOLERANCE, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = arealight::DEFAULT_TOLERANCE, allow_hyphen_values = true)]
     pub tolerance: f64,
     /// Do not extend a baseline past a row when the next one would take
     /// longer than this many times the Chebyshev render...
@@ -161,7 +163,6 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             run::run_case(case, &plan).with_context(|| format!("bench case {}", case.name()))?,
         );
     }
-    let goals = Report::goals(&results);
     let report = Report {
         command: command_line(),
         plan,
@@ -169,11 +170,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         load_average,
         total_s: started.elapsed().as_secs_f64(),
         cases: results,
-        goals,
     };
-    report::say(&report::summary(&report));
+    console::say(&report::summary(&report));
     write_outputs(&report, &args.out)?;
-    report::say(&format!(
+    console::say(&format!(
         "Wrote bench.json, bench.csv, bench.md and bench.png to {}",
         args.out.display()
     ));
@@ -182,10 +182,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
 
 fn write_outputs(report: &Report, out: &std::path::Path) -> anyhow::Result<()> {
     let json = serde_json::to_string_pretty(report).context("serialising the report")?;
-    let png = plot::png(report)?;
-    write_atomic(&out.join("bench.json"), format!("{json}\n").as_bytes())?;
-    write_atomic(&out.join("bench.csv"), report::csv(report).as_bytes())?;
-    write_atomic(&out.join("bench.md"), report::markdown(report).as_bytes())?;
-    write_atomic(&out.join("bench.png"), &png)?;
+    let plot = plot::image(report)?;
+    write_bytes(&out.join("bench.json"), format!("{json}\n").as_bytes())?;
+    write_bytes(&out.join("bench.csv"), report::csv(report).as_bytes())?;
+    write_bytes(&out.join("bench.md"), report::markdown(report).as_bytes())?;
+    write_srgb_png(&out.join("bench.png"), &plot)?;
     Ok(())
 }

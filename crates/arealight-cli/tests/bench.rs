@@ -173,6 +173,13 @@ fn quick_bench_writes_consistent_outputs_with_falling_errors() {
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(stdout.contains("Equal-error speedups"), "{stdout}");
     assert!(stdout.contains("Total bench time"), "{stdout}");
+    // It reports measurements; it does not grade them against targets.
+    assert!(json.get("goals").is_none(), "{}", json["goals"]);
+    for text in [&stdout[..], &md[..]] {
+        for word in ["Targets", "verdict", "NOT met", "required"] {
+            assert!(!text.contains(word), "{word:?} in {text}");
+        }
+    }
     // Only the four outputs are left in the directory (no temporary files).
     let mut files: Vec<String> = std::fs::read_dir(&out)
         .unwrap()

@@ -77,7 +77,10 @@ pub use load::objects::DEFAULT_BEZIER_RESOLUTION;
 pub use load::SceneDefaults;
 pub use material::Material;
 pub use mesh::Mesh;
-pub use output::{write_exr, write_image, write_png, ExrLayers, ImageFormat, OutputOptions};
+pub use output::{
+    write_bytes, write_exr, write_image, write_png, write_srgb_png, ExrLayers, ImageFormat,
+    OutputOptions, SrgbImage,
+};
 pub use render::{
     render, Image, Progress, Radiance, RenderSettings, RenderStats, Renderer, Rendering,
     SurfacePoint, Visible,

@@ -1,6 +1,7 @@
-//! Image files: 8-bit sRGB PNG and linear f32 OpenEXR, written atomically
-//! (a temporary file in the target directory, renamed over the target only
-//! once complete, so a failure never leaves a partial file).
+//! Output files: 8-bit sRGB PNG and linear f32 OpenEXR images, and any
+//! other bytes, all written atomically (a temporary file in the target
+//! directory, renamed over the target only once complete, so a failure
+//! never leaves a partial file).
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -90,9 +91,44 @@ pub fn srgb_bytes(image: &Image, exposure: f64) -> Vec<u8> {
         .collect()
 }
 
+/// 8-bit sRGB RGB pixels, row by row from the top: what a PNG holds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SrgbImage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `3 × width × height` bytes, R, G, B per pixel.
+    pub rgb: Vec<u8>,
+}
+
 /// Writes an 8-bit sRGB PNG (values × 2^exposure, clamped to [0, 1]).
 pub fn write_png(path: &Path, image: &Image, exposure: f64) -> Result<(), OutputError> {
-    let bytes = srgb_bytes(image, exposure);
+    write_srgb_png(
+        path,
+        &SrgbImage {
+            width: image.width,
+            height: image.height,
+            rgb: srgb_bytes(image, exposure),
+        },
+    )
+}
+
+/// Writes 8-bit sRGB pixels as a PNG, atomically: the one PNG encoder of
+/// rendered images and of the bench's plot.
+pub fn write_srgb_png(path: &Path, image: &SrgbImage) -> Result<(), OutputError> {
+    let expected = 3 * image.width as usize * image.height as usize;
+    if image.rgb.len() != expected {
+        return Err(OutputError {
+            path: path.to_path_buf(),
+            cause: OutputErrorCause::Png(format!(
+                "{} bytes for a {}x{} RGB image, expected {expected}",
+                image.rgb.len(),
+                image.width,
+                image.height
+            )),
+        });
+    }
     atomic_write(path, |file| {
         let mut encoder = png::Encoder::new(BufWriter::new(file), image.width, image.height);
         encoder.set_color(png::ColorType::Rgb);
@@ -100,8 +136,15 @@ pub fn write_png(path: &Path, image: &Image, exposure: f64) -> Result<(), Output
         encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
         let png_error = |e: png::EncodingError| OutputErrorCause::Png(e.to_string());
         let mut writer = encoder.write_header().map_err(png_error)?;
-        writer.write_image_data(&bytes).map_err(png_error)?;
+        writer.write_image_data(&image.rgb).map_err(png_error)?;
         writer.finish().map_err(png_error)
+    })
+}
+
+/// Writes `bytes` to `path` atomically (see [`atomic_write`]).
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    atomic_write(path, |file| {
+        file.write_all(bytes).map_err(OutputErrorCause::Io)
     })
 }
 
@@ -275,6 +318,22 @@ mod tests {
             ImageFormat::from_path(Path::new("A.EXR")).unwrap(),
             ImageFormat::Exr
         );
+    }
+
+    #[test]
+    fn bytes_and_wrongly_sized_pixels() {
+        let dir = tempfile::tempdir().unwrap();
+        let text = dir.path().join("a.csv");
+        write_bytes(&text, b"a,b\n").unwrap();
+        assert_eq!(std::fs::read(&text).unwrap(), b"a,b\n");
+        let short = SrgbImage {
+            width: 2,
+            height: 2,
+            rgb: vec![0; 11],
+        };
+        let e = write_srgb_png(&dir.path().join("b.png"), &short).unwrap_err();
+        assert!(e.to_string().contains("expected 12"), "{e}");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 
     #[test]

@@ -51,10 +51,11 @@ pub const MAX_RUNS: u32 = 31;
 
 /// A family is not extended past a row when the next one is predicted
 /// (linearly in K or N from the last row) to take longer than this many
-/// times the Chebyshev render: enough for a measured lower bound to decide
-/// a 100× target whatever the growth factor (×4 at most) leaves as the
-/// last row (400×), with room for the prediction's noise and for the
-/// sharp case's last point-light row (~3 s at the default size).
+/// times the Chebyshev render: the last row then bounds an equal-error
+/// speedup of a few hundred × from below whatever the growth factor
+/// (×4 at most) leaves as the last row, with room for the prediction's
+/// noise and for the sharp case's last point-light row (~3 s at the
+/// default size).
 pub const DEFAULT_MAX_ROW_RATIO: f64 = 600.0;
 
 /// ... or longer than this many seconds, whichever is smaller (keeps the

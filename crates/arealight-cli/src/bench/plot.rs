@@ -6,7 +6,8 @@
 
 use std::sync::OnceLock;
 
-use anyhow::{anyhow, Context};
+use anyhow::anyhow;
+use arealight_render::SrgbImage;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -44,14 +45,15 @@ pub fn register_font() -> anyhow::Result<()> {
     }
 }
 
-/// The plot of `report` as PNG bytes.
-pub fn png(report: &Report) -> anyhow::Result<Vec<u8>> {
+/// The plot of `report`, as 8-bit sRGB pixels (written by the renderer's
+/// PNG encoder, [`arealight_render::write_srgb_png`]).
+pub fn image(report: &Report) -> anyhow::Result<SrgbImage> {
     register_font()?;
     let columns = report.cases.len().max(1) as u32;
     let (width, height) = (PANEL.0 * columns, 2 * PANEL.1 + TITLE_HEIGHT);
     let mut rgb = vec![0u8; width as usize * height as usize * 3];
     draw(report, &mut rgb, (width, height)).map_err(|e| anyhow!("drawing the plot: {e}"))?;
-    encode(&rgb, width, height)
+    Ok(SrgbImage { width, height, rgb })
 }
 
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
@@ -286,18 +288,6 @@ fn significant(v: f64) -> String {
     }
     let decimals = (1.0 - v.log10().floor()).max(0.0) as usize;
     format!("{v:.decimals$}")
-}
-
-/// 8-bit RGB to PNG bytes.
-fn encode(rgb: &[u8], width: u32, height: u32) -> anyhow::Result<Vec<u8>> {
-    let mut bytes = Vec::new();
-    let mut encoder = png::Encoder::new(&mut bytes, width, height);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    let mut writer = encoder.write_header().context("encoding the plot")?;
-    writer.write_image_data(rgb).context("encoding the plot")?;
-    writer.finish().context("encoding the plot")?;
-    Ok(bytes)
 }
 
 #[cfg(test)]

@@ -1,126 +1,14 @@
-//! The bench's outputs: the table on stdout, bench.json, bench.csv and
-//! bench.md, each written atomically.
+//! The bench's report: the summary printed at the end, and the text of
+//! bench.json, bench.csv and bench.md (written atomically by the caller).
+//! It reports what was measured; it sets no targets and gives no verdicts.
 
 use std::fmt::Write as _;
-use std::io::Write as _;
-use std::path::Path;
 
-use anyhow::Context;
 use serde::Serialize;
 
-use super::cases::Case;
-use super::measure::{Row, Timing};
 use super::plan::{Family, Plan, MAX_RUNS, QUALITY_FLOOR};
 use super::run::{CaseResult, Stop};
-use super::speedup::{format_ratio, Equality, Metric, Speedup};
-
-/// A target from the issue that the bench checks.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Goal {
-    /// The case.
-    pub case: Case,
-    /// The baseline.
-    pub family: Family,
-    /// The matched error.
-    pub metric: Metric,
-    /// Its definition of equal.
-    pub equality: Equality,
-    /// The required speedup.
-    pub required: f64,
-    /// Whether the measurement shows it.
-    pub verdict: Verdict,
-    /// What the speedup is.
-    pub speedup: String,
-}
-
-/// Whether a goal is met.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Verdict {
-    /// The measured lower bound is at least the goal.
-    Met,
-    /// The interpolated or extrapolated estimate is, not the measured lower bound.
-    MetByEstimate,
-    /// Neither.
-    NotMet,
-    /// The case was not run.
-    NotMeasured,
-}
-
-impl Verdict {
-    fn of(speedup: &Speedup, required: f64) -> Self {
-        match (speedup.render.at_least, speedup.render.estimate) {
-            (Some(low), _) if low >= required => Verdict::Met,
-            (_, Some(estimate)) if estimate >= required => Verdict::MetByEstimate,
-            _ => Verdict::NotMet,
-        }
-    }
-
-    fn label(self) -> &'static str {
-        match self {
-            Verdict::Met => "met",
-            Verdict::MetByEstimate => "met by the estimate only",
-            Verdict::NotMet => "NOT met",
-            Verdict::NotMeasured => "not measured",
-        }
-    }
-}
-
-/// The issue's targets: over point lights at equal maximum error on Fig. 9
-/// (30×, equal quality as defined with the 1/1000-of-peak floor), over
-/// Monte Carlo at equal RMSE on each scene (100×), judged both with the
-/// floor and strictly.
-pub const GOALS: [(Case, Family, Metric, Equality, f64); 7] = [
-    (
-        Case::Fig9,
-        Family::Points,
-        Metric::MaxAbs,
-        Equality::WithFloor,
-        30.0,
-    ),
-    (
-        Case::Fig9,
-        Family::MonteCarlo,
-        Metric::Rmse,
-        Equality::Strict,
-        100.0,
-    ),
-    (
-        Case::Fig9,
-        Family::MonteCarlo,
-        Metric::Rmse,
-        Equality::WithFloor,
-        100.0,
-    ),
-    (
-        Case::Fig8N64,
-        Family::MonteCarlo,
-        Metric::Rmse,
-        Equality::Strict,
-        100.0,
-    ),
-    (
-        Case::Fig8N64,
-        Family::MonteCarlo,
-        Metric::Rmse,
-        Equality::WithFloor,
-        100.0,
-    ),
-    (
-        Case::Fig8N1000,
-        Family::MonteCarlo,
-        Metric::Rmse,
-        Equality::Strict,
-        100.0,
-    ),
-    (
-        Case::Fig8N1000,
-        Family::MonteCarlo,
-        Metric::Rmse,
-        Equality::WithFloor,
-        100.0,
-    ),
-];
+use super::speedup::format_ratio;
 
 /// The whole run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -137,92 +25,6 @@ pub struct Report {
     pub total_s: f64,
     /// Each case.
     pub cases: Vec<CaseResult>,
-    /// The targets and whether they are met.
-    pub goals: Vec<Goal>,
-}
-
-impl Report {
-    /// The goals' verdicts for `cases`.
-    pub fn goals(cases: &[CaseResult]) -> Vec<Goal> {
-        GOALS
-            .iter()
-            .map(|&(case, family, metric, equality, required)| {
-                let speedup = cases.iter().find(|c| c.case == case).and_then(|c| {
-                    c.speedups.iter().find(|s| {
-                        s.family == family
-                            && s.target.metric == metric
-                            && s.target.equality == equality
-                    })
-                });
-                Goal {
-                    case,
-                    family,
-                    metric,
-                    equality,
-                    required,
-                    verdict: speedup.map_or(Verdict::NotMeasured, |s| Verdict::of(s, required)),
-                    speedup: speedup.map_or_else(|| "-".into(), Speedup::summary),
-                }
-            })
-            .collect()
-    }
-}
-
-/// Prints `text` and a newline on stdout. A closed stdout (the table piped
-/// into `head`) does not stop the bench: the files are still written.
-pub fn say(text: &str) {
-    let mut out = std::io::stdout().lock();
-    let _ = writeln!(out, "{text}").and_then(|()| out.flush());
-}
-
-/// Column titles of the text table.
-pub fn header_line() -> String {
-    format!(
-        "  {:<12} {:>7} {:>10} {:>17} {:>9} {:>10} {:>10} {:>10} {:>10}",
-        "method",
-        "K/N",
-        "time [s]",
-        "min–max [s]",
-        "setup [s]",
-        "RMSE",
-        "max abs",
-        "RMSE/pk",
-        "max/pk"
-    )
-}
-
-/// One row of the text table.
-pub fn row_line(row: &Row) -> String {
-    let t = &row.timing;
-    format!(
-        "  {:<12} {:>7} {:>10.4} {:>8.4}–{:<8.4} {:>9.4} {:>10.3e} {:>10.3e} {:>10.3e} {:>10.3e}",
-        row.family.label(),
-        row.parameter.map_or("-".into(), |k| k.to_string()),
-        t.median_s,
-        t.min_s,
-        t.max_s,
-        t.setup_s,
-        row.rmse,
-        row.max_abs,
-        row.rel_rmse,
-        row.rel_max_abs,
-    )
-}
-
-/// The primary-rays-only line of the text table.
-pub fn visibility_line(t: &Timing) -> String {
-    format!(
-        "  {:<12} {:>7} {:>10.4} {:>8.4}–{:<8.4} {:>9}   (primary rays only, no shading)",
-        "rays only", "-", t.median_s, t.min_s, t.max_s, "-",
-    )
-}
-
-/// The D-alone line of the text table.
-pub fn diffuse_only_line(t: &Timing) -> String {
-    format!(
-        "  {:<12} {:>7} {:>10.4} {:>8.4}–{:<8.4} {:>9.4}   (Lambert's D alone, S not computed)",
-        "D only", "-", t.median_s, t.min_s, t.max_s, t.setup_s,
-    )
 }
 
 /// How a family ended, in words.
@@ -302,20 +104,6 @@ pub fn summary(report: &Report) -> String {
                 stop_text(&run.stop, run.family)
             );
         }
-    }
-    let _ = writeln!(text, "\nTargets:");
-    for goal in &report.goals {
-        let _ = writeln!(
-            text,
-            "  {} over {} at equal {} (≤ {}), ≥ {}: {} ({})",
-            goal.case.name(),
-            goal.family.label(),
-            goal.metric.label(),
-            goal.equality.label(),
-            format_ratio(goal.required),
-            goal.verdict.label(),
-            goal.speedup
-        );
     }
     let _ = writeln!(text, "\nTotal bench time: {:.1} s", report.total_s);
     text
@@ -430,20 +218,6 @@ pub fn markdown(report: &Report) -> String {
     for case in &report.cases {
         case_markdown(&mut md, case);
     }
-    md.push_str("## Targets\n\n| case | baseline | equal | required | verdict | speedup |\n|---|---|---|---|---|---|\n");
-    for g in &report.goals {
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} ≤ {} | ≥ {} | {} | {} |",
-            g.case.name(),
-            g.family.label(),
-            g.metric.label(),
-            g.equality.label(),
-            format_ratio(g.required),
-            g.verdict.label(),
-            g.speedup
-        );
-    }
     md.push_str(&notes(report));
     md
 }
@@ -550,32 +324,4 @@ fn notes(report: &Report) -> String {
          gives an extrapolated estimate, marked as such.\n",
         repeats_text(&report.plan), report.plan.max_row_ratio, report.plan.max_row_seconds
     )
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same
-/// directory, renamed over `path` only once complete.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".bench-").suffix(".partial");
-    // Temporary files are private by default; the outputs are ordinary
-    // files (read-write for all, less the umask).
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        builder.permissions(std::fs::Permissions::from_mode(0o666));
-    }
-    let mut file = builder
-        .tempfile_in(dir)
-        .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
-    file.write_all(bytes)
-        .and_then(|()| file.as_file().sync_all())
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    file.persist(path)
-        .map_err(|e| e.error)
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
 }

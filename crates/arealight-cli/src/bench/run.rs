@@ -6,12 +6,12 @@ use arealight_render::{Image, RenderSettings, Scene};
 use serde::Serialize;
 
 use super::cases::Case;
+use super::console;
 use super::measure::{
     measure, measure_diffuse_only, measure_prepared, measure_visibility, paired_ratio, Prepared,
     Repeats, Row, RowSpec, Timing,
 };
 use super::plan::{Family, Plan, Sequence, QUALITY_FLOOR};
-use super::report;
 use super::speedup::{Equality, Metric, Point, Speedup, Target, Times};
 
 /// The errors a baseline must reach to count as equal in quality to the
@@ -214,7 +214,7 @@ impl Context<'_> {
             lights: self.lights,
         };
         let row = Row::new(what, &measurement, reference)?;
-        report::say(&report::row_line(&row));
+        console::say(&console::row_line(&row));
         Ok(row)
     }
 }
@@ -242,8 +242,8 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
         lights,
         chebyshev: Prepared::new(&scene, &chebyshev_settings)?,
     };
-    report::say(&format!("\n{} — {}", case.name(), case.description()));
-    report::say(&report::header_line());
+    console::say(&format!("\n{} — {}", case.name(), case.description()));
+    console::say(&console::header_line());
     // Step 1: the exact reference, itself a row (of zero error).
     let exact = measure(
         &scene,
@@ -265,16 +265,16 @@ pub fn run_case(case: Case, plan: &Plan) -> anyhow::Result<CaseResult> {
         &exact,
         &reference,
     )?;
-    report::say(&report::row_line(&exact_row));
+    console::say(&console::row_line(&exact_row));
     let visibility = measure_visibility(&context.chebyshev, Repeats::of(plan))?;
-    report::say(&report::visibility_line(&visibility));
+    console::say(&console::visibility_line(&visibility));
     let diffuse_only = measure_diffuse_only(
         &scene,
         &chebyshev_settings,
         Repeats::of(plan),
         Some(&context.chebyshev.renderer),
     )?;
-    report::say(&report::diffuse_only_line(&diffuse_only.timing));
+    console::say(&console::diffuse_only_line(&diffuse_only.timing));
     let peak = peak(&reference);
     // Step 2: the analytic method, and the targets it sets.
     let chebyshev = context.row(Family::Chebyshev, None, &reference)?;
