@@ -29,7 +29,7 @@ pub struct SettingsArgs {
     /// Worker threads (default: all cores). The image does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Shading method: "chebyshev", "chebyshev:TOL", "exact", "points:K" or "mc:N[:SEED]".
+    /// Shading method: "chebyshev", "chebyshev:TOL", "exact", "points:K", "mc:N" or "mc:N:SEED".
     #[arg(long)]
     pub method: Option<String>,
     /// Absolute error bound on S for the Chebyshev method.

@@ -2,8 +2,8 @@
 //!
 //! Every table rejects unknown keys. Fields whose value is checked after
 //! parsing are wrapped in [`Spanned`] so that errors can name their line.
-//! The format is documented in `scenes/README.md`; [`crate::scene`] turns
-//! these tables into a [`crate::Scene`].
+//! The format is documented in `scenes/README.md`; [`crate::load`] checks
+//! these tables and [`crate::Scene`] assembles what it returns.
 
 use std::collections::BTreeMap;
 

@@ -1,6 +1,6 @@
 //! The scene model: camera, materials, meshes and polygonal lights, and
 //! reading it from a scene file (the tables are checked in
-//! [`crate::load`], which returns the parts assembled here).
+//! the crate's `load` module, which returns the parts assembled here).
 
 use std::path::{Path, PathBuf};
 
