@@ -1,10 +1,11 @@
 //! Seconds per image for every paper scene at 1024×768, 1 sample per
-//! pixel, scene load included (the target: Fig. 5 within 1 s on 2 cores).
+//! pixel, scene load included; and the cost of the sub-pixel pattern.
 //! Kernel evaluations per image are printed once per scene, so
 //! evaluations per second follow from the reported time.
 //!
 //! `cargo bench -p arealight-render --bench render`
 
+use arealight_render::sampling::PixelPattern;
 use arealight_render::{paper, render, RenderSettings};
 
 fn main() {
@@ -58,4 +59,16 @@ fn load_only(name: &str) -> usize {
         .load()
         .expect("loads")
         .triangle_count()
+}
+
+/// The sub-pixel pattern alone: 16 scrambled Sobol' samples for each of
+/// 1024 pixels (divide by 16 384 for the time per sample).
+#[divan::bench]
+fn pixel_pattern_16spp_1024_pixels() -> f64 {
+    let mut sum = 0.0;
+    for i in 0..1024u32 {
+        let pattern = PixelPattern::new(divan::black_box(i % 32), i / 32, 16);
+        sum += pattern.offsets().map(|o| o.x + o.y).sum::<f64>();
+    }
+    sum
 }

@@ -160,6 +160,29 @@ fn self_intersecting_lights_and_polygons_are_rejected() {
 }
 
 #[test]
+fn star_lights_need_a_sensible_number_of_points() {
+    let star = |points: u32| {
+        GOOD.replace(
+            "type = \"quad\"\nradiance = [3.0, 3.0, 3.0]\norigin = [-0.5, 2.0, -0.5]\nedge_u = [1.0, 0.0, 0.0]\nedge_v = [0.0, 0.0, 1.0]",
+            &format!(
+                "type = \"star\"\nradiance = [3.0, 3.0, 3.0]\ncenter = [0.0, 2.0, 0.0]\n\
+                 normal = [0.0, -1.0, 0.0]\npoints = {points}\nouter_radius = 0.5\ninner_radius = 0.2"
+            ),
+        )
+    };
+    let scene = load(&star(5)).unwrap();
+    assert_eq!(scene.lights[0].polygon.vertices().len(), 10);
+    for points in [1, 1_000_000] {
+        let text = star(points);
+        expect_error(
+            &text,
+            line_of(&text, "points = "),
+            &["lights[0].points", "2 to 512"],
+        );
+    }
+}
+
+#[test]
 fn zero_size_images_are_rejected() {
     let text = GOOD.replace("resolution = [32, 24]", "resolution = [0, 24]");
     expect_error(

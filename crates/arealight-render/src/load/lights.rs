@@ -13,6 +13,11 @@ use crate::format::{LightDef, LightKind, Vec3};
 use crate::light::Light;
 use crate::primitives::{quad_outline, star_outline, StarShape};
 
+/// Most tips of a star light. Its outline has twice as many vertices,
+/// each an edge of every kernel evaluation; far more is a typing error
+/// (that would allocate without bound), not a luminaire.
+pub const MAX_STAR_POINTS: u32 = 512;
+
 impl Loader<'_> {
     pub(super) fn light(&self, field: &str, def: &Spanned<LightDef>) -> Result<Light> {
         let l = def.get_ref();
@@ -133,11 +138,11 @@ impl Loader<'_> {
                 )
             })?;
         let points = l.points.as_ref().ok_or_else(|| missing("points"))?;
-        if *points.get_ref() < 2 {
+        if !(2..=MAX_STAR_POINTS).contains(points.get_ref()) {
             return Err(self.invalid(
                 points.span(),
                 format!("{field}.points"),
-                "a star needs at least 2 points",
+                format!("a star needs 2 to {MAX_STAR_POINTS} points"),
             ));
         }
         let outer = l
