@@ -7,7 +7,7 @@ use arealight::PolygonLight;
 use glam::DVec3;
 use toml::Spanned;
 
-use super::{span_of, Loader, Result};
+use super::loader::{span_of, Loader, Result};
 use crate::error::{SceneError, SceneErrorCause};
 use crate::format::{LightDef, LightKind, Vec3};
 use crate::light::Light;

@@ -4,7 +4,7 @@ use arealight::MAX_EXPONENT;
 use glam::DVec3;
 use toml::Spanned;
 
-use super::{Loader, Result};
+use super::loader::{Loader, Result};
 use crate::format::{MaterialDef, Vec3};
 use crate::material::Material;
 use crate::obj::MtlMaterial;

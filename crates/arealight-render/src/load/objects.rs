@@ -10,8 +10,8 @@ use arealight::PolygonLight;
 use glam::{DAffine3, DQuat, DVec3, EulerRot};
 use toml::Spanned;
 
+use super::loader::{span_of, Loader, Result};
 use super::materials::mtl_to_material;
-use super::{span_of, Loader, Result};
 use crate::bezier;
 use crate::error::{GeometryError, SceneErrorCause};
 use crate::format::{ObjectDef, ObjectKind, ScaleDef, Vec3};

@@ -3,7 +3,7 @@
 
 use toml::Spanned;
 
-use super::{Loader, Result};
+use super::loader::{Loader, Result};
 use crate::camera::{Camera, CameraError, Resolution};
 use crate::format::{CameraDef, RenderDef};
 
