@@ -72,6 +72,7 @@ pub mod watertight;
 pub use camera::{Camera, Resolution, ResolutionError, MAX_IMAGE_SIDE};
 pub use error::{GeometryError, Location, OutputError, RenderError, SceneError, SceneErrorCause};
 pub use light::Light;
+pub use load::lights::MAX_STAR_POINTS;
 pub use load::materials::ENERGY_SUM_TOLERANCE;
 pub use load::objects::DEFAULT_BEZIER_RESOLUTION;
 pub use load::SceneDefaults;
