@@ -1,0 +1,170 @@
+//! One `arealight query` object, answered by the kernel.
+//!
+//! The schema is the command line's (`arealight query --help`): `point`,
+//! `normal`, `view`, `light`, `exponent`, and optional `method` (default
+//! `chebyshev`) and `tolerance` (Chebyshev only). The reply is
+//! `{"diffuse":D,"specular":S}` or `{"error":"..."}`, with the same
+//! messages as the command line's minus its `line N: ` prefix.
+
+use std::collections::HashMap;
+
+use arealight::{DVec3, Kernel, Method, PolygonLight, Shading, ShadingPoint};
+use serde::Deserialize;
+use serde_json::json;
+
+/// Kernels kept at most; a page sending queries at ever new exponents
+/// starts over rather than growing without bound (a Chebyshev table is
+/// tens of kilobytes).
+const MAX_CACHED_KERNELS: usize = 32;
+
+/// One query.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Query {
+    point: [f64; 3],
+    normal: [f64; 3],
+    view: [f64; 3],
+    light: Vec<[f64; 3]>,
+    exponent: f64,
+    #[serde(default)]
+    method: Option<String>,
+    #[serde(default)]
+    tolerance: Option<f64>,
+}
+
+/// Answers queries, keeping the kernels built for them (building a
+/// Chebyshev table takes milliseconds; queries usually share a few
+/// exponents).
+#[derive(Debug, Default)]
+pub struct QueryEngine {
+    built: HashMap<(u64, String), Kernel>,
+}
+
+impl QueryEngine {
+    /// An engine with no kernels built yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// D and S for one query object in JSON, or the reason it was
+    /// rejected.
+    pub fn shade(&mut self, text: &str) -> Result<Shading, String> {
+        let query: Query =
+            serde_json::from_str(text).map_err(|e| format!("invalid query: {e}"))?;
+        let method = method_of(&query)?;
+        let light = PolygonLight::new(
+            query
+                .light
+                .iter()
+                .map(|&v| DVec3::from(v))
+                .collect::<Vec<_>>(),
+        )
+        .map_err(|e| format!("light: {e}"))?;
+        let point = ShadingPoint::new(
+            DVec3::from(query.point),
+            DVec3::from(query.normal),
+            DVec3::from(query.view),
+        )
+        .map_err(|e| e.to_string())?;
+        let kernel = self.kernel(query.exponent, method)?;
+        Ok(kernel.shade(&light, &point))
+    }
+
+    /// The reply to one query as JSON text: `{"diffuse":D,"specular":S}`
+    /// or `{"error":"..."}`.
+    pub fn reply(&mut self, text: &str) -> String {
+        match self.shade(text) {
+            Ok(s) => json!({ "diffuse": s.diffuse, "specular": s.specular }),
+            Err(message) => json!({ "error": message }),
+        }
+        .to_string()
+    }
+
+    fn kernel(&mut self, exponent: f64, method: Method) -> Result<&Kernel, String> {
+        let key = (exponent.to_bits(), format!("{method:?}"));
+        if !self.built.contains_key(&key) {
+            let kernel = Kernel::new(exponent, method).map_err(|e| e.to_string())?;
+            if self.built.len() >= MAX_CACHED_KERNELS {
+                self.built.clear();
+            }
+            self.built.insert(key.clone(), kernel);
+        }
+        Ok(&self.built[&key])
+    }
+}
+
+/// The method named in the query, with its tolerance.
+fn method_of(query: &Query) -> Result<Method, String> {
+    let name = query.method.as_deref().unwrap_or("chebyshev");
+    let method: Method = name.parse().map_err(|e: arealight::Error| e.to_string())?;
+    match (method, query.tolerance) {
+        (Method::Chebyshev { .. }, Some(tolerance)) => Ok(Method::Chebyshev { tolerance }),
+        (_, None) => Ok(method),
+        (other, Some(_)) => Err(format!(
+            "\"tolerance\" applies to the chebyshev method only, not to {other}"
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const QUAD: &str = "[[-0.5,-0.5,2],[-0.5,0.5,2],[0.5,0.5,2],[0.5,-0.5,2]]";
+
+    fn query(extra: &str) -> String {
+        format!(
+            "{{\"point\":[0,0,0],\"normal\":[0,0,1],\"view\":[0.3,0,1],\"light\":{QUAD},\
+             \"exponent\":64{extra}}}"
+        )
+    }
+
+    #[test]
+    fn answers_match_the_kernel() {
+        let mut engine = QueryEngine::new();
+        let light = PolygonLight::new(vec![
+            DVec3::new(-0.5, -0.5, 2.0),
+            DVec3::new(-0.5, 0.5, 2.0),
+            DVec3::new(0.5, 0.5, 2.0),
+            DVec3::new(0.5, -0.5, 2.0),
+        ])
+        .unwrap();
+        let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::new(0.3, 0.0, 1.0)).unwrap();
+        for (extra, method) in [
+            ("", Method::default()),
+            (",\"method\":\"exact\"", Method::Exact),
+            (",\"method\":\"points:9\"", Method::Points { count: 9 }),
+            (
+                ",\"method\":\"chebyshev\",\"tolerance\":1e-8",
+                Method::Chebyshev { tolerance: 1e-8 },
+            ),
+        ] {
+            let expected = Kernel::new(64.0, method).unwrap().shade(&light, &point);
+            assert_eq!(engine.shade(&query(extra)).unwrap(), expected, "{extra}");
+        }
+    }
+
+    #[test]
+    fn bad_queries_are_errors_naming_the_problem() {
+        let mut engine = QueryEngine::new();
+        for (text, needle) in [
+            ("not json".to_string(), "invalid query"),
+            (query(",\"colour\":1"), "unknown field"),
+            (query(",\"method\":\"simpson\""), "unknown method"),
+            (query(",\"method\":\"exact\",\"tolerance\":1e-3"), "tolerance"),
+            (query("").replace("\"exponent\":64", "\"exponent\":-1"), "exponent"),
+            (query("").replace("[0,0,1]", "[0,0,0]"), "normal"),
+            (
+                query("").replace(QUAD, "[[0,0,2],[1,0,2],[2,0,2]]"),
+                "light",
+            ),
+            (format!("{}\n{}", query(""), query("")), "trailing"),
+        ] {
+            let reply = engine.reply(&text);
+            assert!(
+                reply.starts_with("{\"error\":") && reply.contains(needle),
+                "{text} gave {reply}"
+            );
+        }
+    }
+}
