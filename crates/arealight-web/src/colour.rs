@@ -1,17 +1,37 @@
 //! Display encoding: linear RGB to 8-bit sRGB.
 
-/// The sRGB transfer function (IEC 61966-2-1:1999, §5.2) of a linear
-/// value, clamped to [0, 1], quantised to 8 bits with rounding.
-pub fn srgb_encode_u8(linear: f64) -> u8 {
+use std::sync::OnceLock;
+
+/// The sRGB transfer function (IEC 61966-2-1:1999, §5.2) of a linear value
+/// in [0, 1].
+pub fn srgb_encode(linear: f64) -> f64 {
     // The linear segment below 0.0031308 avoids the power law's infinite
-    // slope at zero; NaN maps to 0 with the clamp's negative branch.
-    let v = if linear.is_nan() { 0.0 } else { linear.clamp(0.0, 1.0) };
-    let encoded = if v <= 0.003_130_8 {
-        12.92 * v
+    // slope at zero.
+    if linear <= 0.003_130_8 {
+        12.92 * linear
     } else {
-        1.055 * v.powf(1.0 / 2.4) - 0.055
-    };
-    (encoded * 255.0).round() as u8
+        1.055 * linear.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// The inverse of [`srgb_encode`] on [0, 1].
+pub fn srgb_decode(encoded: f64) -> f64 {
+    if encoded <= 0.04045 {
+        encoded / 12.92
+    } else {
+        ((encoded + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// `round(255 · srgb_encode(v))` for `v` clamped to [0, 1] (NaN as 0), by
+/// binary search in the linear values where the code steps up, instead of
+/// a power per channel per pixel.
+pub fn srgb_encode_u8(linear: f64) -> u8 {
+    static STEPS: OnceLock<[f64; 255]> = OnceLock::new();
+    // Code k starts where 255 · encode(v) reaches k − 0.5.
+    let steps = STEPS.get_or_init(|| std::array::from_fn(|k| srgb_decode((k as f64 + 0.5) / 255.0)));
+    // NaN fails every comparison: partition_point gives 0.
+    steps.partition_point(|&step| step <= linear) as u8
 }
 
 /// Relative luminance Y of linear sRGB (Rec. 709 primaries, D65; ITU-R
@@ -23,6 +43,27 @@ pub fn luminance([r, g, b]: [f64; 3]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The direct formula the table stands for.
+    fn direct(v: f64) -> u8 {
+        (srgb_encode(v.clamp(0.0, 1.0)) * 255.0).round() as u8
+    }
+
+    #[test]
+    fn table_matches_the_formula() {
+        let mut checked = 0;
+        for i in 0..=200_000 {
+            let v = i as f64 / 200_000.0;
+            // Off the code boundaries, where either side is a rounding.
+            let code = 255.0 * srgb_encode(v);
+            if (code - code.floor() - 0.5).abs() < 1e-9 {
+                continue;
+            }
+            assert_eq!(srgb_encode_u8(v), direct(v), "at {v}");
+            checked += 1;
+        }
+        assert!(checked > 199_000);
+    }
 
     #[test]
     fn srgb_end_points_and_mid_grey() {
@@ -36,10 +77,11 @@ mod tests {
     }
 
     #[test]
-    fn srgb_is_continuous_at_the_knee() {
-        let below = 12.92 * 0.003_130_8;
-        let above = 1.055 * 0.003_130_8f64.powf(1.0 / 2.4) - 0.055;
-        assert!((below - above).abs() < 1e-6);
+    fn srgb_is_continuous_at_the_knee_and_inverts() {
+        assert!((12.92 * 0.003_130_8 - (1.055 * 0.003_130_8f64.powf(1.0 / 2.4) - 0.055)).abs() < 1e-6);
+        for v in [0.0, 0.001, 0.2, 0.5, 0.9, 1.0] {
+            assert!((srgb_decode(srgb_encode(v)) - v).abs() < 1e-12, "{v}");
+        }
     }
 
     #[test]

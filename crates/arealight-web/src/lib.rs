@@ -28,7 +28,7 @@ mod render;
 mod scene;
 mod settings;
 
-pub use colour::{luminance, srgb_encode_u8};
+pub use colour::{luminance, srgb_decode, srgb_encode, srgb_encode_u8};
 pub use error::SettingsError;
 pub use query::QueryEngine;
 pub use render::{DragMode, Progress, Renderer, COARSE_BLOCK};

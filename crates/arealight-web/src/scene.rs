@@ -68,8 +68,8 @@ pub struct Camera {
 impl Default for Camera {
     fn default() -> Self {
         Self::look_at(
-            DVec3::new(0.0, -3.4, 1.25),
-            DVec3::new(0.0, 0.6, 0.55),
+            DVec3::new(0.0, -3.4, 1.6),
+            DVec3::new(0.0, 0.6, 0.45),
             48.0,
         )
     }
