@@ -1,5 +1,5 @@
 // The demo page: loads the arealight kernel (WebAssembly, plain exports),
-// keeps the settings, renders frames a few rows at a time and handles the
+// keeps the settings, renders frames a few pixels at a time and handles the
 // mouse. Exposes window.arealight = { ready, shade, renderFrame, ... }.
 
 const WASM_URL = "arealight_web.wasm";
@@ -11,7 +11,7 @@ const COARSE_AFTER_MS = 60;
 
 let wasm = null; // the module's exports
 let settings = null; // the settings as the module holds them
-let frame = { computeMs: 0, rows: 8, done: true, lastMs: null, progress: null, needsRestart: false };
+let frame = { computeMs: 0, pixels: 1024, done: true, lastMs: null, progress: null, needsRestart: false };
 const encoder = new TextEncoder();
 const decoder = new TextDecoder();
 
@@ -109,11 +109,11 @@ function tick() {
   let done = false;
   do {
     const t0 = performance.now();
-    done = wasm.arealight_step(frame.rows) === 1;
+    done = wasm.arealight_step(frame.pixels) === 1;
     const dt = performance.now() - t0;
     frame.computeMs += dt;
     // Aim at ~3 ms per call so that the budget check is fine-grained.
-    frame.rows = Math.max(1, Math.min(512, Math.round(frame.rows * (dt > 0 ? 3 / dt : 2))));
+    frame.pixels = Math.max(1, Math.min(1 << 20, Math.round(frame.pixels * (dt > 0.5 ? 3 / dt : 2))));
   } while (!done && performance.now() - start < BUDGET_MS);
   frame.progress = JSON.parse(reply());
   draw();
@@ -125,18 +125,20 @@ function tick() {
   if (!done) requestAnimationFrame(tick);
 }
 
-// Renders one whole frame now, at the current settings, and draws it.
+// Renders one whole frame now, at the current settings, and draws it:
+// { ms (the kernel's render, one WebAssembly call), drawMs (to the canvas),
+// width, height }. Synchronous: the page's own loop is the progressive one.
 function renderFrame() {
   if (!wasm) throw new Error("the kernel is not loaded yet (await arealight.ready)");
   const t0 = performance.now();
   wasm.arealight_render_frame();
-  const ms = performance.now() - t0;
+  const t1 = performance.now();
   frame.progress = JSON.parse(reply());
-  frame.lastMs = ms;
+  frame.lastMs = t1 - t0;
   frame.needsRestart = false;
   draw();
   status();
-  return { ms, width: wasm.arealight_width(), height: wasm.arealight_height() };
+  return { ms: t1 - t0, drawMs: performance.now() - t1, width: wasm.arealight_width(), height: wasm.arealight_height() };
 }
 
 function status() {
@@ -146,7 +148,7 @@ function status() {
     const ms = frame.lastMs;
     text = `frame ${ms.toFixed(1)} ms (${(1000 / ms).toFixed(1)} frames/s), ${canvas.width} × ${canvas.height}`;
   } else {
-    const pct = Math.round((100 * p.rows_done) / p.rows_total);
+    const pct = Math.round((100 * p.pixels_done) / p.pixels_total);
     text = `rendering${p.coarse ? " (coarse pass)" : ""}… ${pct} %, ${frame.computeMs.toFixed(0)} ms so far`;
   }
   if (settings.compare !== null) {

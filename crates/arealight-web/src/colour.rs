@@ -29,7 +29,8 @@ pub fn srgb_decode(encoded: f64) -> f64 {
 pub fn srgb_encode_u8(linear: f64) -> u8 {
     static STEPS: OnceLock<[f64; 255]> = OnceLock::new();
     // Code k starts where 255 · encode(v) reaches k − 0.5.
-    let steps = STEPS.get_or_init(|| std::array::from_fn(|k| srgb_decode((k as f64 + 0.5) / 255.0)));
+    let steps =
+        STEPS.get_or_init(|| std::array::from_fn(|k| srgb_decode((k as f64 + 0.5) / 255.0)));
     // NaN fails every comparison: partition_point gives 0.
     steps.partition_point(|&step| step <= linear) as u8
 }
@@ -78,7 +79,9 @@ mod tests {
 
     #[test]
     fn srgb_is_continuous_at_the_knee_and_inverts() {
-        assert!((12.92 * 0.003_130_8 - (1.055 * 0.003_130_8f64.powf(1.0 / 2.4) - 0.055)).abs() < 1e-6);
+        assert!(
+            (12.92 * 0.003_130_8 - (1.055 * 0.003_130_8f64.powf(1.0 / 2.4) - 0.055)).abs() < 1e-6
+        );
         for v in [0.0, 0.001, 0.2, 0.5, 0.9, 1.0] {
             assert!((srgb_decode(srgb_encode(v)) - v).abs() < 1e-12, "{v}");
         }

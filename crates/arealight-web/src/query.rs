@@ -49,8 +49,7 @@ impl QueryEngine {
     /// D and S for one query object in JSON, or the reason it was
     /// rejected.
     pub fn shade(&mut self, text: &str) -> Result<Shading, String> {
-        let query: Query =
-            serde_json::from_str(text).map_err(|e| format!("invalid query: {e}"))?;
+        let query: Query = serde_json::from_str(text).map_err(|e| format!("invalid query: {e}"))?;
         let method = method_of(&query)?;
         let light = PolygonLight::new(
             query
@@ -151,8 +150,14 @@ mod tests {
             ("not json".to_string(), "invalid query"),
             (query(",\"colour\":1"), "unknown field"),
             (query(",\"method\":\"simpson\""), "unknown method"),
-            (query(",\"method\":\"exact\",\"tolerance\":1e-3"), "tolerance"),
-            (query("").replace("\"exponent\":64", "\"exponent\":-1"), "exponent"),
+            (
+                query(",\"method\":\"exact\",\"tolerance\":1e-3"),
+                "tolerance",
+            ),
+            (
+                query("").replace("\"exponent\":64", "\"exponent\":-1"),
+                "exponent",
+            ),
             (query("").replace("[0,0,1]", "[0,0,0]"), "normal"),
             (
                 query("").replace(QUAD, "[[0,0,2],[1,0,2],[2,0,2]]"),

@@ -3,7 +3,7 @@
 //!
 //! A frame is one view, or three side by side when a second method is
 //! set: the first method, the second, and the difference of their
-//! luminance. Frames are rendered a few rows at a time ([`Renderer::step`])
+//! luminance. Frames are rendered a few pixels at a time ([`Renderer::step`])
 //! so that the page stays responsive whatever the method costs; a slow
 //! method can first run a coarse pass (one pixel in 4 × 4, filling its
 //! block) so that something is on screen early.
@@ -58,10 +58,10 @@ pub struct Progress {
     pub done: bool,
     /// The coarse pass is running (the image is blocky).
     pub coarse: bool,
-    /// Rows finished in the current pass.
-    pub rows_done: u32,
-    /// Rows of the current pass.
-    pub rows_total: u32,
+    /// Pixels finished in the current pass (blocks, in the coarse pass).
+    pub pixels_done: u32,
+    /// Pixels (blocks) of the current pass.
+    pub pixels_total: u32,
     /// Largest |D₂ − D₁| over the pixels rendered so far (0 with one
     /// method).
     pub max_diffuse_difference: f64,
@@ -95,7 +95,8 @@ pub struct Renderer {
     kernels: Vec<CachedKernel>,
     rgba: Vec<u8>,
     pass: Pass,
-    next_row: u32,
+    /// The next pixel (block) of the pass, row by row.
+    next: u32,
     max_difference: Shading,
 }
 
@@ -110,7 +111,7 @@ impl Renderer {
             kernels: Vec::new(),
             rgba: Vec::new(),
             pass: Pass::Full,
-            next_row: 0,
+            next: 0,
             max_difference: Shading::default(),
         };
         renderer.configure(settings)?;
@@ -203,30 +204,34 @@ impl Renderer {
     /// Starts the frame over, with a coarse pass first if `coarse`.
     pub fn restart(&mut self, coarse: bool) {
         self.pass = if coarse { Pass::Coarse } else { Pass::Full };
-        self.next_row = 0;
+        self.next = 0;
         self.max_difference = Shading::default();
     }
 
-    /// Renders up to `rows` more rows of the current pass (a coarse row is
-    /// a row of blocks) and says how far the frame is.
-    pub fn step(&mut self, rows: u32) -> Progress {
-        for _ in 0..rows {
-            let total = self.rows_in(self.pass);
-            if self.next_row >= total {
+    /// Renders up to `pixels` more pixels of the current pass (blocks, in
+    /// the coarse pass) and says how far the frame is. Pixels are the unit
+    /// so that a call stays short even when one pixel costs milliseconds.
+    pub fn step(&mut self, pixels: u32) -> Progress {
+        let w = self.settings.width;
+        for _ in 0..pixels {
+            if self.next >= self.units_in(self.pass) {
                 match self.pass {
                     Pass::Coarse => {
                         self.pass = Pass::Full;
-                        self.next_row = 0;
+                        self.next = 0;
                         self.max_difference = Shading::default();
                     }
                     Pass::Full => break,
                 }
             }
             match self.pass {
-                Pass::Coarse => self.render_block_row(self.next_row),
-                Pass::Full => self.render_row(self.next_row),
+                Pass::Coarse => {
+                    let blocks = w.div_ceil(COARSE_BLOCK);
+                    self.render_block(self.next % blocks, self.next / blocks);
+                }
+                Pass::Full => self.render_pixel(self.next % w, self.next / w),
             }
-            self.next_row += 1;
+            self.next += 1;
         }
         self.progress()
     }
@@ -234,47 +239,44 @@ impl Renderer {
     /// Renders the whole frame at full resolution.
     pub fn render_frame(&mut self) -> Progress {
         self.restart(false);
-        self.step(self.height())
+        self.step(self.units_in(Pass::Full))
     }
 
     /// How far the current frame is.
     pub fn progress(&self) -> Progress {
-        let total = self.rows_in(self.pass);
+        let total = self.units_in(self.pass);
         Progress {
-            done: self.pass == Pass::Full && self.next_row >= total,
+            done: self.pass == Pass::Full && self.next >= total,
             coarse: self.pass == Pass::Coarse,
-            rows_done: self.next_row.min(total),
-            rows_total: total,
+            pixels_done: self.next.min(total),
+            pixels_total: total,
             max_diffuse_difference: self.max_difference.diffuse,
             max_specular_difference: self.max_difference.specular,
         }
     }
 
-    fn rows_in(&self, pass: Pass) -> u32 {
-        match pass {
-            Pass::Coarse => self.height().div_ceil(COARSE_BLOCK),
-            Pass::Full => self.height(),
-        }
-    }
-
-    /// One row at full resolution.
-    fn render_row(&mut self, y: u32) {
-        for x in 0..self.settings.width {
-            let pixel = self.shade_pixel(x as f64 + 0.5, y as f64 + 0.5);
-            self.put(x, y, 1, 1, &pixel);
-        }
-    }
-
-    /// One row of blocks of the coarse pass, each shaded at its centre.
-    fn render_block_row(&mut self, row: u32) {
+    /// Pixels (blocks) in a pass of the current frame.
+    fn units_in(&self, pass: Pass) -> u32 {
         let (w, h) = (self.settings.width, self.settings.height);
-        let y = row * COARSE_BLOCK;
-        let bh = COARSE_BLOCK.min(h - y);
-        for x in (0..w).step_by(COARSE_BLOCK as usize) {
-            let bw = COARSE_BLOCK.min(w - x);
-            let pixel = self.shade_pixel(x as f64 + 0.5 * bw as f64, y as f64 + 0.5 * bh as f64);
-            self.put(x, y, bw, bh, &pixel);
+        match pass {
+            Pass::Coarse => w.div_ceil(COARSE_BLOCK) * h.div_ceil(COARSE_BLOCK),
+            Pass::Full => w * h,
         }
+    }
+
+    /// One pixel at full resolution.
+    fn render_pixel(&mut self, x: u32, y: u32) {
+        let pixel = self.shade_pixel(x as f64 + 0.5, y as f64 + 0.5);
+        self.put(x, y, 1, 1, &pixel);
+    }
+
+    /// Block (i, j) of the coarse pass, shaded at its centre.
+    fn render_block(&mut self, i: u32, j: u32) {
+        let (w, h) = (self.settings.width, self.settings.height);
+        let (x, y) = (i * COARSE_BLOCK, j * COARSE_BLOCK);
+        let (bw, bh) = (COARSE_BLOCK.min(w - x), COARSE_BLOCK.min(h - y));
+        let pixel = self.shade_pixel(x as f64 + 0.5 * bw as f64, y as f64 + 0.5 * bh as f64);
+        self.put(x, y, bw, bh, &pixel);
     }
 
     /// Writes the views of one pixel over a `bw` × `bh` block at (x, y) of
@@ -468,18 +470,24 @@ mod tests {
 
     #[test]
     fn coarse_pass_then_full_pass_finish_the_frame() {
-        let mut settings = Settings::default();
-        settings.width = 20;
-        settings.height = 18;
+        let settings = Settings {
+            width: 20,
+            height: 18,
+            ..Settings::default()
+        };
         let mut r = Renderer::new(settings).unwrap();
         r.restart(true);
         let p = r.step(1);
-        assert!(p.coarse && !p.done && p.rows_total == 5);
-        let p = r.step(4 + 18);
-        assert!(p.done && !p.coarse && p.rows_done == 18);
+        assert!(p.coarse && !p.done && p.pixels_total == 5 * 5);
+        let p = r.step(24 + 20 * 18);
+        assert!(p.done && !p.coarse && p.pixels_done == 20 * 18);
         let progressive = r.rgba().to_vec();
         r.render_frame();
-        assert_eq!(r.rgba(), &progressive[..], "the full pass overwrites every pixel");
+        assert_eq!(
+            r.rgba(),
+            &progressive[..],
+            "the full pass overwrites every pixel"
+        );
     }
 
     #[test]

@@ -67,11 +67,7 @@ pub struct Camera {
 
 impl Default for Camera {
     fn default() -> Self {
-        Self::look_at(
-            DVec3::new(0.0, -3.4, 1.6),
-            DVec3::new(0.0, 0.6, 0.45),
-            48.0,
-        )
+        Self::look_at(DVec3::new(0.0, -3.4, 1.6), DVec3::new(0.0, 0.6, 0.45), 48.0)
     }
 }
 
@@ -159,17 +155,19 @@ pub fn hit_room(ray: &Ray) -> Option<SurfaceHit> {
             },
         )
     });
-    let wall = ray.plane(DVec3::new(0.0, WALL_Y, 0.0), DVec3::Y).and_then(|t| {
-        let p = ray.at(t);
-        (p.x.abs() <= ROOM_HALF_WIDTH && (0.0..=WALL_HEIGHT).contains(&p.z)).then_some(
-            SurfaceHit {
-                surface: Surface::Wall,
-                t,
-                point: DVec3::new(p.x, WALL_Y, p.z),
-                normal: DVec3::NEG_Y,
-            },
-        )
-    });
+    let wall = ray
+        .plane(DVec3::new(0.0, WALL_Y, 0.0), DVec3::Y)
+        .and_then(|t| {
+            let p = ray.at(t);
+            (p.x.abs() <= ROOM_HALF_WIDTH && (0.0..=WALL_HEIGHT).contains(&p.z)).then_some(
+                SurfaceHit {
+                    surface: Surface::Wall,
+                    t,
+                    point: DVec3::new(p.x, WALL_Y, p.z),
+                    normal: DVec3::NEG_Y,
+                },
+            )
+        });
     match (floor, wall) {
         (Some(f), Some(w)) => Some(if f.t <= w.t { f } else { w }),
         (f, w) => f.or(w),

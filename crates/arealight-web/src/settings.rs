@@ -105,8 +105,8 @@ impl Default for Settings {
                 size: 0.35,
             },
             exponent: 64.0,
-            specular_share: 0.4,
-            light_colour: [12.0, 11.2, 10.0],
+            specular_share: 0.3,
+            light_colour: [10.0, 9.3, 8.3],
             floor_colour: [0.55, 0.5, 0.45],
             wall_colour: [0.4, 0.45, 0.55],
             specular_colour: [1.0, 1.0, 1.0],
@@ -217,15 +217,19 @@ mod tests {
 
     #[test]
     fn bad_fields_are_named() {
-        let mut s = Settings::default();
-        s.width = 3;
+        let s = Settings {
+            width: 3,
+            ..Settings::default()
+        };
         let err = Settings::from_json(&s.to_json()).unwrap_err().to_string();
         assert!(err.contains("width"), "{err}");
         let mut s = Settings::default();
         s.light.size = 0.0;
         let err = Settings::from_json(&s.to_json()).unwrap_err().to_string();
         assert!(err.contains("light.size"), "{err}");
-        let text = Settings::default().to_json().replace("\"exposure\"", "\"exposur\"");
+        let text = Settings::default()
+            .to_json()
+            .replace("\"exposure\"", "\"exposur\"");
         let err = Settings::from_json(&text).unwrap_err().to_string();
         assert!(err.contains("exposur"), "{err}");
     }
