@@ -11,7 +11,7 @@ const COARSE_AFTER_MS = 60;
 
 let wasm = null; // the module's exports
 let settings = null; // the settings as the module holds them
-let frame = { computeMs: 0, pixels: 1024, done: true, lastMs: null, progress: null, needsRestart: false };
+let frame = { computeMs: 0, pixels: 4, done: true, lastMs: null, progress: null, needsRestart: false };
 const encoder = new TextEncoder();
 const decoder = new TextDecoder();
 
@@ -104,6 +104,7 @@ function tick() {
     wasm.arealight_restart(frame.coarse ? 1 : 0);
     frame.needsRestart = false;
     frame.computeMs = 0;
+    frame.pixels = 4; // the method may have changed: start small, then grow
   }
   const start = performance.now();
   let done = false;
@@ -112,10 +113,13 @@ function tick() {
     done = wasm.arealight_step(frame.pixels) === 1;
     const dt = performance.now() - t0;
     frame.computeMs += dt;
-    // Aim at ~3 ms per call so that the budget check is fine-grained.
-    frame.pixels = Math.max(1, Math.min(1 << 20, Math.round(frame.pixels * (dt > 0.5 ? 3 / dt : 2))));
+    frame.progress = JSON.parse(reply());
+    // Aim at ~3 ms per call (a fine-grained budget check): the step counts
+    // pixels that ran the kernel, whose cost is roughly even.
+    if (frame.progress.shaded >= frame.pixels) {
+      frame.pixels = Math.max(1, Math.min(1 << 20, Math.round(frame.pixels * Math.min(2, dt > 0 ? 3 / dt : 2))));
+    }
   } while (!done && performance.now() - start < BUDGET_MS);
-  frame.progress = JSON.parse(reply());
   draw();
   if (done) {
     frame.lastMs = frame.computeMs;
@@ -237,6 +241,11 @@ function values() {
   $("intensity-value").textContent = (10 ** Number($("intensity").value) - 1).toFixed(2);
   $("exposure-value").textContent = `${Number($("exposure").value).toFixed(1)} stops`;
   $("pad-box").hidden = document.querySelector("input[name=shape]:checked").value !== "polygon";
+  // K / N only for the sampling methods.
+  for (const v of ["a", "b"]) {
+    const kind = $(`method-${v}`).value;
+    $(`count-${v}`).parentElement.hidden = kind !== "points" && kind !== "mc";
+  }
   drawPad();
 }
 

@@ -149,12 +149,13 @@ pub extern "C" fn arealight_restart(coarse: u32) {
     with_app(|app| app.renderer().restart(coarse != 0))
 }
 
-/// Renders up to `pixels` more pixels (blocks, in a coarse pass); replies
-/// with the progress as JSON and returns 1 when the frame is done, else 0.
+/// Renders more pixels until `shaded` of them have run the kernel (see
+/// [`Renderer::step`]); replies with the progress as JSON and returns 1
+/// when the frame is done, else 0.
 #[no_mangle]
-pub extern "C" fn arealight_step(pixels: u32) -> u32 {
+pub extern "C" fn arealight_step(shaded: u32) -> u32 {
     with_app(|app| {
-        let progress = app.renderer().step(pixels);
+        let progress = app.renderer().step(shaded);
         app.reply(serde_json::to_string(&progress).unwrap_or_default());
         progress.done as u32
     })

@@ -62,6 +62,8 @@ pub struct Progress {
     pub pixels_done: u32,
     /// Pixels (blocks) of the current pass.
     pub pixels_total: u32,
+    /// Pixels (blocks) that ran the kernel in the last [`Renderer::step`].
+    pub shaded: u32,
     /// Largest |D₂ − D₁| over the pixels rendered so far (0 with one
     /// method).
     pub max_diffuse_difference: f64,
@@ -208,12 +210,16 @@ impl Renderer {
         self.max_difference = Shading::default();
     }
 
-    /// Renders up to `pixels` more pixels of the current pass (blocks, in
-    /// the coarse pass) and says how far the frame is. Pixels are the unit
-    /// so that a call stays short even when one pixel costs milliseconds.
-    pub fn step(&mut self, pixels: u32) -> Progress {
+    /// Renders more pixels of the current pass (blocks, in the coarse
+    /// pass), until `shaded` of them have run the kernel or the frame is
+    /// done, and says how far the frame is. The unit is a shaded pixel, not
+    /// a row: the kernel's cost is what a caller budgets, it varies across
+    /// the image (the background and the light itself cost nearly nothing)
+    /// and one pixel of a slow method can take a millisecond.
+    pub fn step(&mut self, shaded: u32) -> Progress {
         let w = self.settings.width;
-        for _ in 0..pixels {
+        let mut count = 0;
+        while count < shaded.max(1) {
             if self.next >= self.units_in(self.pass) {
                 match self.pass {
                     Pass::Coarse => {
@@ -224,22 +230,26 @@ impl Renderer {
                     Pass::Full => break,
                 }
             }
-            match self.pass {
+            let ran_kernel = match self.pass {
                 Pass::Coarse => {
                     let blocks = w.div_ceil(COARSE_BLOCK);
-                    self.render_block(self.next % blocks, self.next / blocks);
+                    self.render_block(self.next % blocks, self.next / blocks)
                 }
                 Pass::Full => self.render_pixel(self.next % w, self.next / w),
-            }
+            };
+            count += ran_kernel as u32;
             self.next += 1;
         }
-        self.progress()
+        Progress {
+            shaded: count,
+            ..self.progress()
+        }
     }
 
     /// Renders the whole frame at full resolution.
     pub fn render_frame(&mut self) -> Progress {
         self.restart(false);
-        self.step(self.units_in(Pass::Full))
+        self.step(u32::MAX)
     }
 
     /// How far the current frame is.
@@ -250,6 +260,7 @@ impl Renderer {
             coarse: self.pass == Pass::Coarse,
             pixels_done: self.next.min(total),
             pixels_total: total,
+            shaded: 0,
             max_diffuse_difference: self.max_difference.diffuse,
             max_specular_difference: self.max_difference.specular,
         }
@@ -264,19 +275,22 @@ impl Renderer {
         }
     }
 
-    /// One pixel at full resolution.
-    fn render_pixel(&mut self, x: u32, y: u32) {
+    /// One pixel at full resolution; true if it ran the kernel.
+    fn render_pixel(&mut self, x: u32, y: u32) -> bool {
         let pixel = self.shade_pixel(x as f64 + 0.5, y as f64 + 0.5);
         self.put(x, y, 1, 1, &pixel);
+        pixel.shaded
     }
 
-    /// Block (i, j) of the coarse pass, shaded at its centre.
-    fn render_block(&mut self, i: u32, j: u32) {
+    /// Block (i, j) of the coarse pass, shaded at its centre; true if it
+    /// ran the kernel.
+    fn render_block(&mut self, i: u32, j: u32) -> bool {
         let (w, h) = (self.settings.width, self.settings.height);
         let (x, y) = (i * COARSE_BLOCK, j * COARSE_BLOCK);
         let (bw, bh) = (COARSE_BLOCK.min(w - x), COARSE_BLOCK.min(h - y));
         let pixel = self.shade_pixel(x as f64 + 0.5 * bw as f64, y as f64 + 0.5 * bh as f64);
         self.put(x, y, bw, bh, &pixel);
+        pixel.shaded
     }
 
     /// Writes the views of one pixel over a `bw` × `bh` block at (x, y) of
@@ -346,6 +360,7 @@ impl Renderer {
             m.specular = m.specular.max((b.specular - first.specular).abs());
         }
         Pixel {
+            shaded: true,
             first: colour(first),
             second: second.map(colour),
         }
@@ -422,6 +437,8 @@ impl Renderer {
 /// The radiance of one pixel in each view.
 #[derive(Debug, Clone, Copy)]
 struct Pixel {
+    /// The kernel ran for it.
+    shaded: bool,
     first: [f64; 3],
     second: Option<[f64; 3]>,
 }
@@ -429,6 +446,7 @@ struct Pixel {
 impl Pixel {
     fn same(colour: [f64; 3], compare: bool) -> Self {
         Self {
+            shaded: false,
             first: colour,
             second: compare.then_some(colour),
         }
@@ -436,7 +454,7 @@ impl Pixel {
 }
 
 /// `L ⊙ (k_d R_d D + k_s R_s S)` with k_d = 1 − k_s (Tanaka–Takahashi
-/// 1991, eq. (1); README conventions).
+/// 1991, eq. (9)–(11), the normalised model; README conventions).
 fn reflected(s: &Settings, albedo: [f64; 3], f: Shading) -> [f64; 3] {
     let (ks, kd) = (s.specular_share, 1.0 - s.specular_share);
     std::array::from_fn(|c| {
@@ -478,9 +496,13 @@ mod tests {
         let mut r = Renderer::new(settings).unwrap();
         r.restart(true);
         let p = r.step(1);
-        assert!(p.coarse && !p.done && p.pixels_total == 5 * 5);
-        let p = r.step(24 + 20 * 18);
+        assert!(p.coarse && !p.done && p.pixels_total == 5 * 5 && p.shaded == 1);
+        let p = r.step(u32::MAX);
         assert!(p.done && !p.coarse && p.pixels_done == 20 * 18);
+        assert!(
+            p.shaded > 20 * 18 / 2,
+            "most pixels see the floor or the wall"
+        );
         let progressive = r.rgba().to_vec();
         r.render_frame();
         assert_eq!(

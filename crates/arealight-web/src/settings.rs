@@ -105,7 +105,7 @@ impl Default for Settings {
                 size: 0.35,
             },
             exponent: 64.0,
-            specular_share: 0.3,
+            specular_share: 0.2,
             light_colour: [10.0, 9.3, 8.3],
             floor_colour: [0.55, 0.5, 0.45],
             wall_colour: [0.4, 0.45, 0.55],
