@@ -182,6 +182,7 @@ function linearToHex(rgb) {
 let lightRadiance = 6; // scale of the light's colour
 const defaultOutline = [[-1, -1], [1, -1], [1, -0.3], [-0.3, -0.3], [-0.3, 1], [-1, 1]];
 let drawn = defaultOutline.slice();
+let padFresh = true; // the pad shows an outline not drawn here yet: a click starts anew
 
 function methodOf(kind, count) {
   return kind === "points" || kind === "mc" ? `${kind}:${Math.max(1, Math.round(Number(count) || 1))}` : kind;
@@ -230,6 +231,7 @@ function toControls() {
   $("size").value = String(settings.width);
   const shape = settings.light.shape;
   if (shape.kind === "polygon") drawn = shape.outline;
+  padFresh = true;
   document.querySelector(`input[name=shape][value=${shape.kind}]`).checked = true;
   values();
 }
@@ -288,7 +290,8 @@ function drawPad() {
 
 $("pad").addEventListener("click", (e) => {
   const r = $("pad").getBoundingClientRect();
-  if (drawn.length >= 24 || drawn === defaultOutline) drawn = [];
+  if (drawn.length >= 24 || padFresh) drawn = [];
+  padFresh = false;
   const u = (2 * (e.clientX - r.left)) / r.width - 1;
   const v = 1 - (2 * (e.clientY - r.top)) / r.height;
   drawn = [...drawn, [Math.max(-1, Math.min(1, u)), Math.max(-1, Math.min(1, v))]];

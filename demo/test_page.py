@@ -378,6 +378,30 @@ def check_drag(page, results):
           "could not restore the light")
 
 
+def check_drawn_polygon(page, results):
+    """Draw a pentagon on the pad: the light takes it."""
+    page.evaluate("window.arealight.renderFrame()")
+    before = page.evaluate(LUMINANCE_JS)
+    page.check("input[name=shape][value=polygon]")
+    box = page.locator("#pad").bounding_box()
+    outline = [(0.5, 0.1), (0.9, 0.45), (0.75, 0.9), (0.25, 0.9), (0.1, 0.45)]
+    for fx, fy in outline:
+        page.mouse.click(box["x"] + fx * box["width"], box["y"] + fy * box["height"])
+    shape = page.evaluate("window.arealight.settings()")["light"]["shape"]
+    check(shape["kind"] == "polygon" and len(shape["outline"]) == len(outline),
+          f"after drawing {len(outline)} vertices the light is {shape}")
+    message = page.evaluate("document.getElementById('message').textContent")
+    check(message == "", f"drawing a pentagon gave the message {message!r}")
+    page.evaluate("window.arealight.renderFrame()")
+    after = page.evaluate(LUMINANCE_JS)
+    changed = sum(1 for a, b in zip(before["y"], after["y"]) if abs(a - b) > 2)
+    check(changed > 0.02 * len(before["y"]), f"only {changed} pixels changed with the drawn light")
+    page.check("input[name=shape][value=quad]")
+    check(page.evaluate("window.arealight.settings()")["light"]["shape"] == {"kind": "quad"}, "could not restore the quad")
+    results["drawn_polygon"] = {"vertices": len(outline), "pixels_changed": changed}
+    print(f"drawn polygon: {len(outline)} vertices on the pad, {changed} pixels changed")
+
+
 def check_progressive(page, results):
     """A slow method: the page keeps handling events while it renders."""
     reply = page.evaluate("window.arealight.set({method: 'mc:4096'})")
@@ -456,6 +480,7 @@ def main():
             check_agreement(page, args, results)
             check_bad_input(page, args, results)
             check_drag(page, results)
+            check_drawn_polygon(page, results)
             check_progressive(page, results)
             measure(page, args, results)
             page.evaluate("window.arealight.renderFrame()")
