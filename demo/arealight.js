@@ -11,7 +11,7 @@ const COARSE_AFTER_MS = 60;
 
 let wasm = null; // the module's exports
 let settings = null; // the settings as the module holds them
-let frame = { computeMs: 0, pixels: 4, done: true, lastMs: null, progress: null, needsRestart: false };
+let frame = { computeMs: 0, pixels: 4, done: true, scheduled: false, lastMs: null, progress: null, needsRestart: false };
 const encoder = new TextEncoder();
 const decoder = new TextDecoder();
 
@@ -93,13 +93,18 @@ function viewScale() {
 function scheduleFrame(coarse) {
   frame.needsRestart = true;
   frame.coarse = coarse ?? (frame.lastMs !== null && frame.lastMs > COARSE_AFTER_MS);
-  if (frame.done) {
-    frame.done = false;
+  frame.done = false;
+  if (!frame.scheduled) {
+    frame.scheduled = true;
     requestAnimationFrame(tick);
   }
 }
 
+// One animation frame's share of the current frame (one chain of these at
+// a time: `frame.scheduled`).
 function tick() {
+  frame.scheduled = false;
+  if (frame.done) return; // finished meanwhile, by renderFrame
   if (frame.needsRestart) {
     wasm.arealight_restart(frame.coarse ? 1 : 0);
     frame.needsRestart = false;
@@ -126,7 +131,10 @@ function tick() {
     frame.done = true;
   }
   status();
-  if (!done) requestAnimationFrame(tick);
+  if (!done) {
+    frame.scheduled = true;
+    requestAnimationFrame(tick);
+  }
 }
 
 // Renders one whole frame now, at the current settings, and draws it:
@@ -140,6 +148,7 @@ function renderFrame() {
   frame.progress = JSON.parse(reply());
   frame.lastMs = t1 - t0;
   frame.needsRestart = false;
+  frame.done = true;
   draw();
   status();
   return { ms: t1 - t0, drawMs: performance.now() - t1, width: wasm.arealight_width(), height: wasm.arealight_height() };
