@@ -13,9 +13,9 @@ chromium=""
 for candidate in chromium-headless-shell chromium; do
     if command -v "$candidate" >/dev/null 2>&1; then chromium=$(command -v "$candidate"); break; fi
 done
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
 if [ -z "$chromium" ]; then
-    sudo=""
-    if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
     $sudo apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq chromium-headless-shell >/dev/null
     chromium=$(command -v chromium-headless-shell)
@@ -25,7 +25,14 @@ echo "using $chromium"
 echo "== demo: Playwright for Python"
 venv="$out/venv"
 if ! "$venv/bin/python" -c "import playwright" >/dev/null 2>&1; then
-    python3 -m venv "$venv"
+    rm -rf "$venv"
+    if ! python3 -m venv "$venv"; then
+        # Debian's python3 ships venv separately.
+        rm -rf "$venv"
+        $sudo apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq python3-venv >/dev/null
+        python3 -m venv "$venv"
+    fi
     "$venv/bin/pip" install -q "playwright>=1.40,<2"
 fi
 
