@@ -19,9 +19,9 @@ use crate::settings::Settings;
 /// Pixels per side of a block of the coarse pass.
 pub const COARSE_BLOCK: u32 = 4;
 
-/// Kernels kept for exponents and methods no longer shown, so that moving
-/// a slider back and forth does not rebuild Chebyshev tables.
-const SPARE_KERNELS: usize = 6;
+/// Kernels kept for exponents and methods, so that moving a slider back and
+/// forth does not rebuild Chebyshev tables.
+const CACHED_KERNELS: usize = 8;
 
 /// Radiance seen where a ray leaves the room.
 const BACKGROUND: [f64; 3] = [0.015, 0.015, 0.02];
@@ -72,7 +72,7 @@ pub struct Progress {
 }
 
 /// A kernel with what it was built for.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 struct CachedKernel {
     exponent: f64,
     method: Method,
@@ -92,9 +92,12 @@ pub struct Renderer {
     settings: Settings,
     camera: Camera,
     light: LightGeometry,
-    /// The first method's kernel at 0, the second's at 1 (if any), spares
-    /// after them.
-    kernels: Vec<CachedKernel>,
+    /// The first method's kernel.
+    first: Kernel,
+    /// The second method's, when comparing.
+    second: Option<Kernel>,
+    /// Kernels built so far, most recent first, at most [`CACHED_KERNELS`].
+    cache: Vec<CachedKernel>,
     rgba: Vec<u8>,
     pass: Pass,
     /// The next pixel (block) of the pass, row by row.
@@ -105,12 +108,16 @@ pub struct Renderer {
 impl Renderer {
     /// A renderer at `settings`, its first frame not started.
     pub fn new(settings: Settings) -> Result<Self, SettingsError> {
-        let light = LightGeometry::new(&settings.light)?;
+        settings.validate()?;
+        let mut cache = Vec::new();
+        let (first, second) = kernels_for(&mut cache, &settings)?;
         let mut renderer = Self {
-            settings: Settings::default(),
+            light: LightGeometry::new(&settings.light)?,
+            settings: settings.clone(),
             camera: Camera::default(),
-            light,
-            kernels: Vec::new(),
+            first,
+            second,
+            cache,
             rgba: Vec::new(),
             pass: Pass::Full,
             next: 0,
@@ -125,57 +132,17 @@ impl Renderer {
     pub fn configure(&mut self, settings: Settings) -> Result<(), SettingsError> {
         settings.validate()?;
         let light = LightGeometry::new(&settings.light)?;
-        let first = parse_method("method", &settings.method)?;
-        let second = match &settings.compare {
-            Some(name) => Some(parse_method("compare", name)?),
-            None => None,
-        };
-        let mut wanted = vec![first];
-        wanted.extend(second);
-        self.kernels = self.kernels_for(settings.exponent, &wanted)?;
+        let (first, second) = kernels_for(&mut self.cache, &settings)?;
         let size = (settings.width * settings.panes() * settings.height * 4) as usize;
         if self.rgba.len() != size {
             self.rgba = vec![0; size];
         }
+        self.first = first;
+        self.second = second;
         self.settings = settings;
         self.light = light;
         self.restart(false);
         Ok(())
-    }
-
-    /// The kernels for `methods` at `exponent`, first, then spares.
-    fn kernels_for(
-        &mut self,
-        exponent: f64,
-        methods: &[Method],
-    ) -> Result<Vec<CachedKernel>, SettingsError> {
-        let mut old = std::mem::take(&mut self.kernels);
-        let mut kernels = Vec::with_capacity(methods.len() + SPARE_KERNELS);
-        for &method in methods {
-            let found = old
-                .iter()
-                .position(|k| k.exponent.to_bits() == exponent.to_bits() && k.method == method);
-            let kernel = match found {
-                Some(i) => old.swap_remove(i),
-                None => match Kernel::new(exponent, method) {
-                    Ok(kernel) => CachedKernel {
-                        exponent,
-                        method,
-                        kernel,
-                    },
-                    Err(source) => {
-                        self.kernels = old;
-                        return Err(SettingsError::Kernel {
-                            field: "exponent",
-                            source,
-                        });
-                    }
-                },
-            };
-            kernels.push(kernel);
-        }
-        kernels.extend(old.into_iter().take(SPARE_KERNELS));
-        Ok(kernels)
     }
 
     /// The current settings.
@@ -347,12 +314,11 @@ impl Renderer {
             Surface::Floor => s.floor_colour,
             Surface::Wall => s.wall_colour,
         };
-        let first = self.kernels[0].kernel.shade(&self.light.polygon, &point);
+        let first = self.first.shade(&self.light.polygon, &point);
         let second = self
-            .kernels
-            .get(1)
-            .filter(|_| s.compare.is_some())
-            .map(|k| k.kernel.shade(&self.light.polygon, &point));
+            .second
+            .as_ref()
+            .map(|k| k.shade(&self.light.polygon, &point));
         let colour = |f: Shading| reflected(s, albedo, f);
         if let Some(b) = second {
             let m = &mut self.max_difference;
@@ -465,6 +431,61 @@ fn reflected(s: &Settings, albedo: [f64; 3], f: Shading) -> [f64; 3] {
 fn encode(linear: [f64; 3], gain: f64) -> [u8; 4] {
     let [r, g, b] = linear.map(|v| srgb_encode_u8(v * gain));
     [r, g, b, 255]
+}
+
+/// The kernels of both methods of `settings`, from `cache` or built (and
+/// then remembered). On error `cache` may have gained kernels, never lost
+/// one it needs.
+fn kernels_for(
+    cache: &mut Vec<CachedKernel>,
+    settings: &Settings,
+) -> Result<(Kernel, Option<Kernel>), SettingsError> {
+    let first = parse_method("method", &settings.method)?;
+    let second = match &settings.compare {
+        Some(name) => Some(parse_method("compare", name)?),
+        None => None,
+    };
+    let first = cached_kernel(cache, settings.exponent, first, "method")?;
+    let second = match second {
+        Some(method) => Some(cached_kernel(cache, settings.exponent, method, "compare")?),
+        None => None,
+    };
+    Ok((first, second))
+}
+
+/// The kernel for `exponent` and `method`, moved to the front of `cache`
+/// (built and added if missing; the oldest beyond [`CACHED_KERNELS`]
+/// dropped).
+fn cached_kernel(
+    cache: &mut Vec<CachedKernel>,
+    exponent: f64,
+    method: Method,
+    field: &'static str,
+) -> Result<Kernel, SettingsError> {
+    let found = cache
+        .iter()
+        .position(|k| k.exponent.to_bits() == exponent.to_bits() && k.method == method);
+    let entry = match found {
+        Some(i) => cache.remove(i),
+        None => CachedKernel {
+            exponent,
+            method,
+            kernel: Kernel::new(exponent, method).map_err(|source| SettingsError::Kernel {
+                // The exponent's own range, else the method's parameters
+                // (or its need of an integer exponent).
+                field: if matches!(source, arealight::Error::InvalidExponent { .. }) {
+                    "exponent"
+                } else {
+                    field
+                },
+                source,
+            })?,
+        },
+    };
+    let kernel = entry.kernel.clone();
+    cache.insert(0, entry);
+    cache.truncate(CACHED_KERNELS);
+    Ok(kernel)
 }
 
 fn parse_method(field: &'static str, name: &str) -> Result<Method, SettingsError> {

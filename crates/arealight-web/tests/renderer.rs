@@ -134,6 +134,22 @@ fn bad_settings_are_rejected_and_change_nothing() {
         assert!(err.contains(needle), "{err}");
         assert_eq!(r.settings(), &settings);
     }
+    // The first method's kernel is the one in use, the second cannot be
+    // built: still nothing changes, and the frame renders as before.
+    r.render_frame();
+    let before = r.rgba().to_vec();
+    let half = Settings {
+        compare: Some("chebyshev:1e-30".into()),
+        ..settings.clone()
+    };
+    let err = r.configure(half).unwrap_err().to_string();
+    assert!(
+        err.contains("compare") && err.contains("tolerance"),
+        "{err}"
+    );
+    assert_eq!(r.settings(), &settings);
+    r.render_frame();
+    assert_eq!(r.rgba(), &before[..]);
     let mut crossing = settings.clone();
     crossing.light.shape = Shape::Polygon {
         outline: vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]],
