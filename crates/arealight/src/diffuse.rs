@@ -14,13 +14,21 @@ use crate::spherical::SphericalPolygon;
 /// `D = (1/π) ∫_{Ω⁺} (N·u) dω` over a polygon already clipped to N's
 /// hemisphere, by Lambert's formula (Tanaka–Takahashi 1991, eq. 12).
 pub fn lambert(region: &SphericalPolygon, normal: DVec3) -> f64 {
+    // Clamp rounding only: the exact value lies in [0, 1].
+    lambert_sum(region, normal).clamp(0.0, 1.0)
+}
+
+/// [`lambert`] unclamped: the contour's signed boundary term
+/// `(1/2π) Σ_i Θ_i (N·ν_i)`, negative for a hole (clockwise). A region's D
+/// is the clamped sum of its contours'.
+#[inline]
+pub fn lambert_sum(region: &SphericalPolygon, normal: DVec3) -> f64 {
     let sum: f64 = region
-        .edges
+        .edges()
         .iter()
         .map(|e| e.angle * normal.dot(e.normal))
         .sum();
-    // Clamp rounding only: the exact value lies in [0, 1].
-    (sum / TAU).clamp(0.0, 1.0)
+    sum / TAU
 }
 
 #[cfg(test)]

@@ -2,8 +2,9 @@
 
 use thiserror::Error;
 
-/// Why a light, shading point, exponent or method was rejected.
+/// Why a light, region, shading point, exponent or method was rejected.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A coordinate is NaN or infinite.
     #[error("{what} {index} has a non-finite coordinate ({value:?})")]
@@ -66,6 +67,55 @@ pub enum Error {
         /// The exponent given.
         value: f64,
     },
+    /// A region was given no contour at all.
+    #[error("a region needs at least one contour, got none")]
+    NoContours,
+    /// What is wrong with one contour of a region of several contours.
+    #[error("contour {contour}: {error}")]
+    Contour {
+        /// Index of the contour in the given list.
+        contour: usize,
+        /// What is wrong with it.
+        error: Box<Error>,
+    },
+    /// Two edges of one contour cross: the outline is not simple.
+    #[error(
+        "light polygon is self-intersecting: its edge {}–{} crosses its edge {}–{}",
+        edge[0], edge[1], other[0], other[1]
+    )]
+    SelfIntersecting {
+        /// The first edge, by the indices of its two vertices as given.
+        edge: [usize; 2],
+        /// The edge it crosses.
+        other: [usize; 2],
+    },
+    /// Edges of two different contours of a region cross.
+    #[error(
+        "contours cross: edge {}–{} of contour {contour} crosses edge {}–{} of contour {other_contour}",
+        edge[0], edge[1], other_edge[0], other_edge[1]
+    )]
+    ContoursCross {
+        /// The first contour.
+        contour: usize,
+        /// Its edge, by the indices of its two vertices as given.
+        edge: [usize; 2],
+        /// The other contour.
+        other_contour: usize,
+        /// Its edge.
+        other_edge: [usize; 2],
+    },
+    /// A contour is wrongly nested: a hole outside every outer boundary,
+    /// overlapping pieces, or a contour running the wrong way.
+    #[error("{}", misnested(*contour, *contours, *winding))]
+    Misnested {
+        /// The contour.
+        contour: usize,
+        /// Number of contours in the region.
+        contours: usize,
+        /// Winding number of all contours together beside it (must be 1
+        /// on its inner side and 0 on its outer side).
+        winding: i64,
+    },
     /// A parameter of a sampling method is out of range.
     #[error("{what}: {reason}")]
     InvalidParameter {
@@ -74,6 +124,23 @@ pub enum Error {
         /// What is wrong with it.
         reason: String,
     },
+}
+
+fn misnested(contour: usize, contours: usize, winding: i64) -> String {
+    match winding {
+        0 => format!(
+            "contour {contour} of {contours} is not inside an outer boundary: a hole (clockwise \
+             seen from the front) must lie inside a counter-clockwise outer boundary"
+        ),
+        w if w > 1 => format!(
+            "contour {contour} of {contours} overlaps another contour (winding number {w}): \
+             pieces of a region must be disjoint or share only edges and vertices"
+        ),
+        w => format!(
+            "contour {contour} of {contours} lies inside a hole it does not fill (winding \
+             number {w}): holes must not overlap or nest"
+        ),
+    }
 }
 
 /// Shorthand for results of this crate.

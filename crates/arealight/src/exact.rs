@@ -96,7 +96,7 @@ pub fn axial_moment(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
 /// opposite corners); [`axial_moment`] fans from its axis instead, which
 /// avoids that for regions in the axis's hemisphere.
 pub fn solid_angle(region: &SphericalPolygon) -> f64 {
-    let v = &region.vertices;
+    let v = region.vertices();
     if region.is_empty() || v.len() < 3 {
         return 0.0;
     }
@@ -114,7 +114,14 @@ pub fn solid_angle(region: &SphericalPolygon) -> f64 {
 /// the unit mirror direction E_r. The result is clamped to `[0, 1]`, which
 /// only removes rounding: the exact value lies there.
 pub fn specular(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
-    (boundary_sum(region, w, n) / TAU).clamp(0.0, 1.0)
+    specular_sum(region, w, n).clamp(0.0, 1.0)
+}
+
+/// [`specular`] unclamped: the contour's signed boundary term, negative for
+/// a hole (clockwise). A region's S is the clamped sum of its contours'.
+#[inline]
+pub fn specular_sum(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
+    boundary_sum(region, w, n) / TAU
 }
 
 /// `T_n = (n+1) τ_n` by the telescoped boundary recurrence (module docs).
@@ -133,7 +140,7 @@ fn boundary_sum(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
     }
     // Σ_i (w·ν_i) Σ_j E_{j,i}, j ≡ n−1 (mod 2), j ≤ n−1.
     let edges: f64 = region
-        .edges
+        .edges()
         .iter()
         .map(|edge| w.dot(edge.normal) * edge_power_sum(edge, w, n - 1))
         .sum();
@@ -186,7 +193,7 @@ fn edge_power_sum(edge: &Edge, w: DVec3, top: u32) -> f64 {
 /// ill-conditioned unless its edge itself is nearly a half circle — even
 /// when every vertex lies on w's horizon (a hemisphere-filling region).
 fn pole_fan_solid_angle(region: &SphericalPolygon, w: DVec3) -> f64 {
-    let v = &region.vertices;
+    let v = region.vertices();
     let m = v.len();
     -(0..m)
         .map(|i| spherical_triangle_solid_angle(w, v[i], v[(i + 1) % m]))
@@ -207,8 +214,8 @@ mod tests {
     fn convex_region(vertices: &[DVec3]) -> SphericalPolygon {
         let unit: Vertices = vertices.iter().map(|v| v.normalize()).collect();
         let region = SphericalPolygon::from_unit_vertices(unit);
-        let centroid: DVec3 = region.vertices.iter().copied().sum();
-        assert!(region.edges.iter().all(|e| e.normal.dot(centroid) > 0.0));
+        let centroid: DVec3 = region.vertices().iter().copied().sum();
+        assert!(region.edges().iter().all(|e| e.normal.dot(centroid) > 0.0));
         region
     }
 
@@ -301,7 +308,7 @@ mod tests {
             regular_polygon(DVec3::new(0.1, 0.2, 1.0).normalize(), 0.7, 5),
         ] {
             let lambert_sum: f64 = region
-                .edges
+                .edges()
                 .iter()
                 .map(|e| 0.5 * w.dot(e.normal) * e.angle)
                 .sum();
@@ -408,12 +415,12 @@ mod tests {
             DVec3::new(-0.3, -0.8, 0.5),
         ]);
         let w = DVec3::Z;
-        let far = region.edges[1..]
+        let far = region.edges()[1..]
             .iter()
             .map(|e| w.dot(e.normal).asin())
             .fold(f64::INFINITY, f64::min);
         assert!(far > 0.5, "other edges at {far} rad");
-        assert!((region.edges[0].normal.dot(w) - alpha.sin()).abs() < 1e-15);
+        assert!((region.edges()[0].normal.dot(w) - alpha.sin()).abs() < 1e-15);
         let s = specular(&region, w, n);
         let expected = 1.0 - paper_h(n, alpha, 0.0, FRAC_PI_2) / PI;
         assert!(expected > 0.1 && expected < 0.99);
@@ -450,7 +457,7 @@ mod tests {
         let inside = regular_polygon(DVec3::new(0.32, -0.2, 0.9).normalize(), 0.2, 5);
         let outside = regular_polygon(DVec3::new(0.9, 0.1, 0.3).normalize(), 0.3, 4);
         let clipped = SphericalPolygon::from_unit_vertices(clip_to_hemisphere(
-            &regular_polygon(DVec3::new(1.0, 0.0, 0.1).normalize(), 1.2, 6).vertices,
+            &regular_polygon(DVec3::new(1.0, 0.0, 0.1).normalize(), 1.2, 6).vertices(),
             w,
         ));
         assert!(!clipped.is_empty());

@@ -1,6 +1,6 @@
 //! The integrands of D and S for one incident direction.
 //!
-//! The paper's model (Tanaka–Takahashi 1991, eq. 9–11; method.md):
+//! The paper's model (Tanaka–Takahashi 1991, eq. 9–11; `docs/model.md`):
 //!
 //! ```text
 //! D = (1/π)       ∫_Ω [N·u > 0] (N·u) dω
@@ -16,7 +16,7 @@ use std::f64::consts::{FRAC_1_PI, TAU};
 use glam::DVec3;
 
 use crate::frame::ShadingPoint;
-use crate::kernel::Shading;
+use crate::shading::Shading;
 
 /// The two integrands at one shading point, for one Phong exponent.
 #[derive(Debug, Clone, Copy, PartialEq)]

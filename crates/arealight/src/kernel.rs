@@ -1,36 +1,30 @@
-//! The public entry point: D and S for one exponent and method.
+//! The public entry point: D and S for one exponent and method, over any
+//! region of a light's plane.
+//!
+//! D and S are sums of boundary terms (Tanaka–Takahashi 1991, eq. 12 and
+//! 18; `docs/model.md`, §Regions): each contour is projected onto the unit
+//! sphere around P and clipped (horizon, then lobe hemisphere) on its own,
+//! the unclamped terms of all contours are added, and the total is clamped
+//! to [0, 1]. Holes (clockwise contours) contribute negative terms; whether
+//! E_r lies inside is decided by the signed winding number of all contours
+//! together.
 
-use crate::diffuse::lambert;
-use crate::error::{Error, Result};
+use crate::diffuse::lambert_sum;
+use crate::error::Result;
+use crate::exact;
 use crate::frame::ShadingPoint;
-use crate::light::PolygonLight;
+use crate::lobe::{PhongTable, TableReport};
 use crate::method::Method;
-use crate::specular::Specular;
+use crate::region::Region;
+use crate::shading::Shading;
+use crate::specular::pole_triangle_sum;
 use crate::spherical::{inside_hemisphere, SphericalPolygon};
 use crate::{montecarlo, points};
-
-/// Largest supported Phong exponent.
-pub const MAX_EXPONENT: f64 = 1e5;
-
-/// The two dimensionless factors of the paper's model (method.md):
-/// `I_r = k_d R_d L · D + k_s R_s L · S`.
-///
-/// The analytic methods give both in [0, 1]. The sampling baselines
-/// ([`Method::Points`], [`Method::MonteCarlo`]) give approximations that
-/// are not clamped (a Monte Carlo estimate is unbiased only unclamped), so
-/// a single value may exceed 1.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Shading {
-    /// D = (1/π) ∫_{Ω⁺} (N·u) dω, in [0, 1].
-    pub diffuse: f64,
-    /// S = ((n+1)/2π) ∫_{Ω⁺} max(0, E_r·u)^n dω, in [0, 1].
-    pub specular: f64,
-}
 
 /// Precomputed state for shading with one Phong exponent and one method.
 ///
 /// Building it is the expensive step for [`Method::Chebyshev`] (the table
-/// of H for this exponent, a few milliseconds); build one per material and
+/// of K for this exponent, a few milliseconds); build one per material and
 /// share it across threads. The sampling baselines precompute nothing.
 #[derive(Debug, Clone)]
 pub struct Kernel {
@@ -39,11 +33,16 @@ pub struct Kernel {
     evaluator: Evaluator,
 }
 
-/// What [`Kernel::shade`] runs.
+/// What [`Kernel::shade`] runs: one closed set, matched once per call.
 #[derive(Debug, Clone)]
 enum Evaluator {
-    /// Lambert's D and an analytic S.
-    Analytic(Specular),
+    /// Lambert's D and S by the pole-triangle sum over the table.
+    Chebyshev(Box<PhongTable>),
+    /// Lambert's D and S by the exact boundary recurrence.
+    Exact {
+        /// The integer exponent.
+        n: u32,
+    },
     /// K point lights (Tanaka–Takahashi 1991, §4.4).
     Points {
         /// K.
@@ -59,21 +58,17 @@ enum Evaluator {
 }
 
 impl Kernel {
-    /// Validates the exponent and method and precomputes what the method
-    /// needs. A sampling method with K = 0 or N = 0 is an
-    /// [`Error::InvalidParameter`].
+    /// Validates the exponent and method ([`Method::validate`],
+    /// [`Method::check_exponent`]) and precomputes what the method needs.
     pub fn new(exponent: f64, method: Method) -> Result<Self> {
-        if !(0.0..=MAX_EXPONENT).contains(&exponent) {
-            return Err(Error::InvalidExponent {
-                value: exponent,
-                max: MAX_EXPONENT,
-            });
-        }
         method.validate()?;
+        method.check_exponent(exponent)?;
         let evaluator = match method {
-            Method::Chebyshev { .. } | Method::Exact => {
-                Evaluator::Analytic(Specular::new(exponent, method)?)
+            Method::Chebyshev { tolerance } => {
+                Evaluator::Chebyshev(Box::new(PhongTable::new(exponent, tolerance)?))
             }
+            // Integer-valued and in range: checked above.
+            Method::Exact => Evaluator::Exact { n: exponent as u32 },
             Method::Points { count } => Evaluator::Points { count },
             Method::MonteCarlo { samples, seed } => Evaluator::MonteCarlo { samples, seed },
         };
@@ -94,76 +89,103 @@ impl Kernel {
         self.method
     }
 
-    /// The specular evaluator of the analytic methods (its table report,
-    /// for the Chebyshev method); `None` for the sampling baselines.
-    pub fn specular(&self) -> Option<&Specular> {
+    /// How the Chebyshev table was made and how accurate it measured;
+    /// `None` when the kernel uses no table.
+    pub fn table_report(&self) -> Option<&TableReport> {
         match &self.evaluator {
-            Evaluator::Analytic(specular) => Some(specular),
-            Evaluator::Points { .. } | Evaluator::MonteCarlo { .. } => None,
+            Evaluator::Chebyshev(table) => Some(table.report()),
+            Evaluator::Exact { .. } | Evaluator::Points { .. } | Evaluator::MonteCarlo { .. } => {
+                None
+            }
         }
     }
 
-    /// D and S at `point` for `light`. Zero when the point is behind or on
-    /// the light's plane, or the light is wholly below the horizon.
-    pub fn shade(&self, light: &PolygonLight, point: &ShadingPoint) -> Shading {
+    /// D and S at `point` over `light`: a [`crate::PolygonLight`], or any
+    /// [`Region`] of a light's plane (a light's visible part, a region with
+    /// holes). Zero when the point is behind or on the plane, or the region
+    /// is wholly below the horizon.
+    pub fn shade(&self, light: &(impl AsRef<Region> + ?Sized), point: &ShadingPoint) -> Shading {
+        let region = light.as_ref();
         match &self.evaluator {
-            Evaluator::Analytic(specular) => shade_analytic(specular, light, point),
-            Evaluator::Points { count } => points::shade(light, point, self.exponent, *count),
+            Evaluator::Chebyshev(table) => {
+                shade_analytic(region, point, |lobe, w| pole_triangle_sum(table, lobe, w))
+            }
+            Evaluator::Exact { n } => {
+                shade_analytic(region, point, |lobe, w| exact::specular_sum(lobe, w, *n))
+            }
+            Evaluator::Points { count } => points::shade(region, point, self.exponent, *count),
             Evaluator::MonteCarlo { samples, seed } => {
-                montecarlo::shade(light, point, self.exponent, *samples, *seed)
+                montecarlo::shade(region, point, self.exponent, *samples, *seed)
             }
         }
     }
 }
 
-/// Lambert's D (Tanaka–Takahashi 1991, eq. 12) and the analytic S.
-fn shade_analytic(evaluator: &Specular, light: &PolygonLight, point: &ShadingPoint) -> Shading {
-    let mut lit = SphericalPolygon::default();
-    if !lit_region(light, point, &mut lit) {
+/// Lambert's D (Tanaka–Takahashi 1991, eq. 12) and the analytic S, summed
+/// unclamped over the contours and clamped once. `specular` gives one
+/// contour's unclamped S term from its polygon clipped to both hemispheres.
+#[inline]
+fn shade_analytic(
+    region: &Region,
+    point: &ShadingPoint,
+    specular: impl Fn(&SphericalPolygon, glam::DVec3) -> f64,
+) -> Shading {
+    let p = point.position();
+    if region.signed_distance(p) <= 0.0 {
         return Shading::default();
     }
-    let diffuse = lambert(&lit, point.normal());
-    // The lobe is zero for E_r·u < 0: clip again unless already inside.
-    let w = point.mirror();
-    let specular = if inside_hemisphere(&lit.vertices, w) {
-        evaluator.evaluate(&lit, w)
-    } else {
-        let mut lobe = SphericalPolygon::default();
-        lobe.set_clipped_after(&lit.vertices, w, point.normal());
-        evaluator.evaluate(&lobe, w)
-    };
-    Shading { diffuse, specular }
-}
-
-/// Fills `lit` with Ω⁺, the light seen from P: projected onto the unit
-/// sphere around P (eq. 14) and clipped to N's upper hemisphere. False when
-/// nothing is left (P behind or on the light's plane, light below the
-/// horizon). Filled in place: the polygon is large and on the hot path.
-#[inline]
-fn lit_region(light: &PolygonLight, point: &ShadingPoint, lit: &mut SphericalPolygon) -> bool {
-    let p = point.position();
-    if light.signed_distance(p) <= 0.0 {
-        return false;
+    let (normal, w) = (point.normal(), point.mirror());
+    debug_assert!((normal.length() - 1.0).abs() < 1e-12, "unit normal");
+    debug_assert!((w.length() - 1.0).abs() < 1e-12, "unit mirror direction");
+    // Filled in place and reused across contours: the polygons are large
+    // and on the hot path.
+    let mut lit = SphericalPolygon::default();
+    let mut lobe = SphericalPolygon::default();
+    let (mut diffuse, mut s) = (0.0, 0.0);
+    for contour in region.contours() {
+        // Ω⁺: the contour seen from P (eq. 14), clipped to N's hemisphere.
+        lit.set_projected_clipped(contour, p, normal);
+        if lit.is_empty() {
+            continue;
+        }
+        diffuse += lambert_sum(&lit, normal);
+        // The lobe is zero for E_r·u < 0: clip again unless already inside.
+        s += if inside_hemisphere(lit.vertices(), w) {
+            specular(&lit, w)
+        } else {
+            lobe.set_clipped_after(lit.vertices(), w, normal);
+            specular(&lobe, w)
+        };
     }
-    lit.set_projected_clipped(light.vertices(), p, point.normal());
-    !lit.is_empty()
+    // Clamp rounding only: the exact totals lie in [0, 1].
+    Shading {
+        diffuse: diffuse.clamp(0.0, 1.0),
+        specular: s.clamp(0.0, 1.0),
+    }
 }
 
 /// D alone, by Lambert's closed form (Tanaka–Takahashi 1991, eq. 12), for
-/// materials without a specular term: no kernel needed.
-pub fn diffuse(light: &PolygonLight, point: &ShadingPoint) -> f64 {
-    let mut lit = SphericalPolygon::default();
-    if lit_region(light, point, &mut lit) {
-        lambert(&lit, point.normal())
-    } else {
-        0.0
+/// materials without a specular term: no kernel needed. `light` is a
+/// [`crate::PolygonLight`] or any [`Region`].
+pub fn diffuse(light: &(impl AsRef<Region> + ?Sized), point: &ShadingPoint) -> f64 {
+    let region = light.as_ref();
+    let p = point.position();
+    if region.signed_distance(p) <= 0.0 {
+        return 0.0;
     }
+    let mut lit = SphericalPolygon::default();
+    let mut sum = 0.0;
+    for contour in region.contours() {
+        lit.set_projected_clipped(contour, p, point.normal());
+        sum += lambert_sum(&lit, point.normal());
+    }
+    sum.clamp(0.0, 1.0)
 }
 
 /// One-off convenience: builds a [`Kernel`] and shades a single point.
 /// Engines shading many points should build the kernel once.
 pub fn shade(
-    light: &PolygonLight,
+    light: &(impl AsRef<Region> + ?Sized),
     point: &ShadingPoint,
     exponent: f64,
     method: Method,

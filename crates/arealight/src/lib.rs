@@ -55,15 +55,20 @@ pub mod lobe;
 pub mod method;
 pub mod montecarlo;
 pub mod points;
+pub mod region;
 pub mod sampling;
+pub mod shading;
+mod simplicity;
 pub mod specular;
 pub mod spherical;
 pub mod triangulate;
 
 pub use error::{Error, Result};
 pub use frame::ShadingPoint;
-pub use kernel::{diffuse, shade, Kernel, Shading, MAX_EXPONENT};
+pub use kernel::{diffuse, shade, Kernel};
 pub use light::PolygonLight;
-pub use method::{Method, DEFAULT_TOLERANCE};
+pub use method::{Method, DEFAULT_SEED, DEFAULT_TOLERANCE, MAX_EXPONENT};
+pub use region::Region;
+pub use shading::Shading;
 
 pub use glam::DVec3;

@@ -4,170 +4,91 @@
 //! front face only, with constant radiance (a perfectly diffuse emitter,
 //! Tanaka–Takahashi 1991, §2, eq. 3). The front face is the one from which
 //! the vertices run counter-clockwise (right-hand rule: the front normal is
-//! the normalised Newell normal).
+//! the normalised Newell normal). Validation is [`Region::new`]'s.
 
 use glam::DVec3;
 
-use crate::error::{Error, Result};
-use crate::geometry::newell_normal;
-use crate::triangulate::{triangulate, Triangle, Triangles};
+use crate::error::Result;
+use crate::region::Region;
+use crate::triangulate::{triangulate, Triangle};
 
-/// Largest distance of a vertex from the polygon's plane, relative to the
-/// polygon's diameter, that is still accepted as planar. Lights read from
-/// text files with 6–7 significant digits deviate by ~1e-7; anything much
-/// larger is a modelling error the kernel cannot integrate exactly.
-pub const PLANARITY_TOLERANCE: f64 = 1e-6;
-
-/// Two consecutive vertices closer than this (relative to the diameter) are
-/// one vertex: such an edge subtends no angle and is dropped.
-pub const DUPLICATE_TOLERANCE: f64 = 1e-12;
-
-/// A polygon whose Newell area is below this fraction of its diameter²
-/// is collinear and has no area to emit from.
-const ZERO_AREA_TOLERANCE: f64 = 1e-14;
-
-/// A validated planar polygonal light.
+/// A validated planar polygonal light: a one-contour [`Region`] with its
+/// triangulation.
+///
+/// This is the one place an outline is validated and triangulated: the
+/// renderer, the scene loader and the sampling baselines use its checks
+/// and its triangles.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PolygonLight {
-    vertices: Vec<DVec3>,
-    normal: DVec3,
-    area: f64,
-    /// Ear-clipping triangulation, made once here for the sampling methods.
-    triangles: Triangles,
+    region: Region,
 }
 
 impl PolygonLight {
-    /// Validates a polygon: finite coordinates, at least 3 distinct vertices,
-    /// non-zero area, planar within [`PLANARITY_TOLERANCE`]. Consecutive
-    /// duplicate vertices (and a closing copy of the first) are removed;
-    /// collinear vertices are kept.
+    /// Validates a polygon: finite coordinates, at least 3 distinct
+    /// vertices, non-zero area, planar within a relative 1e-6 of its size,
+    /// and simple — an outline whose edges cross is
+    /// [`crate::Error::SelfIntersecting`], naming both edges by their
+    /// vertices' indices. Consecutive duplicate vertices (and a closing copy
+    /// of the first) are removed; collinear vertices are kept.
     pub fn new(vertices: impl Into<Vec<DVec3>>) -> Result<Self> {
-        let given: Vec<DVec3> = vertices.into();
-        check_finite(&given)?;
-        let diameter = diameter(&given);
-        let vertices = without_duplicates(&given, diameter * DUPLICATE_TOLERANCE);
-        if vertices.len() < 3 || diameter == 0.0 {
-            return Err(Error::TooFewVertices {
-                distinct: vertices.len(),
-            });
-        }
-        let twice_area = newell_normal(&vertices);
-        if twice_area.length() <= ZERO_AREA_TOLERANCE * diameter * diameter {
-            return Err(Error::ZeroArea);
-        }
-        let normal = twice_area.normalize();
-        check_planar(&vertices, normal, diameter)?;
-        let mut light = Self {
-            area: 0.5 * twice_area.length(),
-            vertices,
-            normal,
-            triangles: Triangles::new(),
-        };
-        light.triangles = triangulate(&light);
-        Ok(light)
+        let region = Region::new(vec![vertices.into()])?;
+        let triangles = triangulate(region.outline(), region.normal());
+        Ok(Self {
+            region: region.with_triangles(triangles),
+        })
+    }
+
+    /// The light as a region of its plane (one contour).
+    pub fn region(&self) -> &Region {
+        &self.region
     }
 
     /// The vertices, counter-clockwise seen from the front.
     pub fn vertices(&self) -> &[DVec3] {
-        &self.vertices
+        self.region.outline()
     }
 
     /// Unit normal of the emitting (front) face.
     pub fn normal(&self) -> DVec3 {
-        self.normal
+        self.region.normal()
     }
 
     /// Area of the polygon.
     pub fn area(&self) -> f64 {
-        self.area
+        self.region.area()
     }
 
     /// The polygon cut into triangles of its plane (ear clipping), each
     /// counter-clockwise about the front normal; their areas sum to the area.
     pub fn triangles(&self) -> &[Triangle] {
-        &self.triangles
+        self.region.triangles()
     }
 
     /// Signed distance of `point` from the light's plane, positive in front.
     pub fn signed_distance(&self, point: DVec3) -> f64 {
-        (point - self.vertices[0]).dot(self.normal)
+        self.region.signed_distance(point)
     }
 
     /// The same polygon moved by `offset`.
     pub fn translated(&self, offset: DVec3) -> Self {
-        let mut light = Self {
-            vertices: self.vertices.iter().map(|&v| v + offset).collect(),
-            ..self.clone()
-        };
-        light.triangles = triangulate(&light);
-        light
-    }
-}
-
-fn check_finite(vertices: &[DVec3]) -> Result<()> {
-    match vertices.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(Error::NonFinite {
-            what: "light vertex",
-            index,
-            value: vertices[index].to_array(),
-        }),
-        None => Ok(()),
-    }
-}
-
-/// Largest extent of the bounding box: a cheap proxy for the diameter.
-fn diameter(vertices: &[DVec3]) -> f64 {
-    let lo = vertices.iter().copied().fold(DVec3::INFINITY, DVec3::min);
-    let hi = vertices
-        .iter()
-        .copied()
-        .fold(DVec3::NEG_INFINITY, DVec3::max);
-    if vertices.is_empty() {
-        0.0
-    } else {
-        (hi - lo).max_element()
-    }
-}
-
-fn without_duplicates(vertices: &[DVec3], epsilon: f64) -> Vec<DVec3> {
-    let mut kept: Vec<DVec3> = Vec::with_capacity(vertices.len());
-    for &v in vertices {
-        if kept
-            .last()
-            .is_none_or(|&last| (v - last).length() > epsilon)
-        {
-            kept.push(v);
+        let region = self.region.translated(offset);
+        let triangles = triangulate(region.outline(), region.normal());
+        Self {
+            region: region.with_triangles(triangles),
         }
     }
-    while kept.len() > 1 && (kept[0] - kept[kept.len() - 1]).length() <= epsilon {
-        kept.pop();
-    }
-    kept
 }
 
-fn check_planar(vertices: &[DVec3], normal: DVec3, diameter: f64) -> Result<()> {
-    let centroid = vertices.iter().copied().sum::<DVec3>() / vertices.len() as f64;
-    let (index, deviation) = vertices
-        .iter()
-        .map(|&v| ((v - centroid).dot(normal)).abs() / diameter)
-        .enumerate()
-        .fold(
-            (0, 0.0),
-            |best, (i, d)| if d > best.1 { (i, d) } else { best },
-        );
-    if deviation > PLANARITY_TOLERANCE {
-        return Err(Error::NonPlanar {
-            index,
-            deviation,
-            tolerance: PLANARITY_TOLERANCE,
-        });
+impl AsRef<Region> for PolygonLight {
+    fn as_ref(&self) -> &Region {
+        &self.region
     }
-    Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Error;
 
     fn square() -> Vec<DVec3> {
         vec![

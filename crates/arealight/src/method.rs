@@ -9,6 +9,10 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::error::Error;
+use crate::lobe::{MAX_TOLERANCE, MIN_TOLERANCE};
+
+/// Largest supported Phong exponent.
+pub const MAX_EXPONENT: f64 = 1e5;
 
 /// Default absolute tolerance of the Chebyshev method on S.
 pub const DEFAULT_TOLERANCE: f64 = 1e-6;
@@ -19,6 +23,7 @@ pub const DEFAULT_SEED: u64 = 0;
 /// Method for the shading factors: analytic S with Lambert's D, or one of
 /// the sampling baselines for both.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Method {
     /// The paper's method (Tanaka–Takahashi 1991, eq. 13–25): signed pole
     /// triangles with the θ integral in closed form and the remaining
@@ -54,11 +59,22 @@ pub enum Method {
 }
 
 impl Method {
-    /// Checks the parameters of the sampling methods (K ≥ 1, N ≥ 1). The
-    /// analytic methods' parameters are checked where their tables are
-    /// built.
+    /// Checks every parameter of the method: the Chebyshev tolerance in
+    /// [1e-10, 0.1] (a finite number), K ≥ 1 point lights, N ≥ 1 samples.
+    /// With [`Method::check_exponent`] this is everything
+    /// [`crate::Kernel::new`] checks, so callers can validate user input
+    /// without building a kernel.
     pub fn validate(&self) -> Result<(), Error> {
         match *self {
+            Method::Chebyshev { tolerance }
+                if !(MIN_TOLERANCE..=MAX_TOLERANCE).contains(&tolerance) =>
+            {
+                Err(Error::InvalidTolerance {
+                    value: tolerance,
+                    min: MIN_TOLERANCE,
+                    max: MAX_TOLERANCE,
+                })
+            }
             Method::Points { count: 0 } => Err(Error::InvalidParameter {
                 what: "points: count",
                 reason: "needs at least 1 point light, got 0".into(),
@@ -67,6 +83,27 @@ impl Method {
                 what: "mc: samples",
                 reason: "needs at least 1 sample per point, got 0".into(),
             }),
+            Method::Chebyshev { .. }
+            | Method::Exact
+            | Method::Points { .. }
+            | Method::MonteCarlo { .. } => Ok(()),
+        }
+    }
+
+    /// Checks that the method can shade with Phong exponent `exponent`:
+    /// finite and in [0, [`MAX_EXPONENT`]] for every method, and an integer
+    /// for [`Method::Exact`].
+    pub fn check_exponent(&self, exponent: f64) -> Result<(), Error> {
+        if !(0.0..=MAX_EXPONENT).contains(&exponent) {
+            return Err(Error::InvalidExponent {
+                value: exponent,
+                max: MAX_EXPONENT,
+            });
+        }
+        match self {
+            Method::Exact if exponent.fract() != 0.0 => {
+                Err(Error::NonIntegerExponent { value: exponent })
+            }
             Method::Chebyshev { .. }
             | Method::Exact
             | Method::Points { .. }
@@ -120,11 +157,13 @@ impl FromStr for Method {
         };
         match (name.trim().to_ascii_lowercase().as_str(), arg) {
             ("chebyshev", None) => Ok(Method::default()),
-            ("chebyshev", Some(t)) => t
-                .trim()
-                .parse::<f64>()
-                .map(|tolerance| Method::Chebyshev { tolerance })
-                .map_err(|_| bad(format!("cannot read tolerance {t:?} in {s:?}"))),
+            ("chebyshev", Some(t)) => {
+                let tolerance = t
+                    .trim()
+                    .parse::<f64>()
+                    .map_err(|_| bad(format!("cannot read tolerance {t:?} in {s:?}")))?;
+                validated(Method::Chebyshev { tolerance })
+            }
             ("exact", None) => Ok(Method::Exact),
             ("points", Some(k)) => {
                 let count = parse_count(k, "point count", s)?;
@@ -184,6 +223,10 @@ mod tests {
             Ok(Method::Chebyshev { tolerance: 1e-9 })
         );
         assert!("simpson".parse::<Method>().is_err());
+        assert!(matches!(
+            "chebyshev:1e-12".parse::<Method>(),
+            Err(Error::InvalidTolerance { .. })
+        ));
         assert!("chebyshev:x".parse::<Method>().is_err());
     }
 

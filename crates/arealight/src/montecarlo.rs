@@ -43,12 +43,12 @@ use smallvec::SmallVec;
 use crate::frame::ShadingPoint;
 use crate::geometry::spherical_triangle_solid_angle;
 use crate::integrand::Integrand;
-use crate::kernel::Shading;
-use crate::light::PolygonLight;
+use crate::region::Region;
 use crate::sampling::{
     sample_spherical_triangle, sample_triangle_area, solid_angle_pdf_from_area, SphericalTriangle,
     MIN_SPHERICAL_SAMPLING_SOLID_ANGLE,
 };
+use crate::shading::Shading;
 use crate::triangulate::{Triangle, INLINE_TRIANGLES};
 
 /// How one triangle of the light is sampled.
@@ -88,7 +88,7 @@ struct Sample {
 
 impl LightSampler {
     /// The light's triangles seen from `origin` (in front of the light).
-    fn new(light: &PolygonLight, origin: DVec3) -> Self {
+    fn new(light: &Region, origin: DVec3) -> Self {
         let mut parts: SmallVec<[Part; INLINE_TRIANGLES]> = SmallVec::new();
         let mut total = 0.0;
         for &t in light.triangles() {
@@ -192,7 +192,7 @@ fn splitmix64(x: u64) -> u64 {
 /// D and S at `point` from `samples` stratified directions toward `light`
 /// (Arvo 1995), seeded by `seed` and P. Zero when P is not in front.
 pub fn shade(
-    light: &PolygonLight,
+    light: &Region,
     point: &ShadingPoint,
     exponent: f64,
     samples: u32,

@@ -42,8 +42,8 @@ use smallvec::SmallVec;
 
 use crate::frame::ShadingPoint;
 use crate::integrand::Integrand;
-use crate::kernel::Shading;
-use crate::light::PolygonLight;
+use crate::region::Region;
+use crate::shading::Shading;
 use crate::triangulate::{corners, Triangle, INLINE_TRIANGLES};
 
 /// A quadrilateral whose diagonals' midpoints differ by less than this
@@ -91,7 +91,7 @@ struct Part {
 impl PointLights {
     /// `count` point lights over `light` (at least one; `count = 0` gives
     /// none).
-    pub fn new(light: &PolygonLight, count: u32) -> Self {
+    pub fn new(light: &Region, count: u32) -> Self {
         let count = count as usize;
         if count == 0 {
             return Self {
@@ -186,8 +186,11 @@ fn apportion(count: usize, f0: f64, f1: f64) -> usize {
 }
 
 /// A regular grid when the light is a parallelogram.
-fn parallelogram(light: &PolygonLight, count: usize) -> Option<Part> {
-    let c = corners(light);
+fn parallelogram(light: &Region, count: usize) -> Option<Part> {
+    if !light.is_single() {
+        return None;
+    }
+    let c = corners(light.outline(), light.normal());
     if c.len() != 4 {
         return None;
     }
@@ -250,7 +253,7 @@ fn triangle_part(t: &Triangle, count: usize) -> Part {
 
 /// D and S at `point` from `count` point lights over `light`
 /// (Tanaka–Takahashi 1991, §4.4). Zero when P is not in front of the light.
-pub fn shade(light: &PolygonLight, point: &ShadingPoint, exponent: f64, count: u32) -> Shading {
+pub fn shade(light: &Region, point: &ShadingPoint, exponent: f64, count: u32) -> Shading {
     let p = point.position();
     // h = n_L · (P − x) is the same for every x on the light's plane, and
     // cos ψ / r² = h / r³.
@@ -277,6 +280,7 @@ pub fn shade(light: &PolygonLight, point: &ShadingPoint, exponent: f64, count: u
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::PolygonLight;
     use std::f64::consts::TAU;
 
     fn rectangle(w: f64, h: f64) -> PolygonLight {
@@ -301,7 +305,7 @@ mod tests {
     }
 
     fn check_cells(light: &PolygonLight, count: u32) {
-        let set = PointLights::new(light, count);
+        let set = PointLights::new(light.region(), count);
         let points: Vec<PointLight> = set.iter().collect();
         assert_eq!(points.len(), count as usize);
         assert_eq!(set.len(), count as usize);
@@ -312,7 +316,7 @@ mod tests {
         );
         // The area-weighted centroid of the cells is the light's centroid.
         let c: DVec3 = points.iter().map(|p| p.area * p.position).sum::<DVec3>() / total;
-        let tris = crate::triangulate::triangulate(light);
+        let tris = crate::triangulate::triangulate(light.vertices(), light.normal());
         let exact: DVec3 = tris
             .iter()
             .map(|t| t.area() * (t.a + t.b + t.c) / 3.0)
@@ -331,7 +335,7 @@ mod tests {
     fn paper_counts_on_a_flag_are_regular_grids() {
         // Tanaka–Takahashi 1991, §4.4: 84, 108 and 243 point lights.
         for (count, rows) in [(84, 7), (108, 9), (243, 9), (1, 1), (7, 2)] {
-            let set = PointLights::new(&rectangle(3.0, 2.0), count);
+            let set = PointLights::new(rectangle(3.0, 2.0).region(), count);
             assert_eq!(set.parts.len(), 1);
             assert_eq!(set.parts[0].strips, rows, "K = {count}");
             check_cells(&rectangle(3.0, 2.0), count);
@@ -374,7 +378,7 @@ mod tests {
             PolygonLight::new(light.vertices().iter().rev().copied().collect::<Vec<_>>()).unwrap();
         let h = 50.0;
         let point = ShadingPoint::new(DVec3::new(0.0, 0.0, -h), DVec3::Z, DVec3::Z).unwrap();
-        let s = shade(&flipped, &point, 0.0, 1);
+        let s = shade(flipped.region(), &point, 0.0, 1);
         let expected = 1e-4 / (std::f64::consts::PI * h * h);
         assert!((s.diffuse / expected - 1.0).abs() < 1e-12);
         // n = 0 and E_r = N: S = (1/2π) ∫ dω = D/2 for a point overhead.

@@ -21,82 +21,37 @@ use std::f64::consts::TAU;
 
 use glam::DVec3;
 
-use crate::error::{Error, Result};
-use crate::exact;
 use crate::fastmath;
-use crate::lobe::{PhongTable, TableReport};
-use crate::method::Method;
+use crate::lobe::PhongTable;
 use crate::spherical::{Edge, SphericalPolygon};
 
-/// Specular evaluator for one exponent and method.
-#[derive(Debug, Clone)]
-pub struct Specular {
-    evaluator: Evaluator,
-}
-
-#[derive(Debug, Clone)]
-enum Evaluator {
-    Chebyshev(Box<PhongTable>),
-    Exact(u32),
-}
-
-impl Specular {
-    /// Precomputes what the method needs: the table for
-    /// [`Method::Chebyshev`], the integer exponent for [`Method::Exact`].
-    pub fn new(exponent: f64, method: Method) -> Result<Self> {
-        let evaluator = match method {
-            Method::Chebyshev { tolerance } => {
-                Evaluator::Chebyshev(Box::new(PhongTable::new(exponent, tolerance)?))
-            }
-            Method::Exact => {
-                if exponent.fract() != 0.0 {
-                    return Err(Error::NonIntegerExponent { value: exponent });
-                }
-                Evaluator::Exact(exponent as u32)
-            }
-            // The sampling baselines approximate D and S themselves.
-            Method::Points { .. } | Method::MonteCarlo { .. } => {
-                return Err(Error::InvalidParameter {
-                    what: "method",
-                    reason: format!("{method} has no analytic specular evaluator"),
-                })
-            }
-        };
-        Ok(Self { evaluator })
-    }
-
-    /// The table's report, for the Chebyshev method.
-    pub fn table_report(&self) -> Option<&TableReport> {
-        match &self.evaluator {
-            Evaluator::Chebyshev(table) => Some(table.report()),
-            Evaluator::Exact(_) => None,
-        }
-    }
-
-    /// S over `region`, already clipped to both hemispheres `N·u ≥ 0` and
-    /// `w·u ≥ 0`, with `w = E_r` the unit mirror direction.
-    pub fn evaluate(&self, region: &SphericalPolygon, w: DVec3) -> f64 {
-        match &self.evaluator {
-            Evaluator::Chebyshev(table) => pole_triangle_sum(table, region, w),
-            Evaluator::Exact(n) => exact::specular(region, w, *n),
-        }
-    }
-}
-
-/// `S = (1/2π) Σ_i F_i G_i` (Tanaka–Takahashi 1991, eq. 18), clamped to
-/// [0, 1] for rounding only.
-fn pole_triangle_sum(table: &PhongTable, region: &SphericalPolygon, w: DVec3) -> f64 {
-    let edges = &region.edges;
+/// `S = (1/2π) Σ_i F_i G_i` (Tanaka–Takahashi 1991, eq. 18) over one
+/// contour, already clipped to both hemispheres `N·u ≥ 0` and `w·u ≥ 0`,
+/// unclamped: negative for a hole (clockwise). A region's S is the clamped
+/// sum of its contours'.
+#[inline]
+pub fn pole_triangle_sum(table: &PhongTable, region: &SphericalPolygon, w: DVec3) -> f64 {
+    let edges = region.edges();
     let Some(first) = edges.iter().position(|e| !outside_cone(table, e, w)) else {
         // Every term is its azimuthal span, and the spans add up to 2π
-        // times the winding number of the region around the pole.
-        return if contains_pole(region, w) { 1.0 } else { 0.0 };
+        // times the winding number of the contour around the pole.
+        return f64::from(winding_number(region, w));
     };
     // The edges before the first one entering the cone are known to stay
     // outside it: their terms are their spans, without a second test.
     let outside: f64 = edges[..first].iter().map(|e| azimuth_span(e, w)).sum();
     let rest: f64 = edges[first..].iter().map(|e| edge_term(table, e, w)).sum();
-    ((outside + rest) / TAU).clamp(0.0, 1.0)
+    (outside + rest) / TAU
+}
+
+/// Number of the edges of `region` whose great circle enters the cone
+/// around `w`: the edges whose terms use table look-ups (two each).
+pub fn edges_in_cone(table: &PhongTable, region: &SphericalPolygon, w: DVec3) -> usize {
+    region
+        .edges()
+        .iter()
+        .filter(|e| !outside_cone(table, e, w))
+        .count()
 }
 
 /// True when the edge's great circle never enters the cone around `w`:
@@ -107,30 +62,38 @@ fn outside_cone(table: &PhongTable, e: &Edge, w: DVec3) -> bool {
     (w - sin_alpha * e.normal).length_squared() <= table.cos_cone() * table.cos_cone()
 }
 
-/// Whether the pole `w` lies inside the region, by the parity of the
+/// Signed winding number of the contour around the pole `w`: the signed
 /// crossings of the half great circle from `w` through a direction `d ⊥ w`
-/// (down to `−w`, which lies outside: the region is in `w·u ≥ 0`).
-/// Only called when every edge is farther than θ_c from `w`, so no
-/// crossing is near the pole.
-fn contains_pole(region: &SphericalPolygon, w: DVec3) -> bool {
+/// (down to `−w`, which lies outside: the contour is in `w·u ≥ 0`), +1 for
+/// a contour counter-clockwise seen from the centre, −1 for a hole. Only
+/// called when every edge is farther than θ_c from `w`, so no crossing is
+/// near the pole.
+fn winding_number(region: &SphericalPolygon, w: DVec3) -> i32 {
     let d = w.any_orthonormal_vector();
     let m = w.cross(d);
-    let crossings = region
-        .edges
+    region
+        .edges()
         .iter()
-        .filter(|e| {
+        .map(|e| {
             let (sa, sb) = (m.dot(e.a), m.dot(e.b));
             if (sa >= 0.0) == (sb >= 0.0) {
-                return false;
+                return 0;
             }
             // a sb − b sa is a positive combination of a and b (on the arc)
             // when sa < 0, and its antipode otherwise.
             let x = e.a * sb - e.b * sa;
             let x = if sa < 0.0 { x } else { -x };
-            d.dot(x) > 0.0
+            if d.dot(x) <= 0.0 {
+                0
+            } else if sa >= 0.0 {
+                // From the m side to the −m side: decreasing azimuth about
+                // w, the counter-clockwise sense seen from the centre.
+                1
+            } else {
+                -1
+            }
         })
-        .count();
-    crossings % 2 == 1
+        .sum()
 }
 
 /// The foot R of an edge's great circle: the point closest to the pole.
@@ -255,6 +218,31 @@ mod tests {
 
     /// For an edge that stays outside the cone the azimuth form must agree
     /// with the arc-length form `sign(sin α) (φ(s_b) − φ(s_a))`.
+    #[test]
+    fn winding_number_is_signed() {
+        // A small square around w = z, counter-clockwise seen from the
+        // centre (decreasing azimuth), and the same reversed (a hole).
+        let w = DVec3::Z;
+        let square: Vec<DVec3> = (0..4)
+            .map(|k| {
+                let phi = -std::f64::consts::FRAC_PI_2 * k as f64 + 0.3;
+                DVec3::new(0.5 * phi.cos(), 0.5 * phi.sin(), 1.0).normalize()
+            })
+            .collect();
+        let ccw = SphericalPolygon::from_unit_vertices(square.iter().copied().collect());
+        let cw = SphericalPolygon::from_unit_vertices(square.iter().rev().copied().collect());
+        assert_eq!(winding_number(&ccw, w), 1);
+        assert_eq!(winding_number(&cw, w), -1);
+        // Beside the square, not around w: zero.
+        let off = SphericalPolygon::from_unit_vertices(
+            square
+                .iter()
+                .map(|u| (*u + DVec3::X * 3.0).normalize())
+                .collect(),
+        );
+        assert_eq!(winding_number(&off, w), 0);
+    }
+
     #[test]
     fn azimuth_span_matches_arc_length_form() {
         let w = DVec3::Z;

@@ -40,16 +40,31 @@ pub struct Edge {
     pub angle: f64,
 }
 
-/// A spherical polygon with its edges' great-circle data.
+/// A spherical polygon with its edges' great-circle data, kept consistent:
+/// the edges are always those of the vertices (the fields are private and
+/// every constructor builds both).
 #[derive(Debug, Clone, Default)]
 pub struct SphericalPolygon {
     /// The vertices (unit vectors), counter-clockwise seen from the centre.
-    pub vertices: Vertices,
+    vertices: Vertices,
     /// The non-degenerate edges.
-    pub edges: SmallVec<[Edge; INLINE_VERTICES]>,
+    edges: SmallVec<[Edge; INLINE_VERTICES]>,
 }
 
 impl SphericalPolygon {
+    /// The vertices (unit vectors), counter-clockwise seen from the centre
+    /// for a region, clockwise for a hole.
+    #[inline]
+    pub fn vertices(&self) -> &[DVec3] {
+        &self.vertices
+    }
+
+    /// The non-degenerate edges, in order.
+    #[inline]
+    pub fn edges(&self) -> &[Edge] {
+        &self.edges
+    }
+
     /// Builds the edge data of the polygon with these unit vertices.
     #[inline]
     pub fn from_unit_vertices(vertices: Vertices) -> Self {
@@ -242,8 +257,8 @@ mod tests {
     #[test]
     fn inward_normals_point_into_the_region() {
         let poly = SphericalPolygon::from_unit_vertices(quad_above());
-        assert_eq!(poly.edges.len(), 4);
-        for e in &poly.edges {
+        assert_eq!(poly.edges().len(), 4);
+        for e in poly.edges() {
             assert!(e.normal.dot(DVec3::Z) > 0.0);
         }
     }
@@ -270,19 +285,19 @@ mod tests {
         let mut lit = SphericalPolygon::default();
         lit.set_clipped(&quad_above(), n);
         let mut lobe = SphericalPolygon::default();
-        lobe.set_clipped_after(&lit.vertices, w, n);
+        lobe.set_clipped_after(lit.vertices(), w, n);
         let corner = w.cross(n).normalize();
         let corner = if corner.z > 0.0 { corner } else { -corner };
         let nearest = lobe
-            .vertices
+            .vertices()
             .iter()
             .map(|u| (*u - corner).length())
             .fold(f64::INFINITY, f64::min);
         assert!(nearest < 1e-15, "corner missed by {nearest:e}");
         // Coincident circles fall back to interpolation: no NaN.
         let mut same = SphericalPolygon::default();
-        same.set_clipped_after(&lit.vertices, n, n);
-        assert!(same.vertices.iter().all(|u| u.is_finite()));
+        same.set_clipped_after(lit.vertices(), n, n);
+        assert!(same.vertices().iter().all(|u| u.is_finite()));
     }
 
     #[test]
@@ -291,6 +306,6 @@ mod tests {
         let dup = v[1];
         v.insert(1, dup);
         let poly = SphericalPolygon::from_unit_vertices(v);
-        assert_eq!(poly.edges.len(), 4);
+        assert_eq!(poly.edges().len(), 4);
     }
 }

@@ -1,4 +1,4 @@
-//! Triangulation of a planar polygonal light by ear clipping.
+//! Triangulation of a planar polygon, or of a region with holes.
 //!
 //! The sampling baselines (point lights, Tanaka–Takahashi 1991 §4.4, and
 //! Monte Carlo after Arvo 1995) work on triangles, so a light — convex or
@@ -8,7 +8,11 @@
 //! ten-vertex star) and allocates nothing for lights of up to
 //! [`INLINE_VERTICES`] vertices.
 //!
-//! Robustness: collinear vertices (which [`PolygonLight`] keeps) and
+//! A region of several contours (outer boundaries and holes) is cut by the
+//! `earcutr` crate (Mapbox's earcut: ear clipping with holes bridged to
+//! their outer boundary), one outer boundary with its holes at a time.
+//!
+//! Robustness: collinear vertices (which [`crate::PolygonLight`] keeps) and
 //! vertices that become collinear while clipping are removed before they
 //! can form zero-area ears; a vertex lying on a candidate diagonal blocks
 //! that ear; and if rounding leaves no valid ear, the most convex vertex is
@@ -17,7 +21,7 @@
 use glam::{DVec2, DVec3};
 use smallvec::SmallVec;
 
-use crate::light::PolygonLight;
+use crate::region::plane_basis;
 use crate::spherical::INLINE_VERTICES;
 
 /// Inline capacity for the triangles of a light: a polygon with
@@ -74,22 +78,21 @@ impl Triangle {
     }
 }
 
-/// The light's vertices with collinear ones removed: the corners of the
-/// polygon, counter-clockwise about its front normal.
-pub fn corners(light: &PolygonLight) -> SmallVec<[DVec3; INLINE_VERTICES]> {
-    let plane = to_plane(light);
+/// The polygon's vertices with collinear ones removed: its corners,
+/// counter-clockwise about `normal`.
+pub fn corners(vertices: &[DVec3], normal: DVec3) -> SmallVec<[DVec3; INLINE_VERTICES]> {
+    let plane = to_plane(vertices, normal);
     let mut kept: Indices = (0..plane.len()).collect();
     remove_collinear(&plane, &mut kept, tolerance(&plane));
-    kept.iter().map(|&i| light.vertices()[i]).collect()
+    kept.iter().map(|&i| vertices[i]).collect()
 }
 
-/// Cuts the light into triangles of its plane by ear clipping; their areas
-/// sum to the light's area and each runs counter-clockwise about the
-/// light's front normal.
-pub fn triangulate(light: &PolygonLight) -> Triangles {
-    let plane = to_plane(light);
+/// Cuts a simple planar polygon, counter-clockwise about its unit front
+/// `normal`, into triangles of its plane by ear clipping; their areas sum
+/// to the polygon's area and each runs counter-clockwise about `normal`.
+pub fn triangulate(vertices: &[DVec3], normal: DVec3) -> Triangles {
+    let plane = to_plane(vertices, normal);
     let eps = tolerance(&plane);
-    let vertices = light.vertices();
     let mut ring: Indices = (0..plane.len()).collect();
     let mut triangles = Triangles::new();
     remove_collinear(&plane, &mut ring, eps);
@@ -111,15 +114,104 @@ pub fn triangulate(light: &PolygonLight) -> Triangles {
     triangles
 }
 
-/// 2-D coordinates in the light's plane, in a basis `(e₁, e₂)` with
-/// `e₁ × e₂ = n`, so that counter-clockwise about n stays counter-clockwise.
-fn to_plane(light: &PolygonLight) -> Plane2 {
-    let n = light.normal();
-    let e1 = n.any_orthonormal_vector();
-    let e2 = n.cross(e1);
-    let origin = light.vertices()[0];
-    light
-        .vertices()
+/// Cuts a region — outer boundaries counter-clockwise about the unit
+/// `normal`, holes clockwise, as validated by [`crate::Region::new`] — into
+/// triangles of its plane, each counter-clockwise about `normal`; their
+/// areas sum to the net area. Each hole goes with the smallest outer
+/// boundary around it; each outer boundary with its holes is cut by
+/// `earcutr`. Zero-area triangles are dropped.
+pub fn triangulate_with_holes(contours: &[Vec<DVec3>], normal: DVec3) -> Triangles {
+    let origin = contours[0][0];
+    let (e1, e2) = plane_basis(normal);
+    let flat = |c: &[DVec3]| -> Vec<DVec2> {
+        c.iter()
+            .map(|&v| DVec2::new((v - origin).dot(e1), (v - origin).dot(e2)))
+            .collect()
+    };
+    let plane: Vec<Vec<DVec2>> = contours.iter().map(|c| flat(c)).collect();
+    let signed_area = |p: &[DVec2]| {
+        0.5 * (0..p.len())
+            .map(|i| p[i].perp_dot(p[(i + 1) % p.len()]))
+            .sum::<f64>()
+    };
+    let areas: Vec<f64> = plane.iter().map(|p| signed_area(p)).collect();
+    let outers: Vec<usize> = (0..plane.len()).filter(|&c| areas[c] > 0.0).collect();
+    // Each hole to the smallest outer boundary holding a point just inside
+    // the region beside the hole's longest edge.
+    let mut holes_of: Vec<Vec<usize>> = vec![Vec::new(); plane.len()];
+    for hole in (0..plane.len()).filter(|&c| areas[c] < 0.0) {
+        let probe = beside_longest_edge(&plane[hole]);
+        let owner = outers
+            .iter()
+            .copied()
+            .filter(|&o| contains(&plane[o], probe))
+            .min_by(|&a, &b| areas[a].total_cmp(&areas[b]));
+        if let Some(owner) = owner {
+            holes_of[owner].push(hole);
+        }
+    }
+    let mut triangles = Triangles::new();
+    for &outer in &outers {
+        let mut coordinates: Vec<f64> = Vec::new();
+        let mut points: Vec<DVec3> = Vec::new();
+        let mut starts: Vec<usize> = Vec::new();
+        for (k, &c) in std::iter::once(&outer).chain(&holes_of[outer]).enumerate() {
+            if k > 0 {
+                starts.push(points.len());
+            }
+            points.extend_from_slice(&contours[c]);
+            coordinates.extend(plane[c].iter().flat_map(|p| [p.x, p.y]));
+        }
+        // earcut fails only on malformed input (odd coordinate counts,
+        // out-of-range hole starts), which this construction cannot make.
+        let indices = earcutr::earcut(&coordinates, &starts, 2).unwrap_or_default();
+        let at = |i: usize| DVec2::new(coordinates[2 * i], coordinates[2 * i + 1]);
+        for t in indices.chunks_exact(3) {
+            let twice = turn(at(t[0]), at(t[1]), at(t[2]));
+            if twice > 0.0 {
+                triangles.push(Triangle::new(points[t[0]], points[t[1]], points[t[2]]));
+            } else if twice < 0.0 {
+                triangles.push(Triangle::new(points[t[0]], points[t[2]], points[t[1]]));
+            }
+        }
+    }
+    triangles
+}
+
+/// A point just left of the midpoint of the longest edge: inside the
+/// region for a hole (clockwise) as for an outer boundary.
+fn beside_longest_edge(p: &[DVec2]) -> DVec2 {
+    let m = p.len();
+    let length = |i: usize| (p[(i + 1) % m] - p[i]).length_squared();
+    let i = (0..m)
+        .max_by(|&i, &j| length(i).total_cmp(&length(j)))
+        .unwrap_or(0);
+    let (a, b) = (p[i], p[(i + 1) % m]);
+    0.5 * (a + b) + 1e-6 * (b - a).perp()
+}
+
+/// Point-in-polygon by crossings (the polygon is simple).
+fn contains(polygon: &[DVec2], q: DVec2) -> bool {
+    let m = polygon.len();
+    let mut inside = false;
+    for i in 0..m {
+        let (a, b) = (polygon[i], polygon[(i + 1) % m]);
+        if (a.y > q.y) != (b.y > q.y) {
+            let x = a.x + (q.y - a.y) / (b.y - a.y) * (b.x - a.x);
+            if x > q.x {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// 2-D coordinates in the polygon's plane (see [`plane_basis`]), so that
+/// counter-clockwise about the normal stays counter-clockwise.
+fn to_plane(vertices: &[DVec3], normal: DVec3) -> Plane2 {
+    let (e1, e2) = plane_basis(normal);
+    let origin = vertices[0];
+    vertices
         .iter()
         .map(|&v| {
             let d = v - origin;
@@ -210,7 +302,20 @@ fn in_closed_triangle(p: DVec2, a: DVec2, b: DVec2, c: DVec2, eps: f64) -> bool 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::PolygonLight;
     use std::f64::consts::TAU;
+
+    fn triangulate(light: &PolygonLight) -> Triangles {
+        super::triangulate(light.vertices(), light.normal())
+    }
+
+    fn corners(light: &PolygonLight) -> SmallVec<[DVec3; INLINE_VERTICES]> {
+        super::corners(light.vertices(), light.normal())
+    }
+
+    fn to_plane(light: &PolygonLight) -> Plane2 {
+        super::to_plane(light.vertices(), light.normal())
+    }
 
     fn star(points: usize, outer: f64, inner: f64) -> PolygonLight {
         // Counter-clockwise about +z.

@@ -226,7 +226,7 @@ fn integrate_light(
     f: &dyn Fn(DVec3) -> f64,
 ) -> f64 {
     let mut sum = 0.0;
-    for t in triangulate(light) {
+    for t in triangulate(light.vertices(), light.normal()) {
         let mut piece = vec![t.a, t.b, t.c];
         for &m in cuts {
             piece = clip(&piece, p, m);
@@ -562,7 +562,7 @@ fn nothing_is_lit_from_behind_or_below_the_horizon() {
         let kernel = Kernel::new(8.0, method).unwrap();
         assert_eq!(kernel.shade(&light, &behind), Shading::default());
         assert_eq!(kernel.shade(&light, &below), Shading::default());
-        assert!(kernel.specular().is_none());
+        assert!(kernel.table_report().is_none());
     }
 }
 
