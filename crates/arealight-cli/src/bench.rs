@@ -23,7 +23,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::{bail, Context};
-use arealight::{Kernel, Method};
+use arealight::Method;
 
 use cases::Case;
 use plan::Plan;
@@ -57,7 +57,7 @@ pub struct Args {
     #[arg(long)]
     pub threads: Option<usize>,
     /// Absolute error bound on S for the Chebyshev method.
-    #[arg(long, default_value_t = arealight::method::DEFAULT_TOLERANCE, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = arealight::DEFAULT_TOLERANCE, allow_hyphen_values = true)]
     pub tolerance: f64,
     /// Do not extend a baseline past a row when the next one would take
     /// longer than this many times the Chebyshev render...
@@ -107,7 +107,9 @@ impl Args {
         let method = Method::Chebyshev {
             tolerance: self.tolerance,
         };
-        Kernel::new(1.0, method).with_context(|| format!("--tolerance {}", self.tolerance))?;
+        method
+            .validate()
+            .with_context(|| format!("--tolerance {}", self.tolerance))?;
         Ok(Plan {
             width,
             height,

@@ -9,7 +9,7 @@ use std::io::{self, BufRead, BufWriter, Write};
 use std::process::ExitCode;
 
 use anyhow::Context;
-use arealight::{DVec3, Kernel, Method, PolygonLight, ShadingPoint};
+use arealight::{DVec3, Kernel, Method, PolygonLight, Region, ShadingPoint};
 use serde::Deserialize;
 use serde_json::json;
 
@@ -18,8 +18,11 @@ use serde_json::json;
 #[command(after_help = "Input, one JSON object per line:\n  \
 {\"point\":[x,y,z],\"normal\":[x,y,z],\"view\":[x,y,z],\"light\":[[x,y,z],...],\n   \
 \"exponent\":64,\"method\":\"chebyshev\",\"tolerance\":1e-6}\n\
-`view` points from the point toward the viewer; `method` is \"chebyshev\" (default)\n\
-or \"exact\"; `tolerance` (Chebyshev only) defaults to 1e-6.\n\
+`view` points from the point toward the viewer. `light` is one outline (a list of\n\
+points, counter-clockwise seen from the front) or a region: a list of contours, each a\n\
+list of points, outer boundaries counter-clockwise and holes clockwise seen from the\n\
+front, e.g. [[[x,y,z],...],[[x,y,z],...]]. `method` is \"chebyshev\" (default), \"exact\",\n\
+\"points:K\" or \"mc:N\"; `tolerance` (Chebyshev only) defaults to 1e-6.\n\
 Output, one line per query: {\"diffuse\":D,\"specular\":S} or {\"error\":\"line N: ...\"}.")]
 pub struct Args {}
 
@@ -30,12 +33,37 @@ struct Query {
     point: [f64; 3],
     normal: [f64; 3],
     view: [f64; 3],
-    light: Vec<[f64; 3]>,
+    light: Light,
     exponent: f64,
     #[serde(default)]
     method: Option<String>,
     #[serde(default)]
     tolerance: Option<f64>,
+}
+
+/// The `"light"` field: one outline, or a region of several contours.
+#[derive(Debug, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a list of points [[x,y,z],...] (one outline) or a list of \
+contours [[[x,y,z],...],...] (outer boundaries, then holes)"
+)]
+enum Light {
+    /// One outline, counter-clockwise seen from the front.
+    Outline(Vec<[f64; 3]>),
+    /// Contours: outer boundaries counter-clockwise, holes clockwise.
+    Contours(Vec<Vec<[f64; 3]>>),
+}
+
+impl Light {
+    /// The validated region; a single outline is validated as a light.
+    fn region(&self) -> Result<Region, arealight::Error> {
+        let points = |list: &[[f64; 3]]| list.iter().map(|&v| DVec3::from(v)).collect::<Vec<_>>();
+        match self {
+            Light::Outline(outline) => Ok(PolygonLight::new(points(outline))?.region().clone()),
+            Light::Contours(contours) => Region::new(contours.iter().map(|c| points(c)).collect()),
+        }
+    }
 }
 
 /// Kernels already built, by exponent and method (the Chebyshev table
@@ -90,14 +118,7 @@ pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
 fn answer(line: &str, kernels: &mut Kernels) -> Result<serde_json::Value, String> {
     let query: Query = serde_json::from_str(line).map_err(|e| format!("invalid query: {e}"))?;
     let method = method_of(&query)?;
-    let light = PolygonLight::new(
-        query
-            .light
-            .iter()
-            .map(|&v| DVec3::from(v))
-            .collect::<Vec<_>>(),
-    )
-    .map_err(|e| format!("light: {e}"))?;
+    let light = query.light.region().map_err(|e| format!("light: {e}"))?;
     let point = ShadingPoint::new(
         DVec3::from(query.point),
         DVec3::from(query.normal),

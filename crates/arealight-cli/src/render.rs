@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context};
-use arealight::{Kernel, Method};
+use arealight::Method;
 use arealight_render::{
     render, write_image, ExrLayers, ImageFormat, OutputOptions, Progress, RenderSettings,
     RenderStats, Scene,
@@ -94,8 +94,10 @@ impl SettingsArgs {
             }
             (method, None) => method,
         };
-        // Let the kernel check the tolerance now, rather than per material.
-        Kernel::new(1.0, method).with_context(|| format!("--method/--tolerance ({method})"))?;
+        // Check the tolerance now, rather than per material.
+        method
+            .validate()
+            .with_context(|| format!("--method/--tolerance ({method})"))?;
         Ok(method)
     }
 }

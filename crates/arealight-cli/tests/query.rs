@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::process::{Command, Stdio};
 
-use arealight::{DVec3, Kernel, Method, PolygonLight, ShadingPoint};
+use arealight::{DVec3, Kernel, Method, PolygonLight, Region, ShadingPoint};
 
 const LIGHT: &str = "[[-0.5,-0.5,2],[-0.5,0.5,2],[0.5,0.5,2],[0.5,-0.5,2]]";
 
@@ -112,4 +112,92 @@ fn bad_lines_get_errors_in_place_and_a_failing_exit_code() {
     assert!(error(4).starts_with("line 5:") && error(4).contains("integer"));
     assert!(error(5).starts_with("line 6:") && error(5).contains("normal has zero length"));
     assert!(error(6).starts_with("line 7:") && error(6).contains("colour"));
+}
+
+#[test]
+fn a_bow_tie_outline_is_refused_as_self_intersecting() {
+    // Edges 1–2 and 3–0 of this uneven bow-tie cross.
+    let bow = "[[0,0,2],[2,1,2],[2,0,2],[0,1.5,2]]";
+    let good = query("[0.3,0,1]", 4.0, "exact");
+    let input = [good.clone(), good.replace(LIGHT, bow)].join("\n");
+    let (ok, lines) = run(&input);
+    assert!(!ok, "a bow-tie must fail the run");
+    assert!(lines[0].get("diffuse").is_some());
+    let error = lines[1]["error"].as_str().unwrap();
+    assert!(
+        error.starts_with("line 2: light:") && error.contains("self-intersecting"),
+        "{error}"
+    );
+    assert!(error.contains("0–1") && error.contains("2–3"), "{error}");
+}
+
+#[test]
+fn a_region_with_a_hole_is_the_outline_minus_the_hole() {
+    // The outline of LIGHT with a clockwise square hole around the point's
+    // zenith: the answer is the library's for the same region, and D is
+    // the outline's minus the hole's.
+    let hole = "[[-0.2,-0.2,2],[0.2,-0.2,2],[0.2,0.2,2],[-0.2,0.2,2]]";
+    let region = format!("[{LIGHT},{hole}]");
+    let good = query("[0.3,0,1]", 8.0, "exact");
+    let hole_ccw = "[[-0.2,-0.2,2],[-0.2,0.2,2],[0.2,0.2,2],[0.2,-0.2,2]]";
+    let input = [
+        good.replace(LIGHT, &region),
+        good.clone(),
+        good.replace(LIGHT, hole_ccw),
+        // A "hole" outside its outer boundary is refused.
+        good.replace(
+            LIGHT,
+            &format!("[{LIGHT},[[3,3,2],[3.5,3,2],[3.5,3.5,2],[3,3.5,2]]]"),
+        ),
+        // Neither points nor contours.
+        good.replace(LIGHT, "[1,2,3]"),
+    ]
+    .join("\n");
+    let (ok, lines) = run(&input);
+    assert!(!ok);
+    let value = |i: usize, key: &str| lines[i][key].as_f64().unwrap();
+    for key in ["diffuse", "specular"] {
+        let difference = value(1, key) - value(2, key);
+        assert!(
+            (value(0, key) - difference).abs() < 1e-12,
+            "{key}: {} vs {difference}",
+            value(0, key)
+        );
+    }
+    assert!(value(2, "diffuse") > 0.01, "the hole is seen");
+    let error = lines[3]["error"].as_str().unwrap();
+    assert!(
+        error.starts_with("line 4: light:") && error.contains("not inside an outer boundary"),
+        "{error}"
+    );
+    let error = lines[4]["error"].as_str().unwrap();
+    assert!(
+        error.starts_with("line 5: invalid query") && error.contains("list of contours"),
+        "{error}"
+    );
+    let square = |h: f64, s: f64| {
+        vec![
+            DVec3::new(-s, -s, h),
+            DVec3::new(-s, s, h),
+            DVec3::new(s, s, h),
+            DVec3::new(s, -s, h),
+        ]
+    };
+    let library = Region::new(vec![square(2.0, 0.5), {
+        let mut hole = square(2.0, 0.2);
+        hole.reverse();
+        hole
+    }])
+    .unwrap();
+    let point = ShadingPoint::new(
+        DVec3::new(0.2, 0.1, 0.0),
+        DVec3::Z,
+        DVec3::new(0.3, 0.0, 1.0),
+    )
+    .unwrap();
+    let expected = Kernel::new(8.0, Method::Exact)
+        .unwrap()
+        .shade(&library, &point);
+    assert!((value(0, "diffuse") - expected.diffuse).abs() < 1e-15);
+    assert!((value(0, "specular") - expected.specular).abs() < 1e-15);
 }

@@ -70,6 +70,12 @@ pub enum Error {
     /// A region was given no contour at all.
     #[error("a region needs at least one contour, got none")]
     NoContours,
+    /// The signed areas of a region's contours cancel.
+    #[error(
+        "the contours' signed areas cancel: a region needs a positive net area (outer \
+         boundaries counter-clockwise seen from the front, holes clockwise)"
+    )]
+    NoNetArea,
     /// What is wrong with one contour of a region of several contours.
     #[error("contour {contour}: {error}")]
     Contour {

@@ -135,7 +135,11 @@ impl Region {
         }
         // Step 3: the front normal from the net signed area, and planarity.
         if twice_area.length() <= ZERO_AREA_TOLERANCE * diameter * diameter {
-            return Err(Error::ZeroArea);
+            return Err(if single {
+                Error::ZeroArea
+            } else {
+                Error::NoNetArea
+            });
         }
         let normal = twice_area.normalize();
         check_planar(&cleaned, normal, diameter).map_err(|(c, e)| in_contour(c, e))?;
@@ -409,6 +413,11 @@ mod tests {
         );
         assert!(error.to_string().contains("contour 1"), "{error}");
         assert_eq!(Region::new(vec![]), Err(Error::NoContours));
+        // Two opposite squares cancel.
+        assert_eq!(
+            Region::new(vec![square(0.0, 0.0, 1.0), reversed(square(3.0, 0.0, 1.0))]),
+            Err(Error::NoNetArea)
+        );
         let tiny = vec![DVec3::ZERO, DVec3::X];
         assert!(matches!(
             Region::new(vec![square(0.0, 0.0, 1.0), tiny]),

@@ -259,6 +259,7 @@ pub fn spec(method: &Method) -> String {
         Method::Exact => "exact".into(),
         Method::Points { count } => format!("points:{count}"),
         Method::MonteCarlo { samples, seed } => format!("mc:{samples}:{seed}"),
+        other => other.to_string(),
     }
 }
 

@@ -203,7 +203,7 @@ impl Plan {
             Family::Points => Method::Points { count: parameter },
             Family::MonteCarlo => Method::MonteCarlo {
                 samples: parameter,
-                seed: arealight::method::DEFAULT_SEED,
+                seed: arealight::DEFAULT_SEED,
             },
         }
     }
