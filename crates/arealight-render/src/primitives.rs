@@ -2,7 +2,7 @@
 
 use glam::{DVec2, DVec3};
 
-use arealight::geometry::newell_normal;
+use arealight::internals::newell_normal;
 
 /// Vertices and triangles of a primitive, before a material is attached.
 #[derive(Debug, Clone, PartialEq)]

@@ -51,7 +51,8 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         Method::Exact
     } else {
         Method::Chebyshev {
-            tolerance: arealight::lobe::MIN_TOLERANCE,
+            // The finest tolerance the method supports.
+            tolerance: 1e-10,
         }
     };
     let truth = Kernel::new(exponent, reference)?.shade(&light, &point);

@@ -1,11 +1,12 @@
 //! Prints how the specular tables are built for a range of exponents and
-//! tolerances: grid, degree, measured error, build time.
+//! tolerances: grid, degree, measured error, build time (from the kernel's
+//! table report).
 //!
 //! `cargo run --release -p arealight --example table_report`
 
 use std::time::Instant;
 
-use arealight::lobe::PhongTable;
+use arealight::{Coordinates, Kernel, Method};
 
 fn main() -> Result<(), arealight::Error> {
     println!("| n | tolerance | coordinates | grid | degree | target | measured | build ms |");
@@ -15,12 +16,14 @@ fn main() -> Result<(), arealight::Error> {
             0.0, 0.5, 1.0, 2.5, 4.0, 7.3, 16.0, 64.0, 256.0, 1024.0, 1e4, 1e5,
         ] {
             let start = Instant::now();
-            let table = PhongTable::new(n, tolerance)?;
+            let kernel = Kernel::new(n, Method::Chebyshev { tolerance })?;
             let ms = start.elapsed().as_secs_f64() * 1e3;
-            let r = table.report();
+            let Some(r) = kernel.table_report() else {
+                continue;
+            };
             let coords = match r.coordinates {
-                arealight::lobe::Coordinates::Angular { .. } => "angular",
-                arealight::lobe::Coordinates::Logarithmic { .. } => "logarithmic",
+                Coordinates::Angular { .. } => "angular",
+                Coordinates::Logarithmic { .. } => "logarithmic",
             };
             println!(
                 "| {n} | {tolerance:e} | {coords} | {} | {} | {:.1e} | {:.1e} | {ms:.1} |",

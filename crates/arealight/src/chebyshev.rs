@@ -15,6 +15,7 @@ pub fn nodes(count: usize) -> Vec<f64> {
 
 /// Coefficients `a_k` of the interpolant `Σ a_k T_k(t)` through the values
 /// `f_j` at [`nodes`]`(f.len())` (discrete cosine transform, O(N²)).
+#[cfg(test)]
 pub fn coefficients(values: &[f64]) -> Vec<f64> {
     Transform::new(values.len()).coefficients(values)
 }
@@ -123,7 +124,7 @@ pub fn to_monomial(a: &[f64]) -> Vec<f64> {
 }
 
 /// `Σ c_j t^j` by Horner's rule.
-#[inline]
+#[cfg(test)]
 pub fn horner(c: &[f64], t: f64) -> f64 {
     // Plain multiply-add: `mul_add` is a library call without the FMA target feature.
     c.iter().rev().fold(0.0, |acc, &cj| acc * t + cj)

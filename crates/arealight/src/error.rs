@@ -61,6 +61,25 @@ pub enum Error {
         /// Largest supported tolerance.
         max: f64,
     },
+    /// No table of the supported sizes reaches the target error of K that
+    /// the tolerance needs for this many edges.
+    #[error(
+        "the Chebyshev table for n = {exponent} cannot reach tolerance {tolerance:e} on regions \
+         with {edges} edges in the lobe's cone: K needs error {target:.2e}, the finest grid \
+         measured {measured:.2e}"
+    )]
+    ToleranceUnreachable {
+        /// The Phong exponent.
+        exponent: f64,
+        /// The requested tolerance on S.
+        tolerance: f64,
+        /// The edge budget of the table.
+        edges: usize,
+        /// The target maximum error of K.
+        target: f64,
+        /// The smallest error measured.
+        measured: f64,
+    },
     /// The exact (recurrence) mode only exists for integer exponents.
     #[error("exact mode needs an integer exponent, got {value}")]
     NonIntegerExponent {

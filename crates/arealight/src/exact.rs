@@ -82,6 +82,7 @@ const NEGLIGIBLE_TERM: f64 = 1e-280;
 /// `region` must lie in the closed hemisphere `w·u ≥ 0` (the caller clips
 /// it); its vertices run counter-clockwise seen from the centre of the
 /// sphere. Exact up to rounding; cost O(n) per edge.
+#[cfg(test)]
 pub fn axial_moment(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
     boundary_sum(region, w, n) / (f64::from(n) + 1.0)
 }
@@ -95,6 +96,7 @@ pub fn axial_moment(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
 /// antipodal to the first one (a fan triangle then has two nearly
 /// opposite corners); [`axial_moment`] fans from its axis instead, which
 /// avoids that for regions in the axis's hemisphere.
+#[cfg(test)]
 pub fn solid_angle(region: &SphericalPolygon) -> f64 {
     let v = region.vertices();
     if region.is_empty() || v.len() < 3 {

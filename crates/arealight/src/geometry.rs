@@ -15,13 +15,13 @@ pub fn safe_sqrt(x: f64) -> f64 {
 /// `acos(clamp(x, -1, 1))`: an arc cosine that tolerates rounding past ±1.
 ///
 /// Prefer [`angle_between`] for the angle between two vectors.
-#[inline]
+#[cfg(test)]
 pub fn safe_acos(x: f64) -> f64 {
     x.clamp(-1.0, 1.0).acos()
 }
 
 /// `asin(clamp(x, -1, 1))`.
-#[inline]
+#[cfg(test)]
 pub fn safe_asin(x: f64) -> f64 {
     x.clamp(-1.0, 1.0).asin()
 }

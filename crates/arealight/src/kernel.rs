@@ -13,11 +13,11 @@ use crate::diffuse::lambert_sum;
 use crate::error::Result;
 use crate::exact;
 use crate::frame::ShadingPoint;
-use crate::lobe::{PhongTable, TableReport};
+use crate::lobe::{PhongTable, PhongTables, TableReport, EDGE_BUDGET};
 use crate::method::Method;
 use crate::region::Region;
 use crate::shading::Shading;
-use crate::specular::pole_triangle_sum;
+use crate::specular::{edges_in_cone, pole_triangle_sum};
 use crate::spherical::{inside_hemisphere, SphericalPolygon};
 use crate::{montecarlo, points};
 
@@ -36,8 +36,8 @@ pub struct Kernel {
 /// What [`Kernel::shade`] runs: one closed set, matched once per call.
 #[derive(Debug, Clone)]
 enum Evaluator {
-    /// Lambert's D and S by the pole-triangle sum over the table.
-    Chebyshev(Box<PhongTable>),
+    /// Lambert's D and S by the pole-triangle sum over the tables.
+    Chebyshev(Box<PhongTables>),
     /// Lambert's D and S by the exact boundary recurrence.
     Exact {
         /// The integer exponent.
@@ -65,7 +65,7 @@ impl Kernel {
         method.check_exponent(exponent)?;
         let evaluator = match method {
             Method::Chebyshev { tolerance } => {
-                Evaluator::Chebyshev(Box::new(PhongTable::new(exponent, tolerance)?))
+                Evaluator::Chebyshev(Box::new(PhongTables::new(exponent, tolerance)?))
             }
             // Integer-valued and in range: checked above.
             Method::Exact => Evaluator::Exact { n: exponent as u32 },
@@ -93,7 +93,7 @@ impl Kernel {
     /// `None` when the kernel uses no table.
     pub fn table_report(&self) -> Option<&TableReport> {
         match &self.evaluator {
-            Evaluator::Chebyshev(table) => Some(table.report()),
+            Evaluator::Chebyshev(tables) => Some(tables.base().report()),
             Evaluator::Exact { .. } | Evaluator::Points { .. } | Evaluator::MonteCarlo { .. } => {
                 None
             }
@@ -107,11 +107,9 @@ impl Kernel {
     pub fn shade(&self, light: &(impl AsRef<Region> + ?Sized), point: &ShadingPoint) -> Shading {
         let region = light.as_ref();
         match &self.evaluator {
-            Evaluator::Chebyshev(table) => {
-                shade_analytic(region, point, |lobe, w| pole_triangle_sum(table, lobe, w))
-            }
+            Evaluator::Chebyshev(tables) => self.shade_chebyshev(tables, region, point),
             Evaluator::Exact { n } => {
-                shade_analytic(region, point, |lobe, w| exact::specular_sum(lobe, w, *n))
+                shade_analytic(region, point, |lobe, w| exact::specular_sum(lobe, w, *n)).shading
             }
             Evaluator::Points { count } => points::shade(region, point, self.exponent, *count),
             Evaluator::MonteCarlo { samples, seed } => {
@@ -121,6 +119,63 @@ impl Kernel {
     }
 }
 
+impl Kernel {
+    /// The Chebyshev method with its tolerance held for any edge count
+    /// (`docs/model.md`, §Error bound): the first table's bound holds for up
+    /// to [`EDGE_BUDGET`] edges entering the lobe's cone. A region with more
+    /// clipped edges than that is counted exactly, and if more of them enter
+    /// the cone, evaluated again with the coarsest finer table whose bound
+    /// holds for that count ([`PhongTables::for_edges`]). Past the finest
+    /// table (over 131 072 edges in the cone, or 8192 at tolerances below
+    /// 1e-8) integer exponents fall back to the exact recurrence; other
+    /// exponents keep the finest table, whose bound is then
+    /// [`TableReport::error_bound`] for that count.
+    fn shade_chebyshev(
+        &self,
+        tables: &PhongTables,
+        region: &Region,
+        point: &ShadingPoint,
+    ) -> Shading {
+        let base = tables.base();
+        let first = shade_analytic(region, point, |lobe, w| pole_triangle_sum(base, lobe, w));
+        if first.clipped_edges <= EDGE_BUDGET {
+            return first.shading;
+        }
+        let in_cone = count_in_cone(base, region, point);
+        if in_cone <= EDGE_BUDGET {
+            return first.shading;
+        }
+        let table = match tables.for_edges(in_cone) {
+            Some(table) => table,
+            None if self.exponent.fract() == 0.0 => {
+                let n = self.exponent as u32;
+                return shade_analytic(region, point, |lobe, w| exact::specular_sum(lobe, w, n))
+                    .shading;
+            }
+            None => tables.finest(),
+        };
+        shade_analytic(region, point, |lobe, w| pole_triangle_sum(table, lobe, w)).shading
+    }
+}
+
+/// Edges of the region, clipped to both hemispheres, that enter the
+/// table's cone around E_r.
+fn count_in_cone(table: &PhongTable, region: &Region, point: &ShadingPoint) -> usize {
+    let mut count = 0;
+    shade_analytic(region, point, |lobe, w| {
+        count += edges_in_cone(table, lobe, w);
+        0.0
+    });
+    count
+}
+
+/// D and S of one evaluation, with the number of edges the lobe's
+/// polygons had after clipping.
+struct Evaluation {
+    shading: Shading,
+    clipped_edges: usize,
+}
+
 /// Lambert's D (Tanaka–Takahashi 1991, eq. 12) and the analytic S, summed
 /// unclamped over the contours and clamped once. `specular` gives one
 /// contour's unclamped S term from its polygon clipped to both hemispheres.
@@ -128,11 +183,14 @@ impl Kernel {
 fn shade_analytic(
     region: &Region,
     point: &ShadingPoint,
-    specular: impl Fn(&SphericalPolygon, glam::DVec3) -> f64,
-) -> Shading {
+    mut specular: impl FnMut(&SphericalPolygon, glam::DVec3) -> f64,
+) -> Evaluation {
     let p = point.position();
     if region.signed_distance(p) <= 0.0 {
-        return Shading::default();
+        return Evaluation {
+            shading: Shading::default(),
+            clipped_edges: 0,
+        };
     }
     let (normal, w) = (point.normal(), point.mirror());
     debug_assert!((normal.length() - 1.0).abs() < 1e-12, "unit normal");
@@ -141,7 +199,7 @@ fn shade_analytic(
     // and on the hot path.
     let mut lit = SphericalPolygon::default();
     let mut lobe = SphericalPolygon::default();
-    let (mut diffuse, mut s) = (0.0, 0.0);
+    let (mut diffuse, mut s, mut clipped_edges) = (0.0, 0.0, 0);
     for contour in region.contours() {
         // Ω⁺: the contour seen from P (eq. 14), clipped to N's hemisphere.
         lit.set_projected_clipped(contour, p, normal);
@@ -150,17 +208,22 @@ fn shade_analytic(
         }
         diffuse += lambert_sum(&lit, normal);
         // The lobe is zero for E_r·u < 0: clip again unless already inside.
-        s += if inside_hemisphere(lit.vertices(), w) {
-            specular(&lit, w)
+        let polygon = if inside_hemisphere(lit.vertices(), w) {
+            &lit
         } else {
             lobe.set_clipped_after(lit.vertices(), w, normal);
-            specular(&lobe, w)
+            &lobe
         };
+        clipped_edges += polygon.edges().len();
+        s += specular(polygon, w);
     }
     // Clamp rounding only: the exact totals lie in [0, 1].
-    Shading {
-        diffuse: diffuse.clamp(0.0, 1.0),
-        specular: s.clamp(0.0, 1.0),
+    Evaluation {
+        shading: Shading {
+            diffuse: diffuse.clamp(0.0, 1.0),
+            specular: s.clamp(0.0, 1.0),
+        },
+        clipped_edges,
     }
 }
 

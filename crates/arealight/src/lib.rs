@@ -41,34 +41,53 @@
 //! # Ok::<(), arealight::Error>(())
 //! ```
 
-pub mod chebyshev;
-pub mod diffuse;
-pub mod error;
-pub mod exact;
-pub mod fastmath;
-pub mod frame;
-pub mod geometry;
-pub mod integrand;
-pub mod kernel;
-pub mod light;
-pub mod lobe;
-pub mod method;
-pub mod montecarlo;
-pub mod points;
-pub mod region;
-pub mod sampling;
-pub mod shading;
+mod chebyshev;
+mod diffuse;
+mod error;
+mod exact;
+mod fastmath;
+mod frame;
+mod geometry;
+mod integrand;
+mod kernel;
+mod light;
+mod lobe;
+mod method;
+mod montecarlo;
+mod points;
+mod region;
+mod sampling;
+mod shading;
 mod simplicity;
-pub mod specular;
-pub mod spherical;
-pub mod triangulate;
+mod specular;
+mod spherical;
+mod triangulate;
 
 pub use error::{Error, Result};
 pub use frame::ShadingPoint;
 pub use kernel::{diffuse, shade, Kernel};
 pub use light::PolygonLight;
+pub use lobe::{Coordinates, TableReport};
 pub use method::{Method, DEFAULT_SEED, DEFAULT_TOLERANCE, MAX_EXPONENT};
 pub use region::Region;
+pub use sampling::{
+    sample_spherical_triangle, spherical_triangle_pdf, SphericalSample, SphericalTriangle,
+};
 pub use shading::Shading;
+pub use triangulate::Triangle;
 
 pub use glam::DVec3;
+
+/// Internals that the crate's integration tests and benches check directly
+/// (the spherical polygons, the closed forms one by one, the samplers'
+/// helpers, the tables). Not part of the API: it may change at any time.
+#[doc(hidden)]
+pub mod internals {
+    pub use crate::diffuse::lambert;
+    pub use crate::exact::specular as exact_specular;
+    pub use crate::geometry::{angle_between, newell_normal, spherical_triangle_solid_angle};
+    pub use crate::lobe::{PhongTable, MAX_TOLERANCE, MIN_TOLERANCE};
+    pub use crate::sampling::{sample_triangle_area, solid_angle_pdf_from_area, triangle_area_pdf};
+    pub use crate::spherical::{clip_to_hemisphere, SphericalPolygon};
+    pub use crate::triangulate::triangulate;
+}

@@ -49,6 +49,7 @@
 //! (paper eq. 24–25) on panels in Y.
 
 use std::f64::consts::PI;
+use std::sync::OnceLock;
 
 use wide::f64x4;
 
@@ -70,16 +71,29 @@ type Patch = [[f64; ORDER]; ORDER];
 /// doubling overshoots the target by up to 2⁸, and a table larger than
 /// needed costs cache misses at every look-up (at G = 8 one exponent's
 /// table is 32 KiB, a core's whole L1 data cache on many machines).
-pub const GRIDS: [usize; 17] = [1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 20, 24, 32, 48, 64];
+pub const GRIDS: [usize; 19] = [
+    1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 20, 24, 32, 40, 48, 64, 80,
+];
 
 /// Verification points per patch and per dimension.
 pub const VERIFY_PER_PATCH: usize = 12;
 
-/// The error bound on S is guaranteed for regions with up to this many edges
-/// after clipping (a star light clipped twice has at most 14). Each edge
-/// costs two table look-ups, so the table's target is
-/// `(1 − CONE_SHARE) · tolerance · π / EDGE_BUDGET`.
+/// The first table of a kernel holds the error bound on S for regions with
+/// up to this many edges entering the cone after clipping (a star light
+/// clipped twice has at most 14 edges in all). Each such edge costs two
+/// table look-ups, so a table for `m` edges has the target
+/// `(1 − CONE_SHARE) · tolerance · π / m`; regions with more edges in the
+/// cone are evaluated with a finer table (see [`PhongTables`]).
 pub const EDGE_BUDGET: usize = 32;
+
+/// Each finer table allows this many times more edges than the one before
+/// (its target is that much tighter; the grid grows by about its
+/// (DEGREE+1)-th root, ~1.19×).
+pub const EDGE_BUDGET_STEP: usize = 4;
+
+/// Finer tables a kernel may build, beyond the first: budgets up to
+/// `EDGE_BUDGET · EDGE_BUDGET_STEP^FINER_LEVELS` = 131 072 edges.
+pub const FINER_LEVELS: usize = 6;
 
 /// Share of the tolerance spent on the cone truncation: `ε_c = CONE_SHARE · tol`.
 pub const CONE_SHARE: f64 = 0.25;
@@ -203,6 +217,9 @@ pub struct TableReport {
     pub grid: usize,
     /// Degree per dimension of each patch.
     pub degree: usize,
+    /// Edges entering the cone for which the bound on S holds: the target
+    /// is `(1 − CONE_SHARE) · tolerance · π / edge_budget`.
+    pub edge_budget: usize,
     /// Target maximum absolute error of K.
     pub target_error: f64,
     /// Measured maximum absolute error of K over the verification points.
@@ -219,6 +236,66 @@ impl TableReport {
     }
 }
 
+/// The tables of one exponent and tolerance: the first, for up to
+/// [`EDGE_BUDGET`] edges in the cone, built with the kernel; finer ones,
+/// each for [`EDGE_BUDGET_STEP`] times more edges, built on first need and
+/// kept (thread-safe: a kernel is shared across threads).
+#[derive(Debug, Clone)]
+pub struct PhongTables {
+    base: PhongTable,
+    /// `None` once a level proved unreachable.
+    finer: [OnceLock<Option<Box<PhongTable>>>; FINER_LEVELS],
+}
+
+impl PhongTables {
+    /// Builds the first table ([`PhongTable::new`]).
+    pub fn new(n: f64, tolerance: f64) -> Result<Self> {
+        Ok(Self {
+            base: PhongTable::new(n, tolerance)?,
+            finer: Default::default(),
+        })
+    }
+
+    /// The first table, for up to [`EDGE_BUDGET`] edges in the cone.
+    #[inline]
+    pub fn base(&self) -> &PhongTable {
+        &self.base
+    }
+
+    /// The finest table built so far that reached its target.
+    pub fn finest(&self) -> &PhongTable {
+        self.finer
+            .iter()
+            .rev()
+            .find_map(|level| level.get().and_then(|t| t.as_deref()))
+            .unwrap_or(&self.base)
+    }
+
+    /// The coarsest table whose error bound holds for `edges` edges in the
+    /// cone, built on first use; `None` beyond the finest supported budget
+    /// or when no grid reaches its target.
+    pub fn for_edges(&self, edges: usize) -> Option<&PhongTable> {
+        if edges <= EDGE_BUDGET {
+            return Some(&self.base);
+        }
+        let (n, tolerance) = (self.base.report.exponent, self.base.report.tolerance);
+        let mut budget = EDGE_BUDGET;
+        for level in &self.finer {
+            budget *= EDGE_BUDGET_STEP;
+            if edges <= budget {
+                return level
+                    .get_or_init(|| {
+                        PhongTable::for_edges(n, tolerance, budget)
+                            .ok()
+                            .map(Box::new)
+                    })
+                    .as_deref();
+            }
+        }
+        None
+    }
+}
+
 /// Tabulated `K(α, s)` for one exponent; see the module documentation.
 #[derive(Debug, Clone)]
 pub struct PhongTable {
@@ -232,8 +309,17 @@ pub struct PhongTable {
 }
 
 impl PhongTable {
-    /// Builds the table for exponent `n` (0 ≤ n) and absolute tolerance on S.
+    /// Builds the table for exponent `n` (0 ≤ n) and absolute tolerance on
+    /// S, for regions with up to [`EDGE_BUDGET`] edges entering the cone.
     pub fn new(n: f64, tolerance: f64) -> Result<Self> {
+        Self::for_edges(n, tolerance, EDGE_BUDGET)
+    }
+
+    /// Builds the table for exponent `n`, absolute tolerance on S, and up
+    /// to `edge_budget` edges entering the cone: the coarsest grid of
+    /// [`GRIDS`] whose measured error is at most half the target. An
+    /// [`Error::ToleranceUnreachable`] when even the finest grid is not.
+    pub fn for_edges(n: f64, tolerance: f64, edge_budget: usize) -> Result<Self> {
         if !(MIN_TOLERANCE..=MAX_TOLERANCE).contains(&tolerance) {
             return Err(Error::InvalidTolerance {
                 value: tolerance,
@@ -242,18 +328,22 @@ impl PhongTable {
             });
         }
         let integrand = Integrand::new(n, tolerance);
-        let target = (1.0 - CONE_SHARE) * tolerance * PI / EDGE_BUDGET as f64;
-        let mut last = None;
+        let target = (1.0 - CONE_SHARE) * tolerance * PI / edge_budget as f64;
+        let mut best = f64::INFINITY;
         for &grid in &GRIDS {
-            let table = Self::fit(&integrand, grid, tolerance, target);
+            let table = Self::fit(&integrand, grid, tolerance, target, edge_budget);
             if table.report.measured_error <= target / SAFETY {
                 return Ok(table);
             }
-            last = Some(table);
+            best = best.min(table.report.measured_error);
         }
-        // The finest grid is kept even if short of the target; its report
-        // says so and `error_bound` reflects it.
-        Ok(last.expect("GRIDS is not empty"))
+        Err(Error::ToleranceUnreachable {
+            exponent: n,
+            tolerance,
+            edges: edge_budget,
+            target,
+            measured: best,
+        })
     }
 
     /// How the table was made and its measured error.
@@ -318,7 +408,13 @@ impl PhongTable {
         fma(high, t4, low)
     }
 
-    fn fit(integrand: &Integrand, grid: usize, tolerance: f64, target: f64) -> Self {
+    fn fit(
+        integrand: &Integrand,
+        grid: usize,
+        tolerance: f64,
+        target: f64,
+        edge_budget: usize,
+    ) -> Self {
         let coordinates = integrand.coordinates;
         let nodes = chebyshev::nodes(ORDER);
         let transform = chebyshev::Transform::new(ORDER);
@@ -344,6 +440,7 @@ impl PhongTable {
                 cone_truncation: integrand.cone_truncation,
                 grid,
                 degree: DEGREE,
+                edge_budget,
                 target_error: target,
                 measured_error: f64::INFINITY,
                 verification_points: 0,
@@ -552,6 +649,24 @@ mod tests {
             assert!(r.measured_error <= r.target_error, "{r:?}");
             assert!(r.verification_points > 0);
         }
+    }
+
+    #[test]
+    fn finer_tables_meet_their_tighter_targets() {
+        // Measured (grid per budget, tolerance 1e-6): n = 16 needs 6, 7, 8,
+        // 10 patches for 32, 128, 512, 2048 edges; every budget up to
+        // 131 072 edges is reachable at tolerances ≥ 1e-8.
+        let tables = PhongTables::new(16.0, 1e-6).unwrap();
+        let mut grid = 0;
+        for edges in [EDGE_BUDGET, 100, 2000] {
+            let r = tables.for_edges(edges).unwrap().report();
+            assert!(r.edge_budget >= edges, "{r:?}");
+            assert!(r.measured_error <= r.target_error, "{r:?}");
+            assert!(r.grid >= grid, "finer budgets never need coarser grids");
+            grid = r.grid;
+        }
+        assert!(tables.finest().report().edge_budget >= 2000);
+        assert!(tables.for_edges(usize::MAX).is_none());
     }
 
     #[test]

@@ -125,13 +125,9 @@ impl PointLights {
     }
 
     /// Number of point lights.
+    #[cfg(test)]
     pub fn len(&self) -> usize {
         self.parts.iter().map(|p| p.count).sum()
-    }
-
-    /// True when there are none.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
     }
 
     /// The point lights, part by part and strip by strip; allocates nothing.

@@ -15,7 +15,8 @@
 use std::f64::consts::{PI, TAU};
 use std::sync::OnceLock;
 
-use arealight::triangulate::{triangulate, Triangle};
+use arealight::internals::triangulate;
+use arealight::Triangle;
 use arealight::{DVec3, Error, Kernel, Method, PolygonLight, Shading, ShadingPoint};
 
 /// One test configuration.

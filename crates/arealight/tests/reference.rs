@@ -6,7 +6,7 @@ mod common;
 
 use std::f64::consts::{PI, TAU};
 
-use arealight::spherical::{clip_to_hemisphere, SphericalPolygon};
+use arealight::internals::{clip_to_hemisphere, SphericalPolygon};
 use arealight::DVec3;
 use common::{ceiling, corner_form_factor, corner_solid_angle, rectangle, Config3, Factor};
 use proptest::prelude::*;
@@ -132,11 +132,11 @@ proptest! {
         prop_assume!(light.signed_distance(point.position()) > 0.0);
         let w = point.mirror();
         let region = library_region(&config, &[point.normal(), w]);
-        let exact = arealight::exact::specular(&region, w, n);
+        let exact = arealight::internals::exact_specular(&region, w, n);
         let reference = common::reference(&config, Factor::Specular { exponent: f64::from(n) });
         prop_assert!((exact - reference).abs() < 1e-10, "n = {}: {} vs {}", n, exact, reference);
         let lit = library_region(&config, &[point.normal()]);
-        let lambert = arealight::diffuse::lambert(&lit, point.normal());
+        let lambert = arealight::internals::lambert(&lit, point.normal());
         let reference = config.reference_diffuse();
         prop_assert!((lambert - reference).abs() < 1e-10, "{} vs {}", lambert, reference);
     }

@@ -1,16 +1,16 @@
-//! The samplers of `arealight::sampling`: density, support and precision.
+//! The samplers (`sample_spherical_triangle` and the area sampler): density,
+//! support and precision.
 //!
 //! Arvo 1995, "Stratified sampling of spherical triangles", §3: the map of
 //! the unit square onto a spherical triangle is uniform in solid angle.
 //! Checked here by a chi-square test against solid angles of bins computed
 //! independently (Van Oosterom–Strackee on a planar subdivision).
 
-use arealight::geometry::{angle_between, spherical_triangle_solid_angle};
-use arealight::sampling::{
-    sample_spherical_triangle, sample_triangle_area, solid_angle_pdf_from_area,
-    spherical_triangle_pdf, triangle_area_pdf, SphericalTriangle,
+use arealight::internals::{
+    angle_between, sample_triangle_area, solid_angle_pdf_from_area, spherical_triangle_solid_angle,
+    triangle_area_pdf,
 };
-use arealight::triangulate::Triangle;
+use arealight::{sample_spherical_triangle, spherical_triangle_pdf, SphericalTriangle, Triangle};
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
