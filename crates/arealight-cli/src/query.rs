@@ -21,8 +21,8 @@ use serde_json::json;
 `view` points from the point toward the viewer. `light` is one outline (a list of\n\
 points, counter-clockwise seen from the front) or a region: a list of contours, each a\n\
 list of points, outer boundaries counter-clockwise and holes clockwise seen from the\n\
-front, e.g. [[[x,y,z],...],[[x,y,z],...]]. `method` is \"chebyshev\" (default), \"exact\",\n\
-\"points:K\" or \"mc:N\"; `tolerance` (Chebyshev only) defaults to 1e-6.\n\
+front, e.g. [[[x,y,z],...],[[x,y,z],...]]. `method` is \"chebyshev\" (default), \"auto\",\n\
+\"exact\", \"points:K\" or \"mc:N\"; `tolerance` (chebyshev, auto) defaults to 1e-6.\n\
 Output, one line per query: {\"diffuse\":D,\"specular\":S} or {\"error\":\"line N: ...\"}.")]
 pub struct Args {}
 
@@ -137,9 +137,10 @@ fn method_of(query: &Query) -> Result<Method, String> {
     let method: Method = name.parse().map_err(|e: arealight::Error| e.to_string())?;
     match (method, query.tolerance) {
         (Method::Chebyshev { .. }, Some(tolerance)) => Ok(Method::Chebyshev { tolerance }),
+        (Method::Auto { .. }, Some(tolerance)) => Ok(Method::Auto { tolerance }),
         (_, None) => Ok(method),
         (other, Some(_)) => Err(format!(
-            "\"tolerance\" applies to the chebyshev method only, not to {other}"
+            "\"tolerance\" applies to the chebyshev and auto methods only, not to {other}"
         )),
     }
 }

@@ -28,10 +28,12 @@ pub struct SettingsArgs {
     /// Worker threads (default: all cores). The image does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Shading method: "chebyshev", "chebyshev:TOL", "exact", "points:K" or "mc:N[:SEED]".
+    /// Shading method: "auto" (default: the exact recurrence for integer exponents up to 16,
+    /// the Chebyshev table otherwise), "auto:TOL", "chebyshev", "chebyshev:TOL", "exact",
+    /// "points:K" or "mc:N[:SEED]".
     #[arg(long)]
     pub method: Option<String>,
-    /// Absolute error bound on S for the Chebyshev method.
+    /// Absolute error bound on S for the auto and Chebyshev methods.
     #[arg(long, allow_hyphen_values = true)]
     pub tolerance: Option<f64>,
     /// Exposure in stops for PNG output (values × 2^exposure).
@@ -89,8 +91,9 @@ impl SettingsArgs {
         };
         let method = match (method, self.tolerance) {
             (Method::Chebyshev { .. }, Some(tolerance)) => Method::Chebyshev { tolerance },
+            (Method::Auto { .. }, Some(tolerance)) => Method::Auto { tolerance },
             (other, Some(_)) => {
-                bail!("--tolerance applies to the chebyshev method only, not to {other}")
+                bail!("--tolerance applies to the auto and chebyshev methods only, not to {other}")
             }
             (method, None) => method,
         };

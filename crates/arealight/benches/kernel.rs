@@ -142,3 +142,59 @@ fn diffuse_only(bencher: Bencher, light: &str) {
 fn table_build(n: f64) -> Kernel {
     chebyshev(black_box(n))
 }
+
+/// Where the exact recurrence stops being faster than the table: exponents
+/// around the crossover.
+const CROSSOVER: &[f64] = &[8.0, 12.0, 16.0, 20.0, 24.0, 32.0];
+
+/// Quadrilateral light, exact recurrence, around the crossover.
+#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
+fn crossover_quad_exact(bencher: Bencher, n: f64) {
+    run(bencher, room(), exact(n));
+}
+
+/// Quadrilateral light, Chebyshev tolerance 1e-3, around the crossover.
+#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
+fn crossover_quad_chebyshev_1e3(bencher: Bencher, n: f64) {
+    run(bencher, room(), table(n, 1e-3));
+}
+
+/// Quadrilateral light, Chebyshev tolerance 1e-6, around the crossover.
+#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
+fn crossover_quad_chebyshev_1e6(bencher: Bencher, n: f64) {
+    run(bencher, room(), table(n, 1e-6));
+}
+
+/// Quadrilateral light, Chebyshev tolerance 1e-9, around the crossover.
+#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
+fn crossover_quad_chebyshev_1e9(bencher: Bencher, n: f64) {
+    run(bencher, room(), table(n, 1e-9));
+}
+
+/// Star light, exact recurrence, around the crossover.
+#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
+fn crossover_star_exact(bencher: Bencher, n: f64) {
+    run(bencher, star(), exact(n));
+}
+
+/// Star light, Chebyshev tolerance 1e-3, around the crossover.
+#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
+fn crossover_star_chebyshev_1e3(bencher: Bencher, n: f64) {
+    run(bencher, star(), table(n, 1e-3));
+}
+
+/// Star light, Chebyshev tolerance 1e-6, around the crossover.
+#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
+fn crossover_star_chebyshev_1e6(bencher: Bencher, n: f64) {
+    run(bencher, star(), table(n, 1e-6));
+}
+
+/// Star light, Chebyshev tolerance 1e-9, around the crossover.
+#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
+fn crossover_star_chebyshev_1e9(bencher: Bencher, n: f64) {
+    run(bencher, star(), table(n, 1e-9));
+}
+
+fn table(n: f64, tolerance: f64) -> Kernel {
+    Kernel::new(n, Method::Chebyshev { tolerance }).expect("valid kernel")
+}

@@ -9,12 +9,14 @@
 //! E_r lies inside is decided by the signed winding number of all contours
 //! together.
 
+use std::fmt;
+
 use crate::diffuse::lambert_sum;
 use crate::error::Result;
 use crate::exact;
 use crate::frame::ShadingPoint;
 use crate::lobe::{PhongTable, PhongTables, TableReport, EDGE_BUDGET};
-use crate::method::Method;
+use crate::method::{Method, EXACT_FASTER_UP_TO};
 use crate::region::Region;
 use crate::shading::Shading;
 use crate::specular::{edges_in_cone, pole_triangle_sum};
@@ -65,6 +67,14 @@ impl Kernel {
         method.check_exponent(exponent)?;
         let evaluator = match method {
             Method::Chebyshev { tolerance } => {
+                Evaluator::Chebyshev(Box::new(PhongTables::new(exponent, tolerance)?))
+            }
+            // The recurrence is exact, so within any tolerance; faster up
+            // to the measured crossover.
+            Method::Auto { .. } if exponent.fract() == 0.0 && exponent <= EXACT_FASTER_UP_TO => {
+                Evaluator::Exact { n: exponent as u32 }
+            }
+            Method::Auto { tolerance } => {
                 Evaluator::Chebyshev(Box::new(PhongTables::new(exponent, tolerance)?))
             }
             // Integer-valued and in range: checked above.
@@ -155,6 +165,34 @@ impl Kernel {
             None => tables.finest(),
         };
         shade_analytic(region, point, |lobe, w| pole_triangle_sum(table, lobe, w)).shading
+    }
+}
+
+impl fmt::Display for Kernel {
+    /// The exponent, the method and the evaluator it runs, e.g.
+    /// `n = 4, auto (tolerance 1e-6): exact recurrence (faster than the
+    /// table for integer n ≤ 16)`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "n = {}, {}: ", self.exponent, self.method)?;
+        match (&self.evaluator, self.method) {
+            (Evaluator::Exact { .. }, Method::Auto { .. }) => write!(
+                f,
+                "exact recurrence (faster than the table for integer n ≤ {EXACT_FASTER_UP_TO})"
+            ),
+            (Evaluator::Exact { .. }, _) => write!(f, "exact recurrence"),
+            (Evaluator::Chebyshev(tables), _) => {
+                let r = tables.base().report();
+                write!(
+                    f,
+                    "Chebyshev table, {} × {} patches of degree {}, measured error of K {:.1e}",
+                    r.grid, r.grid, r.degree, r.measured_error
+                )
+            }
+            (Evaluator::Points { count }, _) => write!(f, "{count} point lights"),
+            (Evaluator::MonteCarlo { samples, .. }, _) => {
+                write!(f, "{samples} stratified samples per point")
+            }
+        }
     }
 }
 
@@ -254,4 +292,47 @@ pub fn shade(
     method: Method,
 ) -> Result<Shading> {
     Ok(Kernel::new(exponent, method)?.shade(light, point))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{PolygonLight, DEFAULT_TOLERANCE};
+    use glam::DVec3;
+
+    #[test]
+    fn auto_picks_the_exact_recurrence_at_small_integer_exponents_and_says_so() {
+        let light = PolygonLight::new(vec![
+            DVec3::new(-0.5, -0.5, 2.0),
+            DVec3::new(-0.5, 0.5, 2.0),
+            DVec3::new(0.5, 0.5, 2.0),
+            DVec3::new(0.5, -0.5, 2.0),
+        ])
+        .unwrap();
+        let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::new(0.3, 0.1, 1.0)).unwrap();
+        let auto = Method::default();
+        assert_eq!(
+            auto,
+            Method::Auto {
+                tolerance: DEFAULT_TOLERANCE
+            }
+        );
+        for n in [0.0, 1.0, 4.0, EXACT_FASTER_UP_TO] {
+            let kernel = Kernel::new(n, auto).unwrap();
+            assert!(kernel.table_report().is_none(), "n = {n}");
+            assert!(
+                kernel.to_string().contains("exact recurrence (faster"),
+                "{kernel}"
+            );
+            let exact = Kernel::new(n, Method::Exact).unwrap();
+            assert_eq!(kernel.shade(&light, &point), exact.shade(&light, &point));
+        }
+        for n in [2.5, EXACT_FASTER_UP_TO + 1.0, 1000.0] {
+            let kernel = Kernel::new(n, auto).unwrap();
+            assert!(kernel.table_report().is_some(), "n = {n}");
+            assert!(kernel.to_string().contains("Chebyshev table"), "{kernel}");
+        }
+        // The tolerance is validated for auto as for chebyshev.
+        assert!(Kernel::new(4.0, Method::Auto { tolerance: 0.5 }).is_err());
+    }
 }

@@ -14,6 +14,17 @@ use crate::lobe::{MAX_TOLERANCE, MIN_TOLERANCE};
 /// Largest supported Phong exponent.
 pub const MAX_EXPONENT: f64 = 1e5;
 
+/// [`Method::Auto`] uses the exact recurrence for integer exponents up to
+/// this. Measured with `cargo bench -p arealight --bench kernel --
+/// crossover` (medians per evaluation, quadrilateral / ten-vertex star, on
+/// a loaded 2-core machine): at n = 16 the recurrence took 332 / 885 ns
+/// and the table 366–401 / 1047–1110 ns at tolerances 1e-3 to 1e-9; at
+/// n = 20, 380 / 1041 ns against 353–370 / 1018–1075 ns; at n = 24 the
+/// table wins for both lights at every tolerance. The recurrence's cost
+/// grows linearly in n and the table's does not, so the crossover lies
+/// between 16 and 20 for both lights and all tolerances.
+pub const EXACT_FASTER_UP_TO: f64 = 16.0;
+
 /// Default absolute tolerance of the Chebyshev method on S.
 pub const DEFAULT_TOLERANCE: f64 = 1e-6;
 
@@ -36,6 +47,16 @@ pub enum Method {
     /// The boundary recurrence for axial moments (Arvo 1995), exact to
     /// rounding, for integer exponents only.
     Exact,
+    /// S within `tolerance` by whichever analytic evaluator is faster: the
+    /// exact recurrence for integer exponents up to
+    /// [`EXACT_FASTER_UP_TO`] (exact, hence within any tolerance, and
+    /// cheaper there than the table's look-ups: measured by the kernel
+    /// bench), the Chebyshev table otherwise. The default method; the
+    /// kernel's [`std::fmt::Display`] says which evaluator it chose.
+    Auto {
+        /// Absolute error bound on S.
+        tolerance: f64,
+    },
     /// The paper's baseline (Tanaka–Takahashi 1991, §4.4): the light
     /// replaced by `count` point lights on a regular grid over its area
     /// (over its triangles, for a non-parallelogram), each carrying its
@@ -66,7 +87,7 @@ impl Method {
     /// without building a kernel.
     pub fn validate(&self) -> Result<(), Error> {
         match *self {
-            Method::Chebyshev { tolerance }
+            Method::Chebyshev { tolerance } | Method::Auto { tolerance }
                 if !(MIN_TOLERANCE..=MAX_TOLERANCE).contains(&tolerance) =>
             {
                 Err(Error::InvalidTolerance {
@@ -84,6 +105,7 @@ impl Method {
                 reason: "needs at least 1 sample per point, got 0".into(),
             }),
             Method::Chebyshev { .. }
+            | Method::Auto { .. }
             | Method::Exact
             | Method::Points { .. }
             | Method::MonteCarlo { .. } => Ok(()),
@@ -105,6 +127,7 @@ impl Method {
                 Err(Error::NonIntegerExponent { value: exponent })
             }
             Method::Chebyshev { .. }
+            | Method::Auto { .. }
             | Method::Exact
             | Method::Points { .. }
             | Method::MonteCarlo { .. } => Ok(()),
@@ -114,7 +137,7 @@ impl Method {
     /// True for the sampling baselines, which approximate D as well as S.
     pub fn is_sampled(&self) -> bool {
         match self {
-            Method::Chebyshev { .. } | Method::Exact => false,
+            Method::Chebyshev { .. } | Method::Auto { .. } | Method::Exact => false,
             Method::Points { .. } | Method::MonteCarlo { .. } => true,
         }
     }
@@ -122,7 +145,7 @@ impl Method {
 
 impl Default for Method {
     fn default() -> Self {
-        Method::Chebyshev {
+        Method::Auto {
             tolerance: DEFAULT_TOLERANCE,
         }
     }
@@ -132,6 +155,7 @@ impl fmt::Display for Method {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Method::Chebyshev { tolerance } => write!(f, "chebyshev (tolerance {tolerance:e})"),
+            Method::Auto { tolerance } => write!(f, "auto (tolerance {tolerance:e})"),
             Method::Exact => write!(f, "exact"),
             Method::Points { count } => write!(f, "points ({count} point lights)"),
             Method::MonteCarlo { samples, seed } => {
@@ -144,8 +168,8 @@ impl fmt::Display for Method {
 impl FromStr for Method {
     type Err = Error;
 
-    /// Parses `chebyshev`, `chebyshev:TOL`, `exact`, `points:K`, `mc:N` or
-    /// `mc:N:SEED`.
+    /// Parses `auto`, `auto:TOL`, `chebyshev`, `chebyshev:TOL`, `exact`,
+    /// `points:K`, `mc:N` or `mc:N:SEED`.
     fn from_str(s: &str) -> Result<Self, Error> {
         let (name, arg) = match s.split_once(':') {
             Some((name, arg)) => (name, Some(arg)),
@@ -156,7 +180,17 @@ impl FromStr for Method {
             reason,
         };
         match (name.trim().to_ascii_lowercase().as_str(), arg) {
-            ("chebyshev", None) => Ok(Method::default()),
+            ("chebyshev", None) => Ok(Method::Chebyshev {
+                tolerance: DEFAULT_TOLERANCE,
+            }),
+            ("auto", None) => Ok(Method::default()),
+            ("auto", Some(t)) => {
+                let tolerance = t
+                    .trim()
+                    .parse::<f64>()
+                    .map_err(|_| bad(format!("cannot read tolerance {t:?} in {s:?}")))?;
+                validated(Method::Auto { tolerance })
+            }
             ("chebyshev", Some(t)) => {
                 let tolerance = t
                     .trim()
@@ -189,7 +223,7 @@ impl FromStr for Method {
                 "{s:?} needs a count: \"points:K\", \"mc:N\" or \"mc:N:SEED\""
             ))),
             _ => Err(bad(format!(
-                "unknown method {s:?}; expected \"chebyshev\", \"chebyshev:TOL\", \"exact\", \
+                "unknown method {s:?}; expected \"auto\", \"auto:TOL\", \"chebyshev\", \"chebyshev:TOL\", \"exact\", \
                  \"points:K\", \"mc:N\" or \"mc:N:SEED\""
             ))),
         }
@@ -217,7 +251,17 @@ mod tests {
     #[test]
     fn parses_names() {
         assert_eq!("exact".parse::<Method>(), Ok(Method::Exact));
-        assert_eq!("chebyshev".parse::<Method>(), Ok(Method::default()));
+        assert_eq!(
+            "chebyshev".parse::<Method>(),
+            Ok(Method::Chebyshev {
+                tolerance: DEFAULT_TOLERANCE
+            })
+        );
+        assert_eq!("auto".parse::<Method>(), Ok(Method::default()));
+        assert_eq!(
+            "auto:1e-4".parse::<Method>(),
+            Ok(Method::Auto { tolerance: 1e-4 })
+        );
         assert_eq!(
             "chebyshev:1e-9".parse::<Method>(),
             Ok(Method::Chebyshev { tolerance: 1e-9 })

@@ -294,10 +294,15 @@ fn references() -> &'static [Shading] {
 
 /// The kernel's exact D (Lambert, Tanaka–Takahashi 1991, eq. 12).
 fn lambert(scene: &Scene) -> f64 {
-    Kernel::new(scene.exponent, Method::default())
-        .unwrap()
-        .shade(&scene.light, &scene.point)
-        .diffuse
+    Kernel::new(
+        scene.exponent,
+        Method::Chebyshev {
+            tolerance: arealight::DEFAULT_TOLERANCE,
+        },
+    )
+    .unwrap()
+    .shade(&scene.light, &scene.point)
+    .diffuse
 }
 
 fn shade(scene: &Scene, method: Method) -> Shading {

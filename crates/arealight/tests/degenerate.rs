@@ -79,7 +79,12 @@ fn assert_matches_reference(what: &str, config: &Config3) {
 /// D and S are exactly zero for every method and several exponents.
 fn assert_zero(what: &str, config: &Config3) {
     for n in [0.0, 1.0, 10.0, 1000.0] {
-        for method in [Method::Exact, Method::default()] {
+        for method in [
+            Method::Exact,
+            Method::Chebyshev {
+                tolerance: arealight::DEFAULT_TOLERANCE,
+            },
+        ] {
             let s = config.shade(n, method);
             assert_eq!(
                 (s.diffuse, s.specular),
@@ -151,7 +156,12 @@ fn light_wholly_below_the_horizon_gives_zero() {
     // A light that touches the horizon only along its top edge.
     let touching = wall(-1.4, DVec3::Z, DVec3::new(-1.0, 0.0, 1.0));
     for n in [0.0, 1.0, 64.0] {
-        for method in [Method::Exact, Method::default()] {
+        for method in [
+            Method::Exact,
+            Method::Chebyshev {
+                tolerance: arealight::DEFAULT_TOLERANCE,
+            },
+        ] {
             let s = touching.shade(n, method);
             assert!(s.diffuse < 1e-15 && s.specular < 1e-15, "{s:?}");
         }
@@ -338,7 +348,12 @@ fn collinear_and_repeated_vertices_change_nothing() {
         ..clean
     };
     for n in [0.0, 1.0, 5.0, 64.0, 1000.0] {
-        for method in [Method::Exact, Method::default()] {
+        for method in [
+            Method::Exact,
+            Method::Chebyshev {
+                tolerance: arealight::DEFAULT_TOLERANCE,
+            },
+        ] {
             let (a, b) = (clean.shade(n, method), messy.shade(n, method));
             assert!((a.diffuse - b.diffuse).abs() < 1e-13, "{a:?} vs {b:?}");
             assert!((a.specular - b.specular).abs() < 1e-13, "{a:?} vs {b:?}");
@@ -407,7 +422,12 @@ fn grazing_view_and_normal_are_finite() {
                 view,
                 ..config.clone()
             };
-            for method in [Method::default(), Method::Exact] {
+            for method in [
+                Method::Chebyshev {
+                    tolerance: arealight::DEFAULT_TOLERANCE,
+                },
+                Method::Exact,
+            ] {
                 if method == Method::Exact && n != (n as u32) as f64 {
                     continue;
                 }

@@ -26,7 +26,7 @@ proptest! {
     #[test]
     fn diffuse_is_the_same_for_every_method(config in common::config(), n in 0u32..=200) {
         let exact = config.shade(f64::from(n), Method::Exact).diffuse;
-        let chebyshev = config.shade(f64::from(n), Method::default()).diffuse;
+        let chebyshev = config.shade(f64::from(n), Method::Chebyshev { tolerance: arealight::DEFAULT_TOLERANCE }).diffuse;
         prop_assert_eq!(exact, chebyshev);
     }
 }

@@ -114,7 +114,12 @@ fn zero_normal_or_view() {
 
 #[test]
 fn exponent_out_of_range() {
-    for method in [Method::Exact, Method::default()] {
+    for method in [
+        Method::Exact,
+        Method::Chebyshev {
+            tolerance: arealight::DEFAULT_TOLERANCE,
+        },
+    ] {
         for n in [-1.0, -1e-300, f64::NAN, f64::INFINITY, MAX_EXPONENT * 2.0] {
             match Kernel::new(n, method) {
                 Err(Error::InvalidExponent { max, .. }) => assert_eq!(max, MAX_EXPONENT),
@@ -139,7 +144,13 @@ fn non_integer_exponent_in_exact_mode() {
             Some(Error::NonIntegerExponent { value: n })
         );
         // The Chebyshev method takes any real exponent.
-        assert!(Kernel::new(n, Method::default()).is_ok());
+        assert!(Kernel::new(
+            n,
+            Method::Chebyshev {
+                tolerance: arealight::DEFAULT_TOLERANCE
+            }
+        )
+        .is_ok());
     }
     let message = Kernel::new(2.5, Method::Exact).unwrap_err().to_string();
     assert!(
