@@ -2,7 +2,7 @@
 //!
 //! Every table rejects unknown keys. Fields whose value is checked after
 //! parsing are wrapped in [`Spanned`] so that errors can name their line.
-//! The format is documented in `scenes/README.md`; [`crate::scene`] turns
+//! The format is documented in `scenes/README.md`; [`crate::load`] turns
 //! these tables into a [`crate::Scene`].
 
 use std::collections::BTreeMap;

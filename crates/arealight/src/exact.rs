@@ -21,7 +21,7 @@
 //! E_{j,i}   = ∫_0^{Θ_i} (w·u_i(s))^j ds,
 //! ```
 //!
-//! the form stated in `docs/method.md`. Arvo states it with vertices
+//! the form stated in `docs/model.md` (§Exact reference). Arvo states it with vertices
 //! counter-clockwise seen from outside and `ν_i = u_i × u_{i+1}`; this
 //! crate's polygons run counter-clockwise seen from the centre with
 //! `ν_i = normalize(u_{i+1} × u_i)`. In both conventions ν_i points into

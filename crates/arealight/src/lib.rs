@@ -2,7 +2,8 @@
 //!
 //! Exact shading of surfaces lit by planar polygonal area lights, after
 //! Tanaka & Takahashi, "Shading method for objects illuminated by area
-//! light sources", IPSJ Journal, 1991 (see `REFERENCES.md`).
+//! light sources", IPSJ Journal, 1991 (see `REFERENCES.md`; the model, its
+//! conventions and the reference formulas are restated in `docs/model.md`).
 //!
 //! For a shading point P with normal N, view direction E and a polygonal
 //! light of constant radiance L, the reflected radiance is
@@ -12,32 +13,61 @@
 //! * `S = ((n+1)/2π) ∫ max(0, E_r·u)^n dω` — the normalised Phong lobe
 //!   around the mirror direction E_r, by the paper's pole-triangle and
 //!   Chebyshev method with a user-set error bound ([`Method::Chebyshev`]),
-//!   or by an exact boundary recurrence for integer n ([`Method::Exact`]).
+//!   by an exact boundary recurrence for integer n ([`Method::Exact`]), or
+//!   by whichever of the two is faster for the tolerance ([`Method::Auto`],
+//!   the default).
 //!
 //! For comparison the crate also has the two usual sampling baselines,
 //! which approximate both D and S: the light replaced by K point lights
-//! ([`Method::Points`], the paper's §4.4 comparison; [`points`]) and Monte
-//! Carlo direct lighting with stratified solid-angle sampling of the
-//! light's triangles ([`Method::MonteCarlo`], after Arvo 1995;
-//! [`montecarlo`], [`sampling`]).
+//! ([`Method::Points`], the paper's §4.4 comparison) and Monte Carlo
+//! direct lighting with stratified solid-angle sampling of the light's
+//! triangles ([`Method::MonteCarlo`], after Arvo 1995;
+//! [`sample_spherical_triangle`]).
+//!
+//! # Conventions
+//!
+//! * **Front face.** A light's vertices run counter-clockwise seen from its
+//!   front (right-hand rule: the front normal is the normalised Newell
+//!   normal). A light is a simple planar polygon; [`PolygonLight::new`]
+//!   rejects anything else, naming what is wrong and where.
+//! * **One-sided lights.** A light emits from its front face only: a point
+//!   on or behind its plane gets D = S = 0.
+//! * **View vector.** E points from the shading point **toward the viewer**;
+//!   neither N nor E need be unit length.
+//! * **Regions.** [`Kernel::shade`] integrates over any [`Region`] of a
+//!   light's plane: outer boundaries counter-clockwise seen from the front,
+//!   holes clockwise. The contours' unclamped terms are summed and the total
+//!   clamped to [0, 1]; a [`PolygonLight`] is a one-contour region.
+//! * **Units.** Lengths in any consistent unit (D and S are dimensionless
+//!   and scale-invariant); the exponent n is real, 0 ≤ n ≤ [`MAX_EXPONENT`].
+//! * **Tolerance.** For the Chebyshev and auto methods, the absolute error
+//!   of S, guaranteed for every shading point and every region whatever its
+//!   edge count (finer tables are built when a region needs them; see
+//!   [`TableReport`]). D is exact to rounding with every analytic method.
 //!
 //! ```
-//! use arealight::{Kernel, Method, PolygonLight, ShadingPoint};
+//! use arealight::{Kernel, Method, PolygonLight, Region, ShadingPoint};
 //! use glam::DVec3;
 //!
 //! // A 1 × 1 ceiling light at height 2, facing down (counter-clockwise
 //! // seen from below).
-//! let light = PolygonLight::new(vec![
+//! let outline = vec![
 //!     DVec3::new(-0.5, -0.5, 2.0),
 //!     DVec3::new(-0.5, 0.5, 2.0),
 //!     DVec3::new(0.5, 0.5, 2.0),
 //!     DVec3::new(0.5, -0.5, 2.0),
-//! ])?;
+//! ];
+//! let light = PolygonLight::new(outline.clone())?;
 //! let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::new(0.3, 0.0, 1.0))?;
 //! let kernel = Kernel::new(64.0, Method::Chebyshev { tolerance: 1e-6 })?;
 //! let s = kernel.shade(&light, &point);
 //! assert!(s.diffuse > 0.0 && s.diffuse < 1.0);
 //! assert!(s.specular >= 0.0 && s.specular <= 1.0);
+//!
+//! // The same light with a square hole (clockwise seen from below).
+//! let hole: Vec<DVec3> = outline.iter().rev().map(|v| DVec3::new(0.4 * v.x, 0.4 * v.y, 2.0)).collect();
+//! let region = Region::new(vec![outline, hole])?;
+//! assert!(kernel.shade(&region, &point).diffuse < s.diffuse);
 //! # Ok::<(), arealight::Error>(())
 //! ```
 

@@ -49,7 +49,7 @@ pub enum Method {
     Exact,
     /// S within `tolerance` by whichever analytic evaluator is faster: the
     /// exact recurrence for integer exponents up to
-    /// [`EXACT_FASTER_UP_TO`] (exact, hence within any tolerance, and
+    /// 16 (exact, hence within any tolerance, and
     /// cheaper there than the table's look-ups: measured by the kernel
     /// bench), the Chebyshev table otherwise. The default method; the
     /// kernel's [`std::fmt::Display`] says which evaluator it chose.
@@ -61,7 +61,7 @@ pub enum Method {
     /// replaced by `count` point lights on a regular grid over its area
     /// (over its triangles, for a non-parallelogram), each carrying its
     /// cell's share of the power; D and S both approximated.
-    /// See [`crate::points`].
+    /// See `docs/model.md`, §Sampling baselines.
     Points {
         /// Number of point lights K ≥ 1.
         count: u32,
@@ -70,7 +70,7 @@ pub enum Method {
     /// stratified and uniform in solid angle over the light's triangles
     /// (Arvo 1995), D and S estimated without bias. Deterministic: the
     /// generator of each point is seeded from `seed` and the point's
-    /// position. See [`crate::montecarlo`].
+    /// position. See `docs/model.md`, §Sampling baselines.
     MonteCarlo {
         /// Samples per shading point N ≥ 1.
         samples: u32,

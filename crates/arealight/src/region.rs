@@ -80,7 +80,7 @@ pub(crate) struct Cleaned {
 impl Region {
     /// Validates a region: finite coordinates, every contour with at least
     /// 3 distinct vertices and non-zero area, all contours on one plane
-    /// (within [`PLANARITY_TOLERANCE`] of the region's diameter; the front
+    /// (within a relative 1e-6 of the region's diameter; the front
     /// normal comes from the signed Newell area of all contours together,
     /// which must be positive), each contour simple, no two contours
     /// crossing, every hole inside an outer boundary and no two pieces

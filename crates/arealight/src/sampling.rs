@@ -14,8 +14,8 @@
 //!
 //! Arvo locates `Ĉ` by `cos b̂ = q`, q a ratio of terms that are each
 //! O(Ω) differences of O(1) trigonometric values. Measured in
-//! `tests/sampling_precision.rs`, the sub-triangle that formula finds is
-//! off by a relative ~1e-7 at 5e-8 sr and ~1e-3 at 5e-12 sr. The same point
+//! `tests/sampling.rs` (`half_angle_step_keeps_precision_on_tiny_triangles`),
+//! the sub-triangle that formula finds is off by a relative ~1e-7 at 5e-8 sr and ~1e-3 at 5e-12 sr. The same point
 //! is found here from the half-angle formula for the excess of a triangle
 //! with two sides `b̂, c` and the included angle α,
 //! `tan(Â/2) = tan(b̂/2) tan(c/2) sin α / (1 + tan(b̂/2) tan(c/2) cos α)`,

@@ -261,7 +261,7 @@ fn on_plane(light: &PolygonLight, p: DVec3, dir: DVec3) -> Option<DVec3> {
     (toward > 0.0).then(|| p + dir * (h / toward))
 }
 
-/// D and S by quadrature over the light (method.md, the model):
+/// D and S by quadrature over the light (`docs/model.md`, the model):
 /// `dω = cos ψ dA / r²`, `cos ψ / r² = h / r³`.
 fn quadrature_reference(scene: &Scene) -> Shading {
     let (p, n, w) = (
