@@ -123,6 +123,7 @@ pub fn specular(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
 /// a hole (clockwise). A region's S is the clamped sum of its contours'.
 #[inline]
 pub fn specular_sum(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
+    debug_assert!((w.length() - 1.0).abs() < 1e-12, "unit lobe axis");
     boundary_sum(region, w, n) / TAU
 }
 
@@ -459,7 +460,7 @@ mod tests {
         let inside = regular_polygon(DVec3::new(0.32, -0.2, 0.9).normalize(), 0.2, 5);
         let outside = regular_polygon(DVec3::new(0.9, 0.1, 0.3).normalize(), 0.3, 4);
         let clipped = SphericalPolygon::from_unit_vertices(clip_to_hemisphere(
-            &regular_polygon(DVec3::new(1.0, 0.0, 0.1).normalize(), 1.2, 6).vertices(),
+            regular_polygon(DVec3::new(1.0, 0.0, 0.1).normalize(), 1.2, 6).vertices(),
             w,
         ));
         assert!(!clipped.is_empty());

@@ -4,7 +4,7 @@
 //! unit vectors (the derivative of `acos` is infinite at ±1), so angles are
 //! computed with `atan2` of the cross- and dot-products instead.
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 
 /// `sqrt(max(x, 0))`: a square root that tolerates tiny negative rounding.
 #[inline]
@@ -15,6 +15,26 @@ pub fn safe_sqrt(x: f64) -> f64 {
 /// `acos(clamp(x, -1, 1))`: an arc cosine that tolerates rounding past ±1.
 ///
 /// Prefer [`angle_between`] for the angle between two vectors.
+/// 2-D coordinates in the plane with normal `normal`, in a basis
+/// `(e₁, e₂)` with `e₁ × e₂ = n`, so that counter-clockwise about n stays
+/// counter-clockwise; relative to `origin`.
+pub(crate) fn plane_basis(normal: DVec3) -> (DVec3, DVec3) {
+    let e1 = normal.any_orthonormal_vector();
+    (e1, normal.cross(e1))
+}
+
+/// `vertices` in the plane coordinates of [`plane_basis`], relative to `origin`.
+pub(crate) fn to_plane(vertices: &[DVec3], normal: DVec3, origin: DVec3) -> Vec<DVec2> {
+    let (e1, e2) = plane_basis(normal);
+    vertices
+        .iter()
+        .map(|&v| {
+            let d = v - origin;
+            DVec2::new(d.dot(e1), d.dot(e2))
+        })
+        .collect()
+}
+
 #[cfg(test)]
 pub fn safe_acos(x: f64) -> f64 {
     x.clamp(-1.0, 1.0).acos()

@@ -14,11 +14,11 @@
 
 use std::sync::OnceLock;
 
-use glam::{DVec2, DVec3};
+use glam::DVec3;
 
 use crate::error::{Error, Result};
 use crate::geometry::newell_normal;
-use crate::simplicity;
+use crate::simplicity::{self, Cleaned};
 use crate::triangulate::{triangulate, triangulate_with_holes, Triangle, Triangles};
 
 /// Largest distance of a vertex from the region's plane, relative to the
@@ -64,17 +64,6 @@ impl AsRef<Region> for Region {
     fn as_ref(&self) -> &Region {
         self
     }
-}
-
-/// A contour after duplicate removal, with the given indices of each
-/// vertex kept (errors name the vertices as the caller numbered them).
-pub(crate) struct Cleaned {
-    pub(crate) vertices: Vec<DVec3>,
-    /// Given index of the first vertex of each run of duplicates.
-    pub(crate) given_index: Vec<usize>,
-    /// Given index of the last vertex of each run: where its outgoing edge
-    /// starts.
-    pub(crate) run_end: Vec<usize>,
 }
 
 impl Region {
@@ -254,26 +243,6 @@ impl Region {
             .collect();
         Self::assemble(self.normal, contours, self.area)
     }
-}
-
-/// 2-D coordinates in the plane with normal `normal`, in a basis
-/// `(e₁, e₂)` with `e₁ × e₂ = n`, so that counter-clockwise about n stays
-/// counter-clockwise; relative to `origin`.
-pub(crate) fn plane_basis(normal: DVec3) -> (DVec3, DVec3) {
-    let e1 = normal.any_orthonormal_vector();
-    (e1, normal.cross(e1))
-}
-
-/// `vertices` in the plane coordinates of [`plane_basis`], relative to `origin`.
-pub(crate) fn to_plane(vertices: &[DVec3], normal: DVec3, origin: DVec3) -> Vec<DVec2> {
-    let (e1, e2) = plane_basis(normal);
-    vertices
-        .iter()
-        .map(|&v| {
-            let d = v - origin;
-            DVec2::new(d.dot(e1), d.dot(e2))
-        })
-        .collect()
 }
 
 fn check_finite(vertices: &[DVec3]) -> Result<()> {

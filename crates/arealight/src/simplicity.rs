@@ -21,7 +21,7 @@
 use glam::{DVec2, DVec3};
 
 use crate::error::{Error, Result};
-use crate::region::{to_plane, Cleaned};
+use crate::geometry::to_plane;
 
 /// An orientation `(b − a) × (c − a)` within this fraction of the region's
 /// diameter² of zero counts as collinear: a vertex shared by two contours
@@ -34,6 +34,17 @@ const PROBED_EDGES: usize = 4;
 
 /// Distance of a probe from its edge, relative to the edge's length.
 const PROBE_OFFSET: f64 = 1e-6;
+
+/// A contour after duplicate removal, with the given indices of each
+/// vertex kept (errors name the vertices as the caller numbered them).
+pub(crate) struct Cleaned {
+    pub(crate) vertices: Vec<DVec3>,
+    /// Given index of the first vertex of each run of duplicates.
+    pub(crate) given_index: Vec<usize>,
+    /// Given index of the last vertex of each run: where its outgoing edge
+    /// starts.
+    pub(crate) run_end: Vec<usize>,
+}
 
 /// One edge in the plane, with where it came from.
 #[derive(Debug, Clone, Copy)]

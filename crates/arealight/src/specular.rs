@@ -31,6 +31,7 @@ use crate::spherical::{Edge, SphericalPolygon};
 /// sum of its contours'.
 #[inline]
 pub fn pole_triangle_sum(table: &PhongTable, region: &SphericalPolygon, w: DVec3) -> f64 {
+    debug_assert!((w.length() - 1.0).abs() < 1e-12, "unit pole");
     let edges = region.edges();
     let Some(first) = edges.iter().position(|e| !outside_cone(table, e, w)) else {
         // Every term is its azimuthal span, and the spans add up to 2π

@@ -107,6 +107,8 @@ impl SphericalPolygon {
     /// polygon that lies wholly inside unchanged.
     #[inline]
     pub fn set_projected_clipped(&mut self, polygon: &[DVec3], centre: DVec3, m: DVec3) {
+        debug_assert!(polygon.len() >= 3, "a contour has at least 3 vertices");
+        debug_assert!((m.length() - 1.0).abs() < 1e-12, "unit clipping normal");
         self.vertices.clear();
         self.edges.clear();
         let mut inside = true;

@@ -21,7 +21,7 @@
 use glam::{DVec2, DVec3};
 use smallvec::SmallVec;
 
-use crate::region::plane_basis;
+use crate::geometry::plane_basis;
 use crate::spherical::INLINE_VERTICES;
 
 /// Inline capacity for the triangles of a light: a polygon with
