@@ -148,3 +148,50 @@ fn chebyshev_stays_within_its_tolerance_on_regions_with_holes() {
         }
     }
 }
+
+#[test]
+fn the_sampling_baselines_see_the_hole() {
+    // Point lights and Monte Carlo over the triangulation of a region with
+    // a hole converge to the exact values; without the hole they would be
+    // off by the hole's share (over 10 % of D here).
+    let outer = rectangle(-1.0, -0.8, 1.2, 0.9);
+    let hole = rectangle(-0.3, -0.2, 0.4, 0.3);
+    let region = Region::new(vec![outer.clone(), reversed(hole)]).unwrap();
+    let point = ShadingPoint::new(
+        DVec3::new(0.1, -0.05, 0.0),
+        DVec3::Z,
+        DVec3::new(0.3, 0.2, 1.0),
+    )
+    .unwrap();
+    let exact = Kernel::new(4.0, Method::Exact)
+        .unwrap()
+        .shade(&region, &point);
+    let outer_only = Kernel::new(4.0, Method::Exact)
+        .unwrap()
+        .shade(&PolygonLight::new(outer).unwrap(), &point);
+    assert!(
+        outer_only.diffuse > 1.1 * exact.diffuse,
+        "{outer_only:?} vs {exact:?}"
+    );
+    for method in [
+        Method::Points { count: 20_000 },
+        Method::MonteCarlo {
+            samples: 20_000,
+            seed: 3,
+        },
+    ] {
+        let s = Kernel::new(4.0, method).unwrap().shade(&region, &point);
+        assert!(
+            (s.diffuse / exact.diffuse - 1.0).abs() < 0.01,
+            "{method}: D {} vs {}",
+            s.diffuse,
+            exact.diffuse
+        );
+        assert!(
+            (s.specular / exact.specular - 1.0).abs() < 0.02,
+            "{method}: S {} vs {}",
+            s.specular,
+            exact.specular
+        );
+    }
+}
