@@ -21,7 +21,6 @@ pub fn lambert(region: &SphericalPolygon, normal: DVec3) -> f64 {
 /// [`lambert`] unclamped: the contour's signed boundary term
 /// `(1/2π) Σ_i Θ_i (N·ν_i)`, negative for a hole (clockwise). A region's D
 /// is the clamped sum of its contours'.
-#[inline]
 pub fn lambert_sum(region: &SphericalPolygon, normal: DVec3) -> f64 {
     let sum: f64 = region
         .edges()

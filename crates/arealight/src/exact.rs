@@ -121,7 +121,6 @@ pub fn specular(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
 
 /// [`specular`] unclamped: the contour's signed boundary term, negative for
 /// a hole (clockwise). A region's S is the clamped sum of its contours'.
-#[inline]
 pub fn specular_sum(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
     debug_assert!((w.length() - 1.0).abs() < 1e-12, "unit lobe axis");
     boundary_sum(region, w, n) / TAU

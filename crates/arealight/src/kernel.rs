@@ -114,13 +114,19 @@ impl Kernel {
     /// [`Region`] of a light's plane (a light's visible part, a region with
     /// holes). Zero when the point is behind or on the plane, or the region
     /// is wholly below the horizon.
+    #[inline]
     pub fn shade(&self, light: &(impl AsRef<Region> + ?Sized), point: &ShadingPoint) -> Shading {
-        let region = light.as_ref();
+        self.shade_region(light.as_ref(), point)
+    }
+
+    /// [`Kernel::shade`] for a region: not generic, so it is compiled (and
+    /// optimised) once, in this crate.
+    fn shade_region(&self, region: &Region, point: &ShadingPoint) -> Shading {
         match &self.evaluator {
             Evaluator::Chebyshev(tables) => self.shade_chebyshev(tables, region, point),
-            Evaluator::Exact { n } => {
-                shade_analytic(region, point, |lobe, w| exact::specular_sum(lobe, w, *n)).shading
-            }
+            Evaluator::Exact { n } => shade_analytic(region, point, &mut 0, |lobe, w| {
+                exact::specular_sum(lobe, w, *n)
+            }),
             Evaluator::Points { count } => points::shade(region, point, self.exponent, *count),
             Evaluator::MonteCarlo { samples, seed } => {
                 montecarlo::shade(region, point, self.exponent, *samples, *seed)
@@ -140,6 +146,7 @@ impl Kernel {
     /// 1e-8) integer exponents fall back to the exact recurrence; other
     /// exponents keep the finest table, whose bound is then
     /// [`TableReport::error_bound`] for that count.
+    #[inline]
     fn shade_chebyshev(
         &self,
         tables: &PhongTables,
@@ -147,24 +154,46 @@ impl Kernel {
         point: &ShadingPoint,
     ) -> Shading {
         let base = tables.base();
-        let first = shade_analytic(region, point, |lobe, w| pole_triangle_sum(base, lobe, w));
-        if first.clipped_edges <= EDGE_BUDGET {
-            return first.shading;
+        let mut clipped_edges = 0;
+        let first = shade_analytic(region, point, &mut clipped_edges, |lobe, w| {
+            pole_triangle_sum(base, lobe, w)
+        });
+        if clipped_edges <= EDGE_BUDGET {
+            return first;
         }
+        self.shade_chebyshev_refined(tables, region, point, first)
+    }
+
+    /// The rare case of [`Kernel::shade_chebyshev`]: more than
+    /// [`EDGE_BUDGET`] clipped edges. Kept out of line so that the common
+    /// case stays small.
+    #[cold]
+    #[inline(never)]
+    fn shade_chebyshev_refined(
+        &self,
+        tables: &PhongTables,
+        region: &Region,
+        point: &ShadingPoint,
+        first: Shading,
+    ) -> Shading {
+        let base = tables.base();
         let in_cone = count_in_cone(base, region, point);
         if in_cone <= EDGE_BUDGET {
-            return first.shading;
+            return first;
         }
         let table = match tables.for_edges(in_cone) {
             Some(table) => table,
             None if self.exponent.fract() == 0.0 => {
                 let n = self.exponent as u32;
-                return shade_analytic(region, point, |lobe, w| exact::specular_sum(lobe, w, n))
-                    .shading;
+                return shade_analytic(region, point, &mut 0, |lobe, w| {
+                    exact::specular_sum(lobe, w, n)
+                });
             }
             None => tables.finest(),
         };
-        shade_analytic(region, point, |lobe, w| pole_triangle_sum(table, lobe, w)).shading
+        shade_analytic(region, point, &mut 0, |lobe, w| {
+            pole_triangle_sum(table, lobe, w)
+        })
     }
 }
 
@@ -200,44 +229,34 @@ impl fmt::Display for Kernel {
 /// table's cone around E_r.
 fn count_in_cone(table: &PhongTable, region: &Region, point: &ShadingPoint) -> usize {
     let mut count = 0;
-    shade_analytic(region, point, |lobe, w| {
+    shade_analytic(region, point, &mut 0, |lobe, w| {
         count += edges_in_cone(table, lobe, w);
         0.0
     });
     count
 }
 
-/// D and S of one evaluation, with the number of edges the lobe's
-/// polygons had after clipping.
-struct Evaluation {
-    shading: Shading,
-    clipped_edges: usize,
-}
-
 /// Lambert's D (Tanaka–Takahashi 1991, eq. 12) and the analytic S, summed
 /// unclamped over the contours and clamped once. `specular` gives one
-/// contour's unclamped S term from its polygon clipped to both hemispheres.
-#[inline]
+/// contour's unclamped S term from its polygon clipped to both hemispheres;
+/// `clipped_edges` is increased by the number of edges those polygons had.
 fn shade_analytic(
     region: &Region,
     point: &ShadingPoint,
+    clipped_edges: &mut usize,
     mut specular: impl FnMut(&SphericalPolygon, glam::DVec3) -> f64,
-) -> Evaluation {
+) -> Shading {
     let p = point.position();
     if region.signed_distance(p) <= 0.0 {
-        return Evaluation {
-            shading: Shading::default(),
-            clipped_edges: 0,
-        };
+        return Shading::default();
     }
     let (normal, w) = (point.normal(), point.mirror());
     debug_assert!((normal.length() - 1.0).abs() < 1e-12, "unit normal");
     debug_assert!((w.length() - 1.0).abs() < 1e-12, "unit mirror direction");
-    // Filled in place and reused across contours: the polygons are large
-    // and on the hot path.
+    // Filled in place and reused across contours: the polygon is large and
+    // on the hot path.
     let mut lit = SphericalPolygon::default();
-    let mut lobe = SphericalPolygon::default();
-    let (mut diffuse, mut s, mut clipped_edges) = (0.0, 0.0, 0);
+    let (mut diffuse, mut s) = (0.0, 0.0);
     for contour in region.contours() {
         // Ω⁺: the contour seen from P (eq. 14), clipped to N's hemisphere.
         lit.set_projected_clipped(contour, p, normal);
@@ -246,30 +265,33 @@ fn shade_analytic(
         }
         diffuse += lambert_sum(&lit, normal);
         // The lobe is zero for E_r·u < 0: clip again unless already inside.
-        let polygon = if inside_hemisphere(lit.vertices(), w) {
-            &lit
+        s += if inside_hemisphere(lit.vertices(), w) {
+            *clipped_edges += lit.edges().len();
+            specular(&lit, w)
         } else {
+            let mut lobe = SphericalPolygon::default();
             lobe.set_clipped_after(lit.vertices(), w, normal);
-            &lobe
+            *clipped_edges += lobe.edges().len();
+            specular(&lobe, w)
         };
-        clipped_edges += polygon.edges().len();
-        s += specular(polygon, w);
     }
     // Clamp rounding only: the exact totals lie in [0, 1].
-    Evaluation {
-        shading: Shading {
-            diffuse: diffuse.clamp(0.0, 1.0),
-            specular: s.clamp(0.0, 1.0),
-        },
-        clipped_edges,
+    Shading {
+        diffuse: diffuse.clamp(0.0, 1.0),
+        specular: s.clamp(0.0, 1.0),
     }
 }
 
 /// D alone, by Lambert's closed form (Tanaka–Takahashi 1991, eq. 12), for
 /// materials without a specular term: no kernel needed. `light` is a
 /// [`crate::PolygonLight`] or any [`Region`].
+#[inline]
 pub fn diffuse(light: &(impl AsRef<Region> + ?Sized), point: &ShadingPoint) -> f64 {
-    let region = light.as_ref();
+    diffuse_region(light.as_ref(), point)
+}
+
+/// [`diffuse`] for a region, compiled once in this crate.
+fn diffuse_region(region: &Region, point: &ShadingPoint) -> f64 {
     let p = point.position();
     if region.signed_distance(p) <= 0.0 {
         return 0.0;

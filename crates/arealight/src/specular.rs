@@ -29,7 +29,8 @@ use crate::spherical::{Edge, SphericalPolygon};
 /// contour, already clipped to both hemispheres `N·u ≥ 0` and `w·u ≥ 0`,
 /// unclamped: negative for a hole (clockwise). A region's S is the clamped
 /// sum of its contours'.
-#[inline]
+// No #[inline]: inlined into the kernel's contour loop it measured 25 %
+// slower on the kernel bench.
 pub fn pole_triangle_sum(table: &PhongTable, region: &SphericalPolygon, w: DVec3) -> f64 {
     debug_assert!((w.length() - 1.0).abs() < 1e-12, "unit pole");
     let edges = region.edges();
