@@ -662,6 +662,8 @@ mod tests {
             let r = tables.for_edges(edges).unwrap().report();
             assert!(r.edge_budget >= edges, "{r:?}");
             assert!(r.measured_error <= r.target_error, "{r:?}");
+            // The bound on S for the budget's edge count is the tolerance.
+            assert!(r.error_bound(r.edge_budget) <= r.tolerance, "{r:?}");
             assert!(r.grid >= grid, "finer budgets never need coarser grids");
             grid = r.grid;
         }
