@@ -24,7 +24,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::{bail, Context};
-use arealight::{Kernel, Method};
+use arealight::Method;
 
 use arealight_render::{write_bytes, write_srgb_png};
 use cases::Case;
@@ -109,7 +109,9 @@ impl Args {
         let method = Method::Chebyshev {
             tolerance: self.tolerance,
         };
-        Kernel::new(1.0, method).with_context(|| format!("--tolerance {}", self.tolerance))?;
+        method
+            .validate()
+            .with_context(|| format!("--tolerance {}", self.tolerance))?;
         Ok(Plan {
             width,
             height,

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context};
-use arealight::{Kernel, Method};
+use arealight::Method;
 use arealight_render::{
     render, write_image, ExrLayers, ImageFormat, OutputOptions, Progress, RenderSettings,
     RenderStats, Scene,
@@ -29,10 +29,12 @@ pub struct SettingsArgs {
     /// Worker threads (default: all cores). The image does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Shading method: "chebyshev", "chebyshev:TOL", "exact", "points:K", "mc:N" or "mc:N:SEED".
+    /// Shading method: "auto" (default: the exact recurrence for integer exponents up to 16,
+    /// the Chebyshev table otherwise), "auto:TOL", "chebyshev", "chebyshev:TOL", "exact",
+    /// "points:K", "mc:N" or "mc:N:SEED".
     #[arg(long)]
     pub method: Option<String>,
-    /// Absolute error bound on S for the Chebyshev method.
+    /// Absolute error bound on S for the auto and Chebyshev methods.
     #[arg(long, allow_hyphen_values = true)]
     pub tolerance: Option<f64>,
     /// Exposure in stops for PNG output (values × 2^exposure).
@@ -90,13 +92,16 @@ impl SettingsArgs {
         };
         let method = match (method, self.tolerance) {
             (Method::Chebyshev { .. }, Some(tolerance)) => Method::Chebyshev { tolerance },
+            (Method::Auto { .. }, Some(tolerance)) => Method::Auto { tolerance },
             (other, Some(_)) => {
-                bail!("--tolerance applies to the chebyshev method only, not to {other}")
+                bail!("--tolerance applies to the auto and chebyshev methods only, not to {other}")
             }
             (method, None) => method,
         };
-        // Let the kernel check the tolerance now, rather than per material.
-        Kernel::new(1.0, method).with_context(|| format!("--method/--tolerance ({method})"))?;
+        // Check the tolerance now, rather than per material.
+        method
+            .validate()
+            .with_context(|| format!("--method/--tolerance ({method})"))?;
         Ok(method)
     }
 }

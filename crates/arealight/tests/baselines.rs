@@ -15,7 +15,8 @@
 use std::f64::consts::{PI, TAU};
 use std::sync::OnceLock;
 
-use arealight::triangulate::{triangulate, Triangle};
+use arealight::internals::triangulate;
+use arealight::Triangle;
 use arealight::{DVec3, Error, Kernel, Method, PolygonLight, Shading, ShadingPoint};
 
 /// One test configuration.
@@ -226,7 +227,7 @@ fn integrate_light(
     f: &dyn Fn(DVec3) -> f64,
 ) -> f64 {
     let mut sum = 0.0;
-    for t in triangulate(light) {
+    for t in triangulate(light.vertices(), light.normal()) {
         let mut piece = vec![t.a, t.b, t.c];
         for &m in cuts {
             piece = clip(&piece, p, m);
@@ -260,7 +261,7 @@ fn on_plane(light: &PolygonLight, p: DVec3, dir: DVec3) -> Option<DVec3> {
     (toward > 0.0).then(|| p + dir * (h / toward))
 }
 
-/// D and S by quadrature over the light (method.md, the model):
+/// D and S by quadrature over the light (`docs/model.md`, the model):
 /// `dω = cos ψ dA / r²`, `cos ψ / r² = h / r³`.
 fn quadrature_reference(scene: &Scene) -> Shading {
     let (p, n, w) = (
@@ -293,10 +294,15 @@ fn references() -> &'static [Shading] {
 
 /// The kernel's exact D (Lambert, Tanaka–Takahashi 1991, eq. 12).
 fn lambert(scene: &Scene) -> f64 {
-    Kernel::new(scene.exponent, Method::default())
-        .unwrap()
-        .shade(&scene.light, &scene.point)
-        .diffuse
+    Kernel::new(
+        scene.exponent,
+        Method::Chebyshev {
+            tolerance: arealight::DEFAULT_TOLERANCE,
+        },
+    )
+    .unwrap()
+    .shade(&scene.light, &scene.point)
+    .diffuse
 }
 
 fn shade(scene: &Scene, method: Method) -> Shading {
@@ -562,7 +568,7 @@ fn nothing_is_lit_from_behind_or_below_the_horizon() {
         let kernel = Kernel::new(8.0, method).unwrap();
         assert_eq!(kernel.shade(&light, &behind), Shading::default());
         assert_eq!(kernel.shade(&light, &below), Shading::default());
-        assert!(kernel.specular().is_none());
+        assert!(kernel.table_report().is_none());
     }
 }
 
