@@ -56,6 +56,7 @@ pub mod method;
 pub mod montecarlo;
 pub mod points;
 pub mod sampling;
+mod shape;
 pub mod specular;
 pub mod spherical;
 pub mod triangulate;
@@ -65,5 +66,10 @@ pub use frame::ShadingPoint;
 pub use kernel::{diffuse, shade, Kernel, Shading, MAX_EXPONENT};
 pub use light::PolygonLight;
 pub use method::{Method, DEFAULT_TOLERANCE};
+pub use shape::{
+    ConvexPolyhedron, CylinderLight, DiskLight, Resolution, ShapeLight, SphereLight,
+    CONVEXITY_TOLERANCE, DEFAULT_SHAPE_TOLERANCE, MAX_SEGMENTS, MAX_SHAPE_TOLERANCE,
+    MIN_ADAPTIVE_SEGMENTS, MIN_SEGMENTS, MIN_SHAPE_TOLERANCE, SPHERE_NEAR_SURFACE,
+};
 
 pub use glam::DVec3;

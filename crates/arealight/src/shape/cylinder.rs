@@ -1,0 +1,312 @@
+//! Cylinder (tube) lights: the two tangent lines from P are exact, only the
+//! end curves are polygonised (Tanaka–Takahashi 1991, §4.5).
+//!
+//! With P at radial distance ρ > r from the axis, the lateral surface's
+//! front half is bounded by the two generators tangent to the view,
+//! at angle `±φ_t`, `cos φ_t = r/ρ`, from the direction towards P, and by
+//! an arc of each end circle: the near arc (through φ = 0) where that end's
+//! cap is not seen, the far arc (the rest of the circle) where the cap is
+//! seen and emits too (the cap and the strip share the near arc). The solid
+//! is convex, so this loop is the whole outline. Each arc becomes a polyline
+//! with its end points on the tangent points and its interior vertices at
+//! the radius that keeps the fan's area equal to the sector's. With ρ ≤ r
+//! only a cap can be seen: it is an equal-area disk polygon (`disk.rs`).
+
+use std::f64::consts::TAU;
+
+use glam::DVec3;
+
+use super::bound::{distance_to_ball, strip_coefficient, Demand};
+use super::disk::Circle;
+use super::resolution::{Resolution, MAX_SEGMENTS, MIN_ADAPTIVE_SEGMENTS};
+use super::{check_positive, check_vector, Outline};
+use crate::error::{Error, Result};
+use crate::frame::ShadingPoint;
+use crate::geometry::safe_sqrt;
+
+/// A cylinder emitting outward from its lateral surface and, with `caps`,
+/// from its two end disks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CylinderLight {
+    p0: DVec3,
+    p1: DVec3,
+    radius: f64,
+    caps: bool,
+    resolution: Resolution,
+    /// Unit axis from p0 to p1.
+    axis: DVec3,
+    length: f64,
+}
+
+impl CylinderLight {
+    /// Validates finite end centres `p0 ≠ p1`, a radius > 0 and the
+    /// resolution (per full circle for [`Resolution::Segments`]).
+    pub fn new(
+        p0: DVec3,
+        p1: DVec3,
+        radius: f64,
+        caps: bool,
+        resolution: Resolution,
+    ) -> Result<Self> {
+        check_vector("p0", p0)?;
+        check_vector("p1", p1)?;
+        check_positive("radius", radius)?;
+        resolution.validate()?;
+        let length = (p1 - p0).length();
+        if !(length > 0.0) || !(length > 1e-12 * radius) {
+            return Err(Error::InvalidParameter {
+                what: "p1",
+                reason: format!("must differ from p0 (both {:?})", p0.to_array()),
+            });
+        }
+        Ok(Self {
+            p0,
+            p1,
+            radius,
+            caps,
+            resolution,
+            axis: (p1 - p0) / length,
+            length,
+        })
+    }
+
+    /// Centre of the first end.
+    pub fn p0(&self) -> DVec3 {
+        self.p0
+    }
+
+    /// Centre of the second end.
+    pub fn p1(&self) -> DVec3 {
+        self.p1
+    }
+
+    /// The radius.
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// True when the end disks emit too.
+    pub fn caps(&self) -> bool {
+        self.caps
+    }
+
+    /// How the end curves are polygonised.
+    pub fn resolution(&self) -> Resolution {
+        self.resolution
+    }
+
+    /// The outline seen from `point`; `None` inside, or with only an
+    /// unseen or absent cap in view.
+    pub(crate) fn outline(&self, point: &ShadingPoint, demand: Demand) -> Option<Outline> {
+        let p = point.position();
+        let z = (p - self.p0).dot(self.axis);
+        let radial = (p - self.p0) - z * self.axis;
+        let rho = radial.length();
+        let r = self.radius;
+        if rho <= r {
+            return self.cap_outline(point, demand, z);
+        }
+        let e1 = radial / rho;
+        let e2 = self.axis.cross(e1);
+        let (cos_t, sin_t) = (r / rho, safe_sqrt((rho - r) * (rho + r)) / rho);
+        let phi_t = sin_t.atan2(cos_t);
+        let far1 = self.caps && z > self.length;
+        let far0 = self.caps && z < 0.0;
+        let rims = [
+            Rim {
+                center: self.p1,
+                height: z - self.length,
+                far: far1,
+            },
+            Rim {
+                center: self.p0,
+                height: z,
+                far: far0,
+            },
+        ];
+        // Right line up, top arc from +φ_t leftwards, left line down,
+        // bottom arc from −φ_t rightwards: counter-clockwise seen from P.
+        let mut vertices = Vec::new();
+        for (index, rim) in rims.iter().enumerate() {
+            let near_span = 2.0 * phi_t;
+            let span = if rim.far { TAU - near_span } else { near_span };
+            // Top (index 0) runs from +φ_t, bottom from −φ_t; near arcs
+            // pass through φ = 0, far arcs through π.
+            let (start, direction) = match (index, rim.far) {
+                (0, false) => (phi_t, -1.0),
+                (0, true) => (phi_t, 1.0),
+                (_, false) => (-phi_t, 1.0),
+                (_, true) => (-phi_t, -1.0),
+            };
+            let m = match self.resolution {
+                Resolution::Segments(k) => arc_segments_fixed(k, span),
+                Resolution::Tolerance(t) => {
+                    self.arc_segments(point, rim, rho, span, demand, 0.5 * t)
+                }
+            };
+            let big_r = fan_radius(r, span / m as f64, m);
+            for i in 0..=m {
+                let phi = start + direction * span * i as f64 / m as f64;
+                let radius = if i == 0 || i == m { r } else { big_r };
+                let (s, c) = phi.sin_cos();
+                vertices.push(rim.center + radius * (c * e1 + s * e2));
+            }
+        }
+        Some(self.project(p, z, rho, e1, vertices))
+    }
+
+    /// Only a cap can be seen (ρ ≤ r): the cap beyond which P lies, if
+    /// the cylinder has caps.
+    fn cap_outline(&self, point: &ShadingPoint, demand: Demand, z: f64) -> Option<Outline> {
+        if !self.caps {
+            return None;
+        }
+        let circle = if z > self.length {
+            Circle::new(self.p1, self.axis, self.radius)
+        } else if z < 0.0 {
+            Circle::new(self.p0, -self.axis, self.radius)
+        } else {
+            return None;
+        };
+        circle.outline(point, demand, self.resolution)
+    }
+
+    /// The polyline count for one arc meeting `tolerance`.
+    ///
+    /// The polyline stays in the annulus sector between radii `r cos(Δ/2)`
+    /// (the chords' midpoints) and R (the interior vertices), Δ = span/m,
+    /// at distance ≥ `d = sqrt(h² + max(0, ρ − R)²)` from P. Swept by arcs
+    /// of radius s, whose projections are convex curves no longer than
+    /// `span R / d`, it is at most `(R − r cos(Δ/2)) / d` wide in angle,
+    /// so the error is at most that width times G (`bound.rs`), the lobes'
+    /// distances taken to the ball of radius R around the end's centre.
+    /// Start from the width's leading term `(5/24) r Δ²` and refine.
+    fn arc_segments(
+        &self,
+        point: &ShadingPoint,
+        rim: &Rim,
+        rho: f64,
+        span: f64,
+        demand: Demand,
+        tolerance: f64,
+    ) -> u32 {
+        let p = point.position();
+        let r = self.radius;
+        let least = arc_segments_fixed(MIN_ADAPTIVE_SEGMENTS, span);
+        let error = |m: u32| {
+            let step = span / m as f64;
+            let big_r = fan_radius(r, step, m);
+            let d = rim.height.hypot((rho - big_r).max(0.0));
+            let g = strip_coefficient(
+                span * big_r / d,
+                distance_to_ball(point.normal(), p, rim.center, big_r),
+                distance_to_ball(point.mirror(), p, rim.center, big_r),
+                false,
+                demand,
+            );
+            (g * (big_r - r * (0.5 * step).cos()) / d, g, d)
+        };
+        let (_, g, d) = error(least);
+        let delta = (tolerance * d / (g * r * 5.0 / 24.0)).sqrt();
+        let mut m = ((span / delta).ceil().min(MAX_SEGMENTS as f64) as u32).max(least);
+        while m < MAX_SEGMENTS && !(error(m).0 <= tolerance) {
+            m = (m + m / 4 + 1).min(MAX_SEGMENTS);
+        }
+        m
+    }
+
+    /// The loop projected from P onto the plane that separates P from the
+    /// cylinder best: the tangent plane of the generator nearest P, or a
+    /// cap's plane, whichever P is farthest in front of. Every point of
+    /// the loop lies in the plane's back half-space, at least that far
+    /// along its normal from P, so the central projection moves it towards P
+    /// and keeps it finite.
+    fn project(&self, p: DVec3, z: f64, rho: f64, e1: DVec3, vertices: Vec<DVec3>) -> Outline {
+        let candidates = [
+            (e1, rho - self.radius),
+            (self.axis, z - self.length),
+            (-self.axis, -z),
+        ];
+        let (m, _) =
+            candidates
+                .into_iter()
+                .fold(candidates[0], |best, c| if c.1 > best.1 { c } else { best });
+        // Interior arc vertices lie slightly outside the cylinder: use the
+        // nearest vertex's depth.
+        let depth = vertices
+            .iter()
+            .map(|&x| (p - x).dot(m))
+            .fold(f64::INFINITY, f64::min);
+        let vertices = if depth > 0.0 {
+            vertices
+                .iter()
+                .map(|&x| p + (x - p) * (depth / (p - x).dot(m)))
+                .collect()
+        } else {
+            // P within the arcs' outward bulge (≲ rΔ²/12 of the surface):
+            // no plane through the loop's vertices separates them from P.
+            // Fall back to the true circle's points, radially pulled in.
+            let depth = (rho - self.radius).max(f64::MIN_POSITIVE);
+            vertices
+                .iter()
+                .map(|&x| {
+                    let along = self.p0 + (x - self.p0).dot(self.axis) * self.axis;
+                    let radial = x - along;
+                    let on = along + radial * (self.radius / radial.length());
+                    p + (on - p) * (depth / (p - on).dot(m).max(depth))
+                })
+                .collect()
+        };
+        Outline::single(m, vertices)
+    }
+}
+
+/// One end circle as the loop passes it.
+struct Rim {
+    center: DVec3,
+    /// Axial distance of P beyond this end's plane (signed).
+    height: f64,
+    /// True when the far arc is on the outline (this end's cap is seen).
+    far: bool,
+}
+
+/// The fixed segment count for an arc: `k` per full circle, at least 2.
+fn arc_segments_fixed(k: u32, span: f64) -> u32 {
+    ((k as f64 * span / TAU).ceil() as u32).max(2)
+}
+
+/// The radius R of the interior vertices of an m-segment polyline over an
+/// arc (step Δ) whose end points lie on the circle of radius r, such that
+/// the fan from the centre has the sector's area: two end triangles
+/// `r R sin Δ / 2` and m − 2 interior ones `R² sin Δ / 2` sum to `r² m Δ / 2`.
+fn fan_radius(r: f64, step: f64, m: u32) -> f64 {
+    let s = step.sin();
+    if m <= 2 {
+        return r * step / s;
+    }
+    let a = (m - 2) as f64 * s;
+    let b = 2.0 * r * s;
+    let c = -(m as f64) * r * r * step;
+    // The positive root of a R² + b R + c = 0, without cancellation.
+    2.0 * -c / (b + (b * b - 4.0 * a * c).sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fan_has_the_sectors_area() {
+        for &(m, span) in &[(2u32, 1.0f64), (3, 2.0), (40, 5.0), (1000, 0.1)] {
+            let r = 0.3;
+            let step = span / m as f64;
+            let big_r = fan_radius(r, step, m);
+            let fan = if m == 2 {
+                r * big_r * step.sin()
+            } else {
+                (r * big_r * 2.0 + big_r * big_r * (m - 2) as f64) * step.sin() / 2.0
+            };
+            assert!((fan / (0.5 * r * r * span) - 1.0).abs() < 1e-13, "m {m}");
+        }
+    }
+}

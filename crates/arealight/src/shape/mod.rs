@@ -1,0 +1,180 @@
+//! Light shapes beyond the planar polygon (Tanaka–Takahashi 1991, §4.5):
+//! convex polyhedra by their silhouette, and spheres, disks and cylinders
+//! by polygonising, per shading point, the outline P actually sees.
+//!
+//! A Lambertian emitter of uniform radiance L contributes to P exactly what
+//! the region of directions it covers contributes, whatever its shape
+//! (the integrands of D and S depend only on the direction: eq. 14). So
+//! each shape here turns into, per shading point, a planar region whose
+//! central projection from P is that region of directions — exactly for a
+//! convex polyhedron, within a tested error bound for the curved ones
+//! ([`Resolution`]) — and the kernel integrates it as it does a polygon.
+//!
+//! ```
+//! use arealight::{DVec3, Kernel, Method, Resolution, ShadingPoint, ShapeLight, SphereLight};
+//!
+//! let bulb = ShapeLight::Sphere(SphereLight::new(DVec3::new(0.0, 0.0, 2.0), 0.3, Resolution::default())?);
+//! let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::Z)?;
+//! let kernel = Kernel::new(16.0, Method::Exact)?;
+//! let d = bulb.shade(&kernel, &point).diffuse;
+//! // The form factor of a sphere: (r/d)² cos θ.
+//! assert!((d - 0.3f64.powi(2) / 4.0).abs() < 1e-12);
+//! # Ok::<(), arealight::Error>(())
+//! ```
+
+mod bound;
+mod cylinder;
+mod disk;
+mod polyhedron;
+mod resolution;
+mod sphere;
+
+use glam::DVec3;
+
+use crate::error::{Error, Result};
+use crate::frame::ShadingPoint;
+use crate::kernel::{Kernel, Shading};
+use crate::light::PolygonLight;
+
+use bound::Demand;
+
+pub use cylinder::CylinderLight;
+pub use disk::DiskLight;
+pub use polyhedron::{ConvexPolyhedron, CONVEXITY_TOLERANCE};
+pub use resolution::{
+    Resolution, DEFAULT_SHAPE_TOLERANCE, MAX_SEGMENTS, MAX_SHAPE_TOLERANCE, MIN_ADAPTIVE_SEGMENTS,
+    MIN_SEGMENTS, MIN_SHAPE_TOLERANCE,
+};
+pub use sphere::{SphereLight, SPHERE_NEAR_SURFACE};
+
+/// A light of one of the shapes the kernel shades through its outline.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ShapeLight {
+    /// A closed convex polyhedron (a box, a convex mesh), emitting outward:
+    /// exact, by its silhouette.
+    Polyhedron(ConvexPolyhedron),
+    /// A sphere emitting outward.
+    Sphere(SphereLight),
+    /// A one-sided disk.
+    Disk(DiskLight),
+    /// A cylinder (tube), with or without emitting end caps.
+    Cylinder(CylinderLight),
+}
+
+/// The planar region that P sees a shape as, for one shading point:
+/// contours on one plane with front normal `normal` (facing P), outer
+/// ones counter-clockwise about it.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Outline {
+    pub normal: DVec3,
+    pub contours: Vec<Vec<DVec3>>,
+}
+
+impl Outline {
+    fn single(normal: DVec3, vertices: Vec<DVec3>) -> Self {
+        Self {
+            normal,
+            contours: vec![vertices],
+        }
+    }
+}
+
+impl ShapeLight {
+    /// D and S at `point` with `kernel`'s exponent and method; curved
+    /// shapes are polygonised for that exponent (see [`Resolution`]). Zero
+    /// when P is inside the light or sees none of its emitting side.
+    pub fn shade(&self, kernel: &Kernel, point: &ShadingPoint) -> Shading {
+        let demand = Demand {
+            exponent: kernel.exponent(),
+            specular: true,
+        };
+        match self.outline(point, demand) {
+            Some(outline) => shade_outline(kernel, &outline, point),
+            None => Shading::default(),
+        }
+    }
+
+    /// D alone (Lambert's closed form, Tanaka–Takahashi 1991, eq. 12),
+    /// polygonised for D only.
+    pub fn diffuse(&self, point: &ShadingPoint) -> f64 {
+        let demand = Demand {
+            exponent: 1.0,
+            specular: false,
+        };
+        match self.outline(point, demand) {
+            Some(outline) => outline
+                .contours
+                .iter()
+                .filter_map(|c| PolygonLight::new(c.clone()).ok())
+                .map(|light| crate::kernel::diffuse(&light, point))
+                .sum::<f64>()
+                .clamp(0.0, 1.0),
+            None => 0.0,
+        }
+    }
+
+    /// The number of outline edges the kernel integrates at `point` for
+    /// exponent `exponent` (0 when nothing is seen): the cost per point,
+    /// and the K of a curved shape's polygon.
+    pub fn edge_count(&self, point: &ShadingPoint, exponent: f64) -> usize {
+        let demand = Demand {
+            exponent,
+            specular: true,
+        };
+        self.outline(point, demand)
+            .map_or(0, |o| o.contours.iter().map(Vec::len).sum())
+    }
+
+    pub(crate) fn outline(&self, point: &ShadingPoint, demand: Demand) -> Option<Outline> {
+        match self {
+            ShapeLight::Polyhedron(solid) => solid.outline(point.position()),
+            ShapeLight::Sphere(sphere) => sphere.outline(point, demand),
+            ShapeLight::Disk(disk) => disk.outline(point, demand),
+            ShapeLight::Cylinder(tube) => tube.outline(point, demand),
+        }
+    }
+}
+
+/// D and S over an outline: the sum over its contours, clamped once.
+fn shade_outline(kernel: &Kernel, outline: &Outline, point: &ShadingPoint) -> Shading {
+    let mut total = Shading::default();
+    for contour in &outline.contours {
+        if let Ok(light) = PolygonLight::new(contour.clone()) {
+            let s = kernel.shade(&light, point);
+            total.diffuse += s.diffuse;
+            total.specular += s.specular;
+        }
+    }
+    if !kernel.method().is_sampled() {
+        total.diffuse = total.diffuse.clamp(0.0, 1.0);
+        total.specular = total.specular.clamp(0.0, 1.0);
+    }
+    total
+}
+
+fn check_vector(what: &'static str, v: DVec3) -> Result<()> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::NonFinite {
+            what,
+            index: 0,
+            value: v.to_array(),
+        })
+    }
+}
+
+fn check_unit(what: &'static str, v: DVec3) -> Result<DVec3> {
+    crate::frame::unit(what, v)
+}
+
+fn check_positive(what: &'static str, value: f64) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter {
+            what,
+            reason: format!("must be finite and > 0, got {value}"),
+        })
+    }
+}
