@@ -33,8 +33,9 @@ use glam::DVec3;
 
 use crate::error::{Error, Result};
 use crate::frame::ShadingPoint;
-use crate::kernel::{Kernel, Shading};
-use crate::light::PolygonLight;
+use crate::kernel::Kernel;
+use crate::region::Region;
+use crate::shading::Shading;
 
 use bound::Demand;
 
@@ -71,6 +72,12 @@ pub(crate) struct Outline {
 }
 
 impl Outline {
+    /// The region, trusted: the shapes build valid contours (simple,
+    /// counter-clockwise about a unit normal, positive area).
+    fn region(self) -> Region {
+        Region::from_trusted(self.normal, self.contours)
+    }
+
     fn single(normal: DVec3, vertices: Vec<DVec3>) -> Self {
         Self {
             normal,
@@ -89,7 +96,7 @@ impl ShapeLight {
             specular: true,
         };
         match self.outline(point, demand) {
-            Some(outline) => shade_outline(kernel, &outline, point),
+            Some(outline) => shade_outline(kernel, outline, point),
             None => Shading::default(),
         }
     }
@@ -101,16 +108,23 @@ impl ShapeLight {
             exponent: 1.0,
             specular: false,
         };
-        match self.outline(point, demand) {
-            Some(outline) => outline
-                .contours
-                .iter()
-                .filter_map(|c| PolygonLight::new(c.clone()).ok())
-                .map(|light| crate::kernel::diffuse(&light, point))
-                .sum::<f64>()
-                .clamp(0.0, 1.0),
-            None => 0.0,
-        }
+        self.outline(point, demand).map_or(0.0, |outline| {
+            crate::kernel::diffuse(&outline.region(), point)
+        })
+    }
+
+    /// The region `point` sees the light as, polygonised for D and for S
+    /// with Phong exponent `exponent`: what [`Self::shade`] integrates
+    /// (for the shadow code, which clips it against occluders). `None` when
+    /// P is inside the light or sees none of its emitting side. Its plane
+    /// is the one P's view of the outline was projected onto, not
+    /// necessarily a plane of the light.
+    pub fn region(&self, point: &ShadingPoint, exponent: f64) -> Option<Region> {
+        let demand = Demand {
+            exponent,
+            specular: true,
+        };
+        self.outline(point, demand).map(Outline::region)
     }
 
     /// The number of outline edges the kernel integrates at `point` for
@@ -135,21 +149,9 @@ impl ShapeLight {
     }
 }
 
-/// D and S over an outline: the sum over its contours, clamped once.
-fn shade_outline(kernel: &Kernel, outline: &Outline, point: &ShadingPoint) -> Shading {
-    let mut total = Shading::default();
-    for contour in &outline.contours {
-        if let Ok(light) = PolygonLight::new(contour.clone()) {
-            let s = kernel.shade(&light, point);
-            total.diffuse += s.diffuse;
-            total.specular += s.specular;
-        }
-    }
-    if !kernel.method().is_sampled() {
-        total.diffuse = total.diffuse.clamp(0.0, 1.0);
-        total.specular = total.specular.clamp(0.0, 1.0);
-    }
-    total
+/// D and S over an outline, as a region.
+fn shade_outline(kernel: &Kernel, outline: Outline, point: &ShadingPoint) -> Shading {
+    kernel.shade(&outline.region(), point)
 }
 
 fn check_vector(what: &'static str, v: DVec3) -> Result<()> {

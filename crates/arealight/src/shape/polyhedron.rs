@@ -13,13 +13,13 @@ use smallvec::SmallVec;
 
 use crate::error::{Error, Result};
 use crate::geometry::newell_normal;
-use crate::light::PLANARITY_TOLERANCE;
+use crate::region::PLANARITY_TOLERANCE;
 
 use super::Outline;
 
 /// A vertex farther than this fraction of the diameter outside a face's
 /// plane makes the polyhedron non-convex: text files with 6–7 digits stay
-/// ~1e-7 inside, as for [`PLANARITY_TOLERANCE`].
+/// ~1e-7 inside, as for the planarity tolerance of regions.
 pub const CONVEXITY_TOLERANCE: f64 = 1e-6;
 
 /// A closed convex polyhedron emitting outward from every face.
