@@ -13,6 +13,8 @@ use arealight::{DVec3, Kernel, Method, PolygonLight, ShadingPoint};
 use serde::Deserialize;
 use serde_json::json;
 
+mod shape;
+
 /// Arguments of `arealight query`.
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Input, one JSON object per line:\n  \
@@ -20,6 +22,9 @@ use serde_json::json;
 \"exponent\":64,\"method\":\"chebyshev\",\"tolerance\":1e-6}\n\
 `view` points from the point toward the viewer; `method` is \"chebyshev\" (default)\n\
 or \"exact\"; `tolerance` (Chebyshev only) defaults to 1e-6.\n\
+`light` may also be a shape with a scene file's keys: {\"type\":\"sphere\",\"center\":[0,0,2],\n  \
+\"radius\":0.3,\"tolerance\":1e-6}, \"disk\" (center, normal, radius), \"cylinder\" (p0, p1,\n  \
+radius, caps) or \"box\" (min, max); curved shapes take `tolerance` or `segments`.\n\
 Output, one line per query: {\"diffuse\":D,\"specular\":S} or {\"error\":\"line N: ...\"}.")]
 pub struct Args {}
 
@@ -88,6 +93,10 @@ pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
 
 /// The reply to one line, or the reason it failed.
 fn answer(line: &str, kernels: &mut Kernels) -> Result<serde_json::Value, String> {
+    // A light given as an object with a scene file's keys is a shape light.
+    if shape::is_shape(line) {
+        return shape::answer(line, kernels);
+    }
     let query: Query = serde_json::from_str(line).map_err(|e| format!("invalid query: {e}"))?;
     let method = method_of(&query)?;
     let light = PolygonLight::new(
