@@ -255,7 +255,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         timing.summary(
             &format!("{} -> {}", label, args.output.display()),
             &settings,
-            scene.lights.len()
+            scene.lights.len() + scene.shape_lights.len()
         )
     );
     Ok(ExitCode::SUCCESS)

@@ -28,6 +28,13 @@ pub enum Surface {
         /// Index into [`Scene::lights`].
         light: u32,
     },
+    /// Triangle `triangle` of the display mesh of shape light `light`.
+    ShapeLight {
+        /// Index into [`Scene::shape_lights`].
+        light: u32,
+        /// Index into its display mesh's triangles.
+        triangle: u32,
+    },
 }
 
 /// The closest hit along a ray.
@@ -80,6 +87,22 @@ impl Accel {
             for tri in light.polygon.triangles() {
                 let [a, b, c] = [tri.a, tri.b, tri.c].map(to_f32);
                 let surface = Surface::Light { light: l as u32 };
+                records.push(Record { a, b, c, surface });
+            }
+        }
+        for (l, lamp) in scene
+            .shape_lights
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.visible)
+        {
+            let mesh = &lamp.display;
+            for (t, tri) in mesh.triangles.iter().enumerate() {
+                let [a, b, c] = tri.map(|i| to_f32(mesh.positions[i as usize]));
+                let surface = Surface::ShapeLight {
+                    light: l as u32,
+                    triangle: t as u32,
+                };
                 records.push(Record { a, b, c, surface });
             }
         }

@@ -139,6 +139,26 @@ pub(crate) enum LightKind {
     Polygon,
     Quad,
     Star,
+    Box,
+    Mesh,
+    Sphere,
+    Disk,
+    Cylinder,
+}
+
+impl LightKind {
+    /// True for the light shapes the kernel shades by their outline per
+    /// shading point (Tanaka–Takahashi 1991, §4.5), not as one polygon.
+    pub fn is_shape(self) -> bool {
+        match self {
+            LightKind::Polygon | LightKind::Quad | LightKind::Star => false,
+            LightKind::Box
+            | LightKind::Mesh
+            | LightKind::Sphere
+            | LightKind::Disk
+            | LightKind::Cylinder => true,
+        }
+    }
 }
 
 /// `[[lights]]`: a planar polygon of constant RGB radiance.
@@ -175,4 +195,30 @@ pub(crate) struct LightDef {
     pub outer_radius: Option<Spanned<f64>>,
     #[serde(default)]
     pub inner_radius: Option<Spanned<f64>>,
+    // shapes: sphere and disk (`center`, `normal`), cylinder, box, mesh
+    #[serde(default)]
+    pub radius: Option<Spanned<f64>>,
+    #[serde(default)]
+    pub p0: Option<Spanned<Vec3>>,
+    #[serde(default)]
+    pub p1: Option<Spanned<Vec3>>,
+    #[serde(default)]
+    pub caps: Option<Spanned<bool>>,
+    #[serde(default)]
+    pub min: Option<Spanned<Vec3>>,
+    #[serde(default)]
+    pub max: Option<Spanned<Vec3>>,
+    #[serde(default)]
+    pub file: Option<Spanned<String>>,
+    #[serde(default)]
+    pub tolerance: Option<Spanned<f64>>,
+    #[serde(default)]
+    pub segments: Option<Spanned<i64>>,
+    // box and mesh: scale, then rotate, then translate, as for objects
+    #[serde(default)]
+    pub scale: Option<Spanned<ScaleDef>>,
+    #[serde(default)]
+    pub rotate: Option<Spanned<Vec3>>,
+    #[serde(default)]
+    pub translate: Option<Spanned<Vec3>>,
 }

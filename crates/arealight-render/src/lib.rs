@@ -66,6 +66,7 @@ pub mod primitives;
 pub mod render;
 pub mod sampling;
 pub mod scene;
+pub mod shape_light;
 pub mod source;
 pub mod watertight;
 
@@ -86,3 +87,4 @@ pub use render::{
     SurfacePoint, Visible,
 };
 pub use scene::Scene;
+pub use shape_light::ShapeLamp;

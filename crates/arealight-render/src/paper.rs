@@ -46,7 +46,7 @@ static DATA: [EmbeddedFile; 1] = [EmbeddedFile {
 /// Label of built-in files in messages.
 pub const BUILT_IN: &str = "built-in scenes";
 
-static SCENES: [PaperScene; 8] = [
+static SCENES: [PaperScene; 9] = [
     PaperScene {
         name: "fig5a",
         figure: "Fig. 5(a)",
@@ -94,6 +94,12 @@ static SCENES: [PaperScene; 8] = [
         figure: "Fig. 9",
         shows: "teapot and wall under a blue-white-red flag light, different exponents on pot and wall",
         toml: scene_file!("fig9"),
+    },
+    PaperScene {
+        name: "shapes",
+        figure: "§4.5",
+        shows: "the Fig. 5 room lit by a spherical lamp, a fluorescent tube and a glowing box (no shadows)",
+        toml: scene_file!("shapes"),
     },
 ];
 

@@ -124,6 +124,13 @@ pub enum Visible {
         /// Whether the emitting face is seen.
         front: bool,
     },
+    /// A shape light; `front` when its emitting side is toward the camera.
+    ShapeLight {
+        /// Index into [`Scene::shape_lights`].
+        light: usize,
+        /// Whether the emitting side is seen.
+        front: bool,
+    },
     /// A surface.
     Surface(SurfacePoint),
 }
@@ -281,6 +288,12 @@ impl<'s> Renderer<'s> {
                     front: polygon.signed_distance(eye) > 0.0,
                 }
             }
+            Surface::ShapeLight { light, triangle } => Visible::ShapeLight {
+                light: light as usize,
+                front: self.scene.shape_lights[light as usize]
+                    .display
+                    .front(triangle as usize, eye),
+            },
             Surface::Mesh { mesh, triangle } => {
                 let m = &self.scene.meshes[mesh as usize];
                 let index = m.triangles[triangle as usize];
@@ -338,6 +351,18 @@ impl<'s> Renderer<'s> {
             radiance.diffuse += light.radiance * (material.kd * s.diffuse) * material.diffuse;
             radiance.specular += light.radiance * (material.ks * s.specular) * material.specular;
         }
+        // Shape lights (Tanaka–Takahashi 1991, §4.5): the outline P sees.
+        for lamp in &self.scene.shape_lights {
+            let s = match kernel {
+                Some(kernel) => lamp.shape.shade(kernel, &shading_point),
+                None => Shading {
+                    diffuse: lamp.shape.diffuse(&shading_point),
+                    specular: 0.0,
+                },
+            };
+            radiance.diffuse += lamp.radiance * (material.kd * s.diffuse) * material.diffuse;
+            radiance.specular += lamp.radiance * (material.ks * s.specular) * material.specular;
+        }
         radiance
     }
 
@@ -361,9 +386,18 @@ impl<'s> Renderer<'s> {
                 },
                 ..Radiance::default()
             },
+            Visible::ShapeLight { light, front } => Radiance {
+                emission: if front {
+                    self.scene.shape_lights[light].radiance
+                } else {
+                    DVec3::ZERO
+                },
+                ..Radiance::default()
+            },
             Visible::Surface(point) => {
                 stats.shading_points += 1;
-                stats.evaluations += self.scene.lights.len() as u64;
+                stats.evaluations +=
+                    (self.scene.lights.len() + self.scene.shape_lights.len()) as u64;
                 self.shade(&point)
             }
         }

@@ -10,6 +10,7 @@ use crate::light::Light;
 use crate::load::{self, SceneDefaults};
 use crate::material::Material;
 use crate::mesh::Mesh;
+use crate::shape_light::ShapeLamp;
 use crate::source::{Directory, FileSource};
 
 /// A loaded, validated scene.
@@ -29,6 +30,8 @@ pub struct Scene {
     pub meshes: Vec<Mesh>,
     /// Lights.
     pub lights: Vec<Light>,
+    /// Lights of the kernel's shapes (box, mesh, sphere, disk, cylinder).
+    pub shape_lights: Vec<ShapeLamp>,
 }
 
 impl Scene {
@@ -76,6 +79,7 @@ impl Scene {
             materials: parts.materials,
             meshes: parts.meshes,
             lights: parts.lights,
+            shape_lights: parts.shape_lights,
         })
     }
 

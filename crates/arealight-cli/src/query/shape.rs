@@ -79,9 +79,11 @@ fn shape(keys: &ShapeKeys) -> Result<ShapeLight, String> {
         "disk" => &["center", "normal", "radius"],
         "cylinder" => &["p0", "p1", "radius", "caps"],
         "box" => &["min", "max"],
-        other => return Err(format!(
+        other => {
+            return Err(format!(
             "unknown light type {other:?}; expected \"sphere\", \"disk\", \"cylinder\" or \"box\""
-        )),
+        ))
+        }
     };
     let given = [
         ("center", keys.center.is_some()),

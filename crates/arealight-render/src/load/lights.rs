@@ -92,6 +92,16 @@ impl Loader<'_> {
                 ))
             }
             LightKind::Star => self.star(field, def, &missing),
+            // Shape lights are loaded by `shapes.rs`, never as outlines.
+            LightKind::Box
+            | LightKind::Mesh
+            | LightKind::Sphere
+            | LightKind::Disk
+            | LightKind::Cylinder => Err(self.invalid(
+                def.span(),
+                field.to_string(),
+                format!("light type {kind:?} has no single outline"),
+            )),
         }
     }
 
@@ -168,7 +178,7 @@ impl Loader<'_> {
     }
 }
 
-fn light_fields(l: &LightDef) -> Vec<(&'static str, Range<usize>)> {
+pub(super) fn light_fields(l: &LightDef) -> Vec<(&'static str, Range<usize>)> {
     [
         span_of("vertices", &l.vertices),
         span_of("origin", &l.origin),
@@ -180,13 +190,25 @@ fn light_fields(l: &LightDef) -> Vec<(&'static str, Range<usize>)> {
         span_of("points", &l.points),
         span_of("outer_radius", &l.outer_radius),
         span_of("inner_radius", &l.inner_radius),
+        span_of("radius", &l.radius),
+        span_of("p0", &l.p0),
+        span_of("p1", &l.p1),
+        span_of("caps", &l.caps),
+        span_of("min", &l.min),
+        span_of("max", &l.max),
+        span_of("file", &l.file),
+        span_of("tolerance", &l.tolerance),
+        span_of("segments", &l.segments),
+        span_of("scale", &l.scale),
+        span_of("rotate", &l.rotate),
+        span_of("translate", &l.translate),
     ]
     .into_iter()
     .flatten()
     .collect()
 }
 
-fn allowed_light_fields(kind: LightKind) -> &'static [&'static str] {
+pub(super) fn allowed_light_fields(kind: LightKind) -> &'static [&'static str] {
     match kind {
         LightKind::Polygon => &["vertices"],
         LightKind::Quad => &["origin", "edge_u", "edge_v"],
@@ -198,5 +220,10 @@ fn allowed_light_fields(kind: LightKind) -> &'static [&'static str] {
             "outer_radius",
             "inner_radius",
         ],
+        LightKind::Box => &["min", "max", "scale", "rotate", "translate"],
+        LightKind::Mesh => &["file", "scale", "rotate", "translate"],
+        LightKind::Sphere => &["center", "radius", "tolerance", "segments"],
+        LightKind::Disk => &["center", "normal", "radius", "tolerance", "segments"],
+        LightKind::Cylinder => &["p0", "p1", "radius", "caps", "tolerance", "segments"],
     }
 }

@@ -7,6 +7,7 @@
 pub(crate) mod lights;
 pub(crate) mod materials;
 pub(crate) mod objects;
+mod shapes;
 pub(crate) mod view;
 
 use std::collections::BTreeMap;
@@ -22,6 +23,7 @@ use crate::format::{SceneFile, Vec3};
 use crate::light::Light;
 use crate::material::Material;
 use crate::mesh::Mesh;
+use crate::shape_light::ShapeLamp;
 use crate::source::FileSource;
 
 pub use view::SceneDefaults;
@@ -37,6 +39,7 @@ pub(crate) struct Parts {
     pub materials: Vec<Material>,
     pub meshes: Vec<Mesh>,
     pub lights: Vec<Light>,
+    pub shape_lights: Vec<ShapeLamp>,
 }
 
 /// Everything needed to report errors against the scene text.
@@ -69,12 +72,16 @@ impl Loader<'_> {
             let field = format!("objects[{index}]");
             meshes.extend(self.object(&field, def, &by_name, &mut materials)?);
         }
-        let lights = file
-            .lights
-            .iter()
-            .enumerate()
-            .map(|(index, def)| self.light(&format!("lights[{index}]"), def))
-            .collect::<Result<Vec<_>>>()?;
+        let (mut lights, mut shape_lights) = (Vec::new(), Vec::new());
+        for (index, def) in file.lights.iter().enumerate() {
+            let field = format!("lights[{index}]");
+            match def.get_ref().kind.as_ref() {
+                Some(kind) if kind.get_ref().is_shape() => {
+                    shape_lights.push(self.shape_light(&field, def)?)
+                }
+                _ => lights.push(self.light(&field, def)?),
+            }
+        }
         Ok(Parts {
             camera,
             resolution,
@@ -82,6 +89,7 @@ impl Loader<'_> {
             materials,
             meshes,
             lights,
+            shape_lights,
         })
     }
 

@@ -279,7 +279,19 @@ impl Loader<'_> {
 
     /// Scale, then rotate about x, y, z (degrees, in that order), then translate.
     fn transform(&self, field: &str, o: &ObjectDef) -> Result<DAffine3> {
-        let scale = match &o.scale {
+        self.transform_keys(field, &o.scale, &o.rotate, &o.translate)
+    }
+
+    /// The affine map of a table's `scale`, `rotate` (degrees about x, y,
+    /// z in that order) and `translate` keys.
+    pub(super) fn transform_keys(
+        &self,
+        field: &str,
+        scale: &Option<Spanned<ScaleDef>>,
+        rotate: &Option<Spanned<Vec3>>,
+        translate: &Option<Spanned<Vec3>>,
+    ) -> Result<DAffine3> {
+        let scale = match scale {
             Some(s) => {
                 let v = match *s.get_ref() {
                     ScaleDef::Uniform(k) => DVec3::splat(k),
@@ -296,11 +308,11 @@ impl Loader<'_> {
             }
             None => DVec3::ONE,
         };
-        let degrees = match &o.rotate {
+        let degrees = match rotate {
             Some(r) => self.finite(&format!("{field}.rotate"), r)?,
             None => DVec3::ZERO,
         };
-        let translate = match &o.translate {
+        let translate = match translate {
             Some(t) => self.finite(&format!("{field}.translate"), t)?,
             None => DVec3::ZERO,
         };

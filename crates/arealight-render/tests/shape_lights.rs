@@ -1,0 +1,161 @@
+//! Shape lights in scene files (Tanaka–Takahashi 1991, §4.5): loaded with
+//! errors that name the light and the key, seen by camera rays, never
+//! occluding, and shaded as the library shades them.
+
+use std::path::Path;
+
+use arealight::{DVec3, Kernel, Method, ShadingPoint};
+use arealight_render::render::{Renderer, Visible};
+use arealight_render::{RenderSettings, Scene, SceneError};
+
+/// The shared minimal scene (a grey floor under one square light).
+const GOOD: &str = include_str!("data/minimal.toml");
+
+fn load(text: &str) -> Result<Scene, SceneError> {
+    Scene::from_toml_str(text, Path::new(env!("CARGO_TARGET_TMPDIR")), "shapes.toml")
+}
+
+/// The minimal scene with its quad light replaced by `light`.
+fn with_light(light: &str) -> String {
+    let at = GOOD.find("[[lights]]").unwrap();
+    format!("{}[[lights]]\n{light}\n", &GOOD[..at])
+}
+
+const SPHERE: &str =
+    "type = \"sphere\"\nradiance = [3.0, 3.0, 3.0]\ncenter = [0.0, 1.2, 0.0]\nradius = 0.3";
+
+#[test]
+fn every_shape_type_loads() {
+    for light in [
+        SPHERE,
+        "type = \"disk\"\nradiance = [1, 1, 1]\ncenter = [0, 2, 0]\nnormal = [0, -1, 0]\nradius = 0.4\nsegments = 32",
+        "type = \"cylinder\"\nradiance = [1, 1, 1]\np0 = [-0.5, 1.5, 0]\np1 = [0.5, 1.5, 0]\nradius = 0.05\ncaps = false\ntolerance = 1e-5",
+        "type = \"box\"\nradiance = [1, 1, 1]\nmin = [-0.2, 0.5, -0.2]\nmax = [0.2, 0.9, 0.2]\nrotate = [0, 30, 0]\ntranslate = [0.1, 0, 0]",
+    ] {
+        let scene = load(&with_light(light)).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(scene.lights.len(), 0);
+        assert_eq!(scene.shape_lights.len(), 1);
+        assert!(!scene.shape_lights[0].display.triangles.is_empty());
+    }
+}
+
+#[test]
+fn bad_shapes_name_the_light_and_key() {
+    let cases = [
+        (SPHERE.replace("radius = 0.3", "radius = 0.0"), "lights[0].radius"),
+        (SPHERE.replace("radius = 0.3", ""), "lights[0].radius"),
+        (format!("{SPHERE}\ntolerance = 1e-4\nsegments = 16"), "not both"),
+        (format!("{SPHERE}\nnormal = [0, 1, 0]"), "lights[0].normal"),
+        (
+            "type = \"disk\"\nradiance = [1, 1, 1]\ncenter = [0, 2, 0]\nnormal = [0, 0, 0]\nradius = 0.4".into(),
+            "lights[0].normal",
+        ),
+        (
+            "type = \"cylinder\"\nradiance = [1, 1, 1]\np0 = [0, 1, 0]\np1 = [0, 1, 0]\nradius = 0.1".into(),
+            "lights[0].p1",
+        ),
+        (
+            "type = \"box\"\nradiance = [1, 1, 1]\nmin = [0, 1, 0]\nmax = [1, 0.5, 1]".into(),
+            "lights[0].max",
+        ),
+        (
+            "type = \"mesh\"\nradiance = [1, 1, 1]\nfile = \"missing.obj\"".into(),
+            "lights[0].file",
+        ),
+    ];
+    for (light, expected) in cases {
+        let error = load(&with_light(&light)).expect_err("rejected").to_string();
+        assert!(error.starts_with("shapes.toml:"), "{error}");
+        assert!(
+            error.contains(expected),
+            "{error:?} does not name {expected:?}"
+        );
+    }
+}
+
+#[test]
+fn an_open_mesh_is_refused_and_a_closed_convex_one_loads() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("shape_lights");
+    std::fs::create_dir_all(&dir).unwrap();
+    // A tetrahedron, faces counter-clockwise seen from outside.
+    let closed = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+    std::fs::write(dir.join("tetra.obj"), closed).unwrap();
+    // A unit cube without its top face.
+    let open = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n\
+                f 1 4 3 2\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+    std::fs::write(dir.join("open.obj"), open).unwrap();
+    let scene = |file: &str| {
+        let text = with_light(&format!(
+            "type = \"mesh\"\nradiance = [1, 1, 1]\nfile = \"{file}\"\ntranslate = [0, 1, 0]"
+        ));
+        Scene::from_toml_str(&text, &dir, "shapes.toml")
+    };
+    assert!(scene("tetra.obj").is_ok());
+    let error = scene("open.obj").expect_err("open mesh").to_string();
+    assert!(
+        error.contains("lights[0].file") && error.contains("not closed"),
+        "{error}"
+    );
+}
+
+#[test]
+fn camera_sees_the_sphere_and_the_floor_is_shaded_as_the_library_shades_it() {
+    let scene = load(&with_light(SPHERE)).unwrap();
+    let settings = RenderSettings {
+        method: Method::Exact,
+        ..RenderSettings::for_scene(&scene)
+    };
+    let renderer = Renderer::new(&scene, &settings).unwrap();
+    let mut saw_light = false;
+    let mut compared = 0;
+    let material = &scene.materials[0];
+    let kernel = Kernel::new(material.exponent, Method::Exact).unwrap();
+    let lamp = &scene.shape_lights[0];
+    for j in 0..settings.height {
+        for i in 0..settings.width {
+            let (x, y) = (i as f64 + 0.5, j as f64 + 0.5);
+            match renderer.trace(x, y) {
+                Visible::ShapeLight { front, .. } => {
+                    assert!(front, "a closed light shows its emitting side");
+                    saw_light = true;
+                }
+                Visible::Surface(point) => {
+                    let eye = scene.camera.position();
+                    let p = ShadingPoint::new(point.position, point.normal, eye - point.position)
+                        .unwrap();
+                    let s = lamp.shape.shade(&kernel, &p);
+                    let expected = lamp.radiance
+                        * (material.kd * s.diffuse * material.diffuse
+                            + material.ks * s.specular * material.specular);
+                    let got = renderer.radiance(x, y);
+                    let total = got.diffuse + got.specular;
+                    assert!((total - expected).length() < 1e-9 * expected.length().max(1.0));
+                    compared += 1;
+                }
+                _ => {}
+            }
+        }
+    }
+    assert!(saw_light && compared > 100, "{saw_light} {compared}");
+}
+
+#[test]
+fn a_disk_seen_from_behind_shows_nothing() {
+    let disk = "type = \"disk\"\nradiance = [5, 5, 5]\ncenter = [0, 0.5, 0]\nnormal = [0, -1, 0]\nradius = 0.8";
+    let scene = load(&with_light(disk)).unwrap();
+    let renderer = Renderer::new(&scene, &RenderSettings::for_scene(&scene)).unwrap();
+    let (w, h) = (scene.resolution.width, scene.resolution.height);
+    let mut hits = 0;
+    for j in 0..h {
+        for i in 0..w {
+            if let Visible::ShapeLight { front, .. } =
+                renderer.trace(i as f64 + 0.5, j as f64 + 0.5)
+            {
+                // The camera at y = 1 looks down on the disk's back.
+                assert!(!front);
+                hits += 1;
+            }
+        }
+    }
+    assert!(hits > 10);
+}
