@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use arealight::{DVec3, Kernel, Method, ShadingPoint};
+use arealight::{Kernel, Method, ShadingPoint};
 use arealight_render::render::{Renderer, Visible};
 use arealight_render::{RenderSettings, Scene, SceneError};
 

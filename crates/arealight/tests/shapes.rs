@@ -179,8 +179,8 @@ fn sphere(center: DVec3, radius: f64, resolution: Resolution) -> ShapeLight {
 #[test]
 fn sphere_above_the_horizon_has_the_form_factor_of_a_sphere() {
     // The configuration factor from a differential element to a sphere
-    // wholly above its horizon is (r/d)² cos θ (Howell, Mengüç & Siegel,
-    // Thermal Radiation Heat Transfer; see REFERENCES.md). The moment-
+    // wholly above its horizon is (r/d)² cos θ (Howell's catalogue; see
+    // REFERENCES.md, "Configuration factors of a sphere"). The moment-
     // matched polygon reproduces it for any K ≥ 3.
     let mut rng = Pcg64::seed_from_u64(7);
     let kernel = Kernel::new(16.0, Method::Exact).unwrap();
@@ -391,7 +391,8 @@ fn sphere_error_against_segment_count_has_order_two_or_more() {
 #[test]
 fn disk_on_its_axis_has_the_coaxial_form_factor() {
     // A differential element facing a parallel coaxial disk of radius r at
-    // height h: D = r² / (r² + h²) (Howell's catalogue; REFERENCES.md).
+    // height h: D = r² / (r² + h²) (Howell's catalogue; REFERENCES.md,
+    // "Configuration factors of a sphere and of a coaxial disk").
     let kernel = Kernel::new(16.0, Method::Exact).unwrap();
     for &(radius, h, tolerance) in &[
         (0.5, 1.0, 1e-4),

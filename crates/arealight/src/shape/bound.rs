@@ -123,7 +123,7 @@ pub(crate) fn segments_for_sin2_over_cos(q: f64) -> u32 {
 /// `π/K ≤ x`.
 #[inline]
 pub(crate) fn segments_for_angle(x: f64) -> u32 {
-    if !(x > 0.0) {
+    if x.is_nan() || x <= 0.0 {
         return MAX_SEGMENTS;
     }
     let k = (PI / x).ceil();

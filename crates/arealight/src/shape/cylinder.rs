@@ -53,10 +53,15 @@ impl CylinderLight {
         check_positive("radius", radius)?;
         resolution.validate()?;
         let length = (p1 - p0).length();
-        if !(length > 0.0) || !(length > 1e-12 * radius) {
+        // NaN fails the comparison too.
+        if length.partial_cmp(&(1e-12 * radius)) != Some(std::cmp::Ordering::Greater) {
             return Err(Error::InvalidParameter {
                 what: "p1",
-                reason: format!("must differ from p0 (both {:?})", p0.to_array()),
+                reason: format!(
+                    "must differ from p0 (p0 {:?}, p1 {:?}): the axis has no length",
+                    p0.to_array(),
+                    p1.to_array()
+                ),
             });
         }
         Ok(Self {
@@ -209,7 +214,8 @@ impl CylinderLight {
         let (_, g, d) = error(least);
         let delta = (tolerance * d / (g * r * 5.0 / 24.0)).sqrt();
         let mut m = ((span / delta).ceil().min(MAX_SEGMENTS as f64) as u32).max(least);
-        while m < MAX_SEGMENTS && !(error(m).0 <= tolerance) {
+        // A NaN bound (P on the rim) counts as not met.
+        while m < MAX_SEGMENTS && nan_or_above(error(m).0, tolerance) {
             m = (m + m / 4 + 1).min(MAX_SEGMENTS);
         }
         m
@@ -259,6 +265,11 @@ impl CylinderLight {
         };
         Outline::single(m, vertices)
     }
+}
+
+/// `x > limit`, or x is NaN.
+fn nan_or_above(x: f64, limit: f64) -> bool {
+    x.is_nan() || x > limit
 }
 
 /// One end circle as the loop passes it.

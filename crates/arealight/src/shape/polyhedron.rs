@@ -210,15 +210,6 @@ impl ConvexPolyhedron {
         })
     }
 
-    /// The front faces seen from `p`, each projected as in
-    /// [`Self::outline`]: the reference the silhouette must equal.
-    #[cfg(test)]
-    pub(crate) fn front_faces(&self, p: DVec3) -> Vec<usize> {
-        (0..self.faces.len())
-            .filter(|&f| self.face_distance(f, p) > 0.0)
-            .collect()
-    }
-
     fn check_convex(&self, diameter: f64) -> Result<()> {
         // Outward orientation: the volume Σ (offset · area)/3 is positive.
         let volume: f64 = self
@@ -233,7 +224,7 @@ impl ConvexPolyhedron {
                 f.offset * 0.5 * newell_normal(&pts).length() / 3.0
             })
             .sum();
-        if !(volume > 0.0) {
+        if volume.is_nan() || volume <= 0.0 {
             return Err(invalid(format!(
                 "faces must run counter-clockwise seen from outside (volume {volume:e})"
             )));
@@ -304,7 +295,8 @@ fn check_face(vertices: &[DVec3], f: usize, face: &[usize], diameter: f64) -> Re
     }
     let pts: SmallVec<[DVec3; 8]> = face.iter().map(|&i| vertices[i]).collect();
     let twice_area = newell_normal(&pts);
-    if !(twice_area.length() > 1e-14 * diameter * diameter) {
+    let length = twice_area.length();
+    if length.is_nan() || length <= 1e-14 * diameter * diameter {
         return Err(invalid(format!("face {f} has zero area")));
     }
     let normal = twice_area.normalize();
