@@ -23,8 +23,8 @@ mod shape;
 `view` points from the point toward the viewer. `light` is one outline (a list of\n\
 points, counter-clockwise seen from the front) or a region: a list of contours, each a\n\
 list of points, outer boundaries counter-clockwise and holes clockwise seen from the\n\
-front, e.g. [[[x,y,z],...],[[x,y,z],...]]. `method` is \"chebyshev\" (default), \"exact\",\n\
-\"points:K\" or \"mc:N\"; `tolerance` (Chebyshev only) defaults to 1e-6.\n\
+front, e.g. [[[x,y,z],...],[[x,y,z],...]]. `method` is \"chebyshev\" (default), \"auto\",\n\
+\"exact\", \"points:K\" or \"mc:N\"; `tolerance` (chebyshev, auto) defaults to 1e-6.\n\
 `light` may also be a shape with a scene file's keys: {\"type\":\"sphere\",\"center\":[0,0,2],\n  \
 \"radius\":0.3,\"tolerance\":1e-6}, \"disk\" (center, normal, radius), \"cylinder\" (p0, p1,\n  \
 radius, caps) or \"box\" (min, max); curved shapes take `tolerance` or `segments`.\n\
@@ -142,13 +142,19 @@ fn answer(line: &str, kernels: &mut Kernels) -> Result<serde_json::Value, String
 }
 
 fn method_of(query: &Query) -> Result<Method, String> {
-    let name = query.method.as_deref().unwrap_or("chebyshev");
+    method_from(query.method.as_deref(), query.tolerance)
+}
+
+/// The method from a query's `method` and `tolerance` keys.
+fn method_from(name: Option<&str>, tolerance: Option<f64>) -> Result<Method, String> {
+    let name = name.unwrap_or("chebyshev");
     let method: Method = name.parse().map_err(|e: arealight::Error| e.to_string())?;
-    match (method, query.tolerance) {
+    match (method, tolerance) {
         (Method::Chebyshev { .. }, Some(tolerance)) => Ok(Method::Chebyshev { tolerance }),
+        (Method::Auto { .. }, Some(tolerance)) => Ok(Method::Auto { tolerance }),
         (_, None) => Ok(method),
         (other, Some(_)) => Err(format!(
-            "\"tolerance\" applies to the chebyshev method only, not to {other}"
+            "\"tolerance\" applies to the chebyshev and auto methods only, not to {other}"
         )),
     }
 }

@@ -21,7 +21,7 @@
 //! E_{j,i}   = ∫_0^{Θ_i} (w·u_i(s))^j ds,
 //! ```
 //!
-//! the form stated in `docs/method.md`. Arvo states it with vertices
+//! the form stated in `docs/model.md` (§Exact reference). Arvo states it with vertices
 //! counter-clockwise seen from outside and `ν_i = u_i × u_{i+1}`; this
 //! crate's polygons run counter-clockwise seen from the centre with
 //! `ν_i = normalize(u_{i+1} × u_i)`. In both conventions ν_i points into
@@ -82,6 +82,7 @@ const NEGLIGIBLE_TERM: f64 = 1e-280;
 /// `region` must lie in the closed hemisphere `w·u ≥ 0` (the caller clips
 /// it); its vertices run counter-clockwise seen from the centre of the
 /// sphere. Exact up to rounding; cost O(n) per edge.
+#[cfg(test)]
 pub fn axial_moment(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
     boundary_sum(region, w, n) / (f64::from(n) + 1.0)
 }
@@ -95,6 +96,7 @@ pub fn axial_moment(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
 /// antipodal to the first one (a fan triangle then has two nearly
 /// opposite corners); [`axial_moment`] fans from its axis instead, which
 /// avoids that for regions in the axis's hemisphere.
+#[cfg(test)]
 pub fn solid_angle(region: &SphericalPolygon) -> f64 {
     let v = region.vertices();
     if region.is_empty() || v.len() < 3 {
@@ -121,6 +123,7 @@ pub fn specular(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
 /// a hole (clockwise). A region's S is the clamped sum of its contours'.
 #[inline]
 pub fn specular_sum(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
+    debug_assert!((w.length() - 1.0).abs() < 1e-12, "unit lobe axis");
     boundary_sum(region, w, n) / TAU
 }
 
@@ -457,7 +460,7 @@ mod tests {
         let inside = regular_polygon(DVec3::new(0.32, -0.2, 0.9).normalize(), 0.2, 5);
         let outside = regular_polygon(DVec3::new(0.9, 0.1, 0.3).normalize(), 0.3, 4);
         let clipped = SphericalPolygon::from_unit_vertices(clip_to_hemisphere(
-            &regular_polygon(DVec3::new(1.0, 0.0, 0.1).normalize(), 1.2, 6).vertices(),
+            regular_polygon(DVec3::new(1.0, 0.0, 0.1).normalize(), 1.2, 6).vertices(),
             w,
         ));
         assert!(!clipped.is_empty());

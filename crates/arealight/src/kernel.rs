@@ -9,15 +9,17 @@
 //! E_r lies inside is decided by the signed winding number of all contours
 //! together.
 
+use std::fmt;
+
 use crate::diffuse::lambert_sum;
 use crate::error::Result;
 use crate::exact;
 use crate::frame::ShadingPoint;
-use crate::lobe::{PhongTable, TableReport};
-use crate::method::Method;
+use crate::lobe::{PhongTable, PhongTables, TableReport, EDGE_BUDGET};
+use crate::method::{Method, EXACT_FASTER_UP_TO};
 use crate::region::Region;
 use crate::shading::Shading;
-use crate::specular::pole_triangle_sum;
+use crate::specular::{edges_in_cone, pole_triangle_sum};
 use crate::spherical::{inside_hemisphere, SphericalPolygon};
 use crate::{montecarlo, points};
 
@@ -36,8 +38,8 @@ pub struct Kernel {
 /// What [`Kernel::shade`] runs: one closed set, matched once per call.
 #[derive(Debug, Clone)]
 enum Evaluator {
-    /// Lambert's D and S by the pole-triangle sum over the table.
-    Chebyshev(Box<PhongTable>),
+    /// Lambert's D and S by the pole-triangle sum over the tables.
+    Chebyshev(Box<PhongTables>),
     /// Lambert's D and S by the exact boundary recurrence.
     Exact {
         /// The integer exponent.
@@ -65,7 +67,15 @@ impl Kernel {
         method.check_exponent(exponent)?;
         let evaluator = match method {
             Method::Chebyshev { tolerance } => {
-                Evaluator::Chebyshev(Box::new(PhongTable::new(exponent, tolerance)?))
+                Evaluator::Chebyshev(Box::new(PhongTables::new(exponent, tolerance)?))
+            }
+            // The recurrence is exact, so within any tolerance; faster up
+            // to the measured crossover.
+            Method::Auto { .. } if exponent.fract() == 0.0 && exponent <= EXACT_FASTER_UP_TO => {
+                Evaluator::Exact { n: exponent as u32 }
+            }
+            Method::Auto { tolerance } => {
+                Evaluator::Chebyshev(Box::new(PhongTables::new(exponent, tolerance)?))
             }
             // Integer-valued and in range: checked above.
             Method::Exact => Evaluator::Exact { n: exponent as u32 },
@@ -93,7 +103,7 @@ impl Kernel {
     /// `None` when the kernel uses no table.
     pub fn table_report(&self) -> Option<&TableReport> {
         match &self.evaluator {
-            Evaluator::Chebyshev(table) => Some(table.report()),
+            Evaluator::Chebyshev(tables) => Some(tables.base().report()),
             Evaluator::Exact { .. } | Evaluator::Points { .. } | Evaluator::MonteCarlo { .. } => {
                 None
             }
@@ -107,11 +117,9 @@ impl Kernel {
     pub fn shade(&self, light: &(impl AsRef<Region> + ?Sized), point: &ShadingPoint) -> Shading {
         let region = light.as_ref();
         match &self.evaluator {
-            Evaluator::Chebyshev(table) => {
-                shade_analytic(region, point, |lobe, w| pole_triangle_sum(table, lobe, w))
-            }
+            Evaluator::Chebyshev(tables) => self.shade_chebyshev(tables, region, point),
             Evaluator::Exact { n } => {
-                shade_analytic(region, point, |lobe, w| exact::specular_sum(lobe, w, *n))
+                shade_analytic(region, point, |lobe, w| exact::specular_sum(lobe, w, *n)).shading
             }
             Evaluator::Points { count } => points::shade(region, point, self.exponent, *count),
             Evaluator::MonteCarlo { samples, seed } => {
@@ -121,6 +129,91 @@ impl Kernel {
     }
 }
 
+impl Kernel {
+    /// The Chebyshev method with its tolerance held for any edge count
+    /// (`docs/model.md`, §Error bound): the first table's bound holds for up
+    /// to [`EDGE_BUDGET`] edges entering the lobe's cone. A region with more
+    /// clipped edges than that is counted exactly, and if more of them enter
+    /// the cone, evaluated again with the coarsest finer table whose bound
+    /// holds for that count ([`PhongTables::for_edges`]). Past the finest
+    /// table (over 131 072 edges in the cone, or 8192 at tolerances below
+    /// 1e-8) integer exponents fall back to the exact recurrence; other
+    /// exponents keep the finest table, whose bound is then
+    /// [`TableReport::error_bound`] for that count.
+    fn shade_chebyshev(
+        &self,
+        tables: &PhongTables,
+        region: &Region,
+        point: &ShadingPoint,
+    ) -> Shading {
+        let base = tables.base();
+        let first = shade_analytic(region, point, |lobe, w| pole_triangle_sum(base, lobe, w));
+        if first.clipped_edges <= EDGE_BUDGET {
+            return first.shading;
+        }
+        let in_cone = count_in_cone(base, region, point);
+        if in_cone <= EDGE_BUDGET {
+            return first.shading;
+        }
+        let table = match tables.for_edges(in_cone) {
+            Some(table) => table,
+            None if self.exponent.fract() == 0.0 => {
+                let n = self.exponent as u32;
+                return shade_analytic(region, point, |lobe, w| exact::specular_sum(lobe, w, n))
+                    .shading;
+            }
+            None => tables.finest(),
+        };
+        shade_analytic(region, point, |lobe, w| pole_triangle_sum(table, lobe, w)).shading
+    }
+}
+
+impl fmt::Display for Kernel {
+    /// The exponent, the method and the evaluator it runs, e.g.
+    /// `n = 4, auto (tolerance 1e-6): exact recurrence (faster than the
+    /// table for integer n ≤ 16)`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "n = {}, {}: ", self.exponent, self.method)?;
+        match (&self.evaluator, self.method) {
+            (Evaluator::Exact { .. }, Method::Auto { .. }) => write!(
+                f,
+                "exact recurrence (faster than the table for integer n ≤ {EXACT_FASTER_UP_TO})"
+            ),
+            (Evaluator::Exact { .. }, _) => write!(f, "exact recurrence"),
+            (Evaluator::Chebyshev(tables), _) => {
+                let r = tables.base().report();
+                write!(
+                    f,
+                    "Chebyshev table, {} × {} patches of degree {}, measured error of K {:.1e}",
+                    r.grid, r.grid, r.degree, r.measured_error
+                )
+            }
+            (Evaluator::Points { count }, _) => write!(f, "{count} point lights"),
+            (Evaluator::MonteCarlo { samples, .. }, _) => {
+                write!(f, "{samples} stratified samples per point")
+            }
+        }
+    }
+}
+
+/// Edges of the region, clipped to both hemispheres, that enter the
+/// table's cone around E_r.
+fn count_in_cone(table: &PhongTable, region: &Region, point: &ShadingPoint) -> usize {
+    let mut count = 0;
+    shade_analytic(region, point, |lobe, w| {
+        count += edges_in_cone(table, lobe, w);
+        0.0
+    });
+    count
+}
+
+/// D and S of one evaluation, with the number of edges the lobe's
+/// polygons had after clipping.
+struct Evaluation {
+    shading: Shading,
+    clipped_edges: usize,
+}
+
 /// Lambert's D (Tanaka–Takahashi 1991, eq. 12) and the analytic S, summed
 /// unclamped over the contours and clamped once. `specular` gives one
 /// contour's unclamped S term from its polygon clipped to both hemispheres.
@@ -128,11 +221,14 @@ impl Kernel {
 fn shade_analytic(
     region: &Region,
     point: &ShadingPoint,
-    specular: impl Fn(&SphericalPolygon, glam::DVec3) -> f64,
-) -> Shading {
+    mut specular: impl FnMut(&SphericalPolygon, glam::DVec3) -> f64,
+) -> Evaluation {
     let p = point.position();
     if region.signed_distance(p) <= 0.0 {
-        return Shading::default();
+        return Evaluation {
+            shading: Shading::default(),
+            clipped_edges: 0,
+        };
     }
     let (normal, w) = (point.normal(), point.mirror());
     debug_assert!((normal.length() - 1.0).abs() < 1e-12, "unit normal");
@@ -141,7 +237,7 @@ fn shade_analytic(
     // and on the hot path.
     let mut lit = SphericalPolygon::default();
     let mut lobe = SphericalPolygon::default();
-    let (mut diffuse, mut s) = (0.0, 0.0);
+    let (mut diffuse, mut s, mut clipped_edges) = (0.0, 0.0, 0);
     for contour in region.contours() {
         // Ω⁺: the contour seen from P (eq. 14), clipped to N's hemisphere.
         lit.set_projected_clipped(contour, p, normal);
@@ -150,17 +246,22 @@ fn shade_analytic(
         }
         diffuse += lambert_sum(&lit, normal);
         // The lobe is zero for E_r·u < 0: clip again unless already inside.
-        s += if inside_hemisphere(lit.vertices(), w) {
-            specular(&lit, w)
+        let polygon = if inside_hemisphere(lit.vertices(), w) {
+            &lit
         } else {
             lobe.set_clipped_after(lit.vertices(), w, normal);
-            specular(&lobe, w)
+            &lobe
         };
+        clipped_edges += polygon.edges().len();
+        s += specular(polygon, w);
     }
     // Clamp rounding only: the exact totals lie in [0, 1].
-    Shading {
-        diffuse: diffuse.clamp(0.0, 1.0),
-        specular: s.clamp(0.0, 1.0),
+    Evaluation {
+        shading: Shading {
+            diffuse: diffuse.clamp(0.0, 1.0),
+            specular: s.clamp(0.0, 1.0),
+        },
+        clipped_edges,
     }
 }
 
@@ -191,4 +292,47 @@ pub fn shade(
     method: Method,
 ) -> Result<Shading> {
     Ok(Kernel::new(exponent, method)?.shade(light, point))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{PolygonLight, DEFAULT_TOLERANCE};
+    use glam::DVec3;
+
+    #[test]
+    fn auto_picks_the_exact_recurrence_at_small_integer_exponents_and_says_so() {
+        let light = PolygonLight::new(vec![
+            DVec3::new(-0.5, -0.5, 2.0),
+            DVec3::new(-0.5, 0.5, 2.0),
+            DVec3::new(0.5, 0.5, 2.0),
+            DVec3::new(0.5, -0.5, 2.0),
+        ])
+        .unwrap();
+        let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::new(0.3, 0.1, 1.0)).unwrap();
+        let auto = Method::default();
+        assert_eq!(
+            auto,
+            Method::Auto {
+                tolerance: DEFAULT_TOLERANCE
+            }
+        );
+        for n in [0.0, 1.0, 4.0, EXACT_FASTER_UP_TO] {
+            let kernel = Kernel::new(n, auto).unwrap();
+            assert!(kernel.table_report().is_none(), "n = {n}");
+            assert!(
+                kernel.to_string().contains("exact recurrence (faster"),
+                "{kernel}"
+            );
+            let exact = Kernel::new(n, Method::Exact).unwrap();
+            assert_eq!(kernel.shade(&light, &point), exact.shade(&light, &point));
+        }
+        for n in [2.5, EXACT_FASTER_UP_TO + 1.0, 1000.0] {
+            let kernel = Kernel::new(n, auto).unwrap();
+            assert!(kernel.table_report().is_some(), "n = {n}");
+            assert!(kernel.to_string().contains("Chebyshev table"), "{kernel}");
+        }
+        // The tolerance is validated for auto as for chebyshev.
+        assert!(Kernel::new(4.0, Method::Auto { tolerance: 0.5 }).is_err());
+    }
 }

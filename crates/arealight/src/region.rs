@@ -14,11 +14,11 @@
 
 use std::sync::OnceLock;
 
-use glam::{DVec2, DVec3};
+use glam::DVec3;
 
 use crate::error::{Error, Result};
 use crate::geometry::newell_normal;
-use crate::simplicity;
+use crate::simplicity::{self, Cleaned};
 use crate::triangulate::{triangulate, triangulate_with_holes, Triangle, Triangles};
 
 /// Largest distance of a vertex from the region's plane, relative to the
@@ -66,21 +66,10 @@ impl AsRef<Region> for Region {
     }
 }
 
-/// A contour after duplicate removal, with the given indices of each
-/// vertex kept (errors name the vertices as the caller numbered them).
-pub(crate) struct Cleaned {
-    pub(crate) vertices: Vec<DVec3>,
-    /// Given index of the first vertex of each run of duplicates.
-    pub(crate) given_index: Vec<usize>,
-    /// Given index of the last vertex of each run: where its outgoing edge
-    /// starts.
-    pub(crate) run_end: Vec<usize>,
-}
-
 impl Region {
     /// Validates a region: finite coordinates, every contour with at least
     /// 3 distinct vertices and non-zero area, all contours on one plane
-    /// (within [`PLANARITY_TOLERANCE`] of the region's diameter; the front
+    /// (within a relative 1e-6 of the region's diameter; the front
     /// normal comes from the signed Newell area of all contours together,
     /// which must be positive), each contour simple, no two contours
     /// crossing, every hole inside an outer boundary and no two pieces
@@ -254,26 +243,6 @@ impl Region {
             .collect();
         Self::assemble(self.normal, contours, self.area)
     }
-}
-
-/// 2-D coordinates in the plane with normal `normal`, in a basis
-/// `(e₁, e₂)` with `e₁ × e₂ = n`, so that counter-clockwise about n stays
-/// counter-clockwise; relative to `origin`.
-pub(crate) fn plane_basis(normal: DVec3) -> (DVec3, DVec3) {
-    let e1 = normal.any_orthonormal_vector();
-    (e1, normal.cross(e1))
-}
-
-/// `vertices` in the plane coordinates of [`plane_basis`], relative to `origin`.
-pub(crate) fn to_plane(vertices: &[DVec3], normal: DVec3, origin: DVec3) -> Vec<DVec2> {
-    let (e1, e2) = plane_basis(normal);
-    vertices
-        .iter()
-        .map(|&v| {
-            let d = v - origin;
-            DVec2::new(d.dot(e1), d.dot(e2))
-        })
-        .collect()
 }
 
 fn check_finite(vertices: &[DVec3]) -> Result<()> {

@@ -5,8 +5,8 @@
 //! or `segments`, not both.
 
 use arealight::{
-    ConvexPolyhedron, CylinderLight, DVec3, DiskLight, Method, Resolution, ShadingPoint,
-    ShapeLight, SphereLight,
+    ConvexPolyhedron, CylinderLight, DVec3, DiskLight, Resolution, ShadingPoint, ShapeLight,
+    SphereLight,
 };
 use serde::Deserialize;
 use serde_json::json;
@@ -58,7 +58,8 @@ pub(super) fn answer(line: &str, kernels: &mut Kernels) -> Result<serde_json::Va
     let query: ShapeQuery =
         serde_json::from_str(line).map_err(|e| format!("invalid query: {e}"))?;
     let light = shape(&query.light).map_err(|e| format!("light ({}): {e}", query.light.kind))?;
-    let method = method(query.method.as_deref(), query.tolerance)?;
+    // The kernel's tolerance; the shape's is inside `light`.
+    let method = super::method_from(query.method.as_deref(), query.tolerance)?;
     let point = ShadingPoint::new(
         DVec3::from(query.point),
         DVec3::from(query.normal),
@@ -139,20 +140,4 @@ fn shape(keys: &ShapeKeys) -> Result<ShapeLight, String> {
         ),
     };
     Ok(light)
-}
-
-/// The method from the query's `method` and `tolerance` keys (the kernel's
-/// tolerance, not the shape's).
-fn method(name: Option<&str>, tolerance: Option<f64>) -> Result<Method, String> {
-    let method: Method = name
-        .unwrap_or("chebyshev")
-        .parse()
-        .map_err(|e: arealight::Error| e.to_string())?;
-    match (method, tolerance) {
-        (Method::Chebyshev { .. }, Some(tolerance)) => Ok(Method::Chebyshev { tolerance }),
-        (_, None) => Ok(method),
-        (other, Some(_)) => Err(format!(
-            "\"tolerance\" applies to the chebyshev method only, not to {other}"
-        )),
-    }
 }
