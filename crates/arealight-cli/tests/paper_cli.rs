@@ -21,7 +21,7 @@ fn renders_every_figure_into_a_new_directory() {
         .collect();
     names.sort();
     let expected = [
-        "fig5a", "fig5b", "fig6a", "fig6b", "fig8-n16", "fig8-n4", "fig8-n64", "fig9",
+        "fig5a", "fig5b", "fig6a", "fig6b", "fig8-n16", "fig8-n4", "fig8-n64", "fig9", "shapes",
     ];
     assert_eq!(
         names,
@@ -45,7 +45,7 @@ fn only_and_list_select_figures() {
         .output()
         .unwrap();
     assert!(o.status.success());
-    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 8);
+    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 9);
     let o = Command::new(env!("CARGO_BIN_EXE_arealight"))
         .args(["paper", "--out", "x", "--only", "fig11"])
         .current_dir(dir.path())
