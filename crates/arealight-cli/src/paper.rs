@@ -83,7 +83,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             timing.summary(
                 &format!("{label} -> {}", png.display()),
                 &settings,
-                scene.lights.len()
+                scene.lights.len() + scene.shape_lights.len()
             )
         );
     }

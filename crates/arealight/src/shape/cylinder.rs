@@ -19,7 +19,7 @@ use glam::DVec3;
 use super::bound::{distance_to_ball, strip_coefficient, Demand};
 use super::disk::Circle;
 use super::resolution::{Resolution, MAX_SEGMENTS, MIN_ADAPTIVE_SEGMENTS};
-use super::{check_positive, check_vector, Outline};
+use super::{check_positive, check_vector, ring, Outline};
 use crate::error::{Error, Result};
 use crate::frame::ShadingPoint;
 use crate::geometry::safe_sqrt;
@@ -150,10 +150,10 @@ impl CylinderLight {
                 }
             };
             let big_r = fan_radius(r, span / m as f64, m);
-            for i in 0..=m {
-                let phi = start + direction * span * i as f64 / m as f64;
-                let radius = if i == 0 || i == m { r } else { big_r };
-                let (s, c) = phi.sin_cos();
+            let step = direction * span / m as f64;
+            for (i, (c, s)) in ring(start, step, m + 1).enumerate() {
+                // The end points are the tangent points, on the circle.
+                let radius = if i == 0 || i == m as usize { r } else { big_r };
                 vertices.push(rim.center + radius * (c * e1 + s * e2));
             }
         }

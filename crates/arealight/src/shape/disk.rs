@@ -14,7 +14,7 @@ use glam::DVec3;
 
 use super::bound::{distance_to_ball, segments_for_angle, strip_coefficient, Demand};
 use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
-use super::{check_positive, check_unit, check_vector, Outline};
+use super::{check_positive, check_unit, check_vector, ring, Outline};
 use crate::error::Result;
 use crate::frame::ShadingPoint;
 
@@ -111,11 +111,8 @@ impl Circle {
         };
         let big_r = self.radius * equal_area_scale(k);
         let step = TAU / k as f64;
-        let vertices = (0..k)
-            .map(|i| {
-                let (s, c) = (step * i as f64).sin_cos();
-                self.center + big_r * (c * self.e1 + s * self.e2)
-            })
+        let vertices = ring(0.0, step, k)
+            .map(|(c, s)| self.center + big_r * (c * self.e1 + s * self.e2))
             .collect();
         Some(Outline::single(self.normal, vertices))
     }

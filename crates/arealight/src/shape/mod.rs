@@ -154,6 +154,28 @@ fn shade_outline(kernel: &Kernel, outline: Outline, point: &ShadingPoint) -> Sha
     kernel.shade(&outline.region(), point)
 }
 
+/// `(cos φ_i, sin φ_i)` for `φ_i = start + i·step`, i = 0 … count − 1, by
+/// rotating with the step's cosine and sine (one complex product per point
+/// instead of a sine and a cosine), re-anchored on the exact angle every
+/// [`RING_RESYNC`] points so rounding stays ~1e-15.
+fn ring(start: f64, step: f64, count: u32) -> impl Iterator<Item = (f64, f64)> {
+    let (ss, cs) = step.sin_cos();
+    let mut at = (0.0, 0.0);
+    (0..count).map(move |i| {
+        at = if i % RING_RESYNC == 0 {
+            let (s, c) = (start + step * i as f64).sin_cos();
+            (c, s)
+        } else {
+            (at.0 * cs - at.1 * ss, at.1 * cs + at.0 * ss)
+        };
+        at
+    })
+}
+
+/// Points between exact re-anchorings in [`ring`]: 32 rotations add at
+/// most ~32 ulps of drift.
+const RING_RESYNC: u32 = 32;
+
 fn check_vector(what: &'static str, v: DVec3) -> Result<()> {
     if v.is_finite() {
         Ok(())
@@ -178,5 +200,22 @@ fn check_positive(what: &'static str, value: f64) -> Result<()> {
             what,
             reason: format!("must be finite and > 0, got {value}"),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ring_matches_sine_and_cosine() {
+        let (start, step) = (0.3, -std::f64::consts::TAU / 1000.0);
+        for (i, (c, s)) in ring(start, step, 1000).enumerate() {
+            let (s0, c0) = (start + step * i as f64).sin_cos();
+            assert!(
+                (c - c0).abs() < 1e-14 && (s - s0).abs() < 1e-14,
+                "point {i}"
+            );
+        }
     }
 }

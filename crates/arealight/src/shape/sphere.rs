@@ -20,7 +20,7 @@ use glam::DVec3;
 
 use super::bound::{segments_for_sin2_over_cos, strip_coefficient, Demand};
 use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
-use super::{check_positive, check_vector, Outline};
+use super::{check_positive, check_vector, ring, Outline};
 use crate::error::Result;
 use crate::frame::ShadingPoint;
 use crate::geometry::{angle_between, safe_sqrt};
@@ -174,11 +174,8 @@ impl Cap {
         let center = self.origin + self.distance * self.axis;
         let rho = self.distance * beta.tan();
         let step = std::f64::consts::TAU / k as f64;
-        let vertices = (0..k)
-            .map(|i| {
-                let (s, c) = (step * i as f64).sin_cos();
-                center + rho * (c * e1 + s * e2)
-            })
+        let vertices = ring(0.0, step, k)
+            .map(|(c, s)| center + rho * (c * e1 + s * e2))
             .collect();
         Outline::single(-self.axis, vertices)
     }
