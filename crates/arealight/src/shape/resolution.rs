@@ -7,10 +7,10 @@ use crate::error::{Error, Result};
 /// light ([`Resolution::Tolerance`]).
 pub const DEFAULT_SHAPE_TOLERANCE: f64 = 1e-4;
 
-/// Smallest accepted shape tolerance: below it the bounds ask for more
-/// than [`MAX_SEGMENTS`] segments at ordinary distances, and rounding in
-/// the kernel (~1e-13 per edge) would dominate.
-pub const MIN_SHAPE_TOLERANCE: f64 = 1e-12;
+/// Smallest accepted shape tolerance: the bounds are first order in a
+/// strip width ~ (π/K)², so below ~1e-8 they would ask for more than
+/// [`MAX_SEGMENTS`] segments at ordinary distances (light size ~ distance).
+pub const MIN_SHAPE_TOLERANCE: f64 = 1e-8;
 
 /// Largest accepted shape tolerance: D and S lie in [0, 1], so an error
 /// of more than a tenth of their range is no approximation at all.
@@ -20,10 +20,10 @@ pub const MAX_SHAPE_TOLERANCE: f64 = 0.1;
 /// the K-fold symmetry the sphere's moment matching relies on needs K ≥ 3.
 pub const MIN_SEGMENTS: u32 = 3;
 
-/// Most segments of one polygonised curve per shading point. The
-/// tolerance is met below this count except within ~1e-6 (relative) of
-/// the light's surface, where the bounds diverge; there the count is
-/// capped and the error can exceed the tolerance.
+/// Most segments of one polygonised curve per shading point. The bounds
+/// grow without limit as P nears the light's surface (or a disk's or a
+/// cylinder end's rim); where they ask for more than this, the count is
+/// capped here and the error may exceed the tolerance.
 pub const MAX_SEGMENTS: u32 = 1 << 14;
 
 /// Fewest segments a tolerance-driven curve gets, whatever the bound says:
@@ -53,7 +53,7 @@ impl Default for Resolution {
 impl Resolution {
     /// The resolution from a scene file's optional `tolerance` and
     /// `segments` keys: at most one may be given; neither gives the default
-    /// tolerance. `light` names the light in the error.
+    /// tolerance. Errors name the key; callers add the light.
     pub fn from_keys(tolerance: Option<f64>, segments: Option<i64>) -> Result<Self> {
         let resolution = match (tolerance, segments) {
             (Some(_), Some(_)) => {
