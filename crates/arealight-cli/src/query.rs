@@ -13,6 +13,8 @@ use arealight::{DVec3, Kernel, Method, PolygonLight, Region, ShadingPoint};
 use serde::Deserialize;
 use serde_json::json;
 
+mod shape;
+
 /// Arguments of `arealight query`.
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Input, one JSON object per line:\n  \
@@ -23,6 +25,9 @@ points, counter-clockwise seen from the front) or a region: a list of contours, 
 list of points, outer boundaries counter-clockwise and holes clockwise seen from the\n\
 front, e.g. [[[x,y,z],...],[[x,y,z],...]]. `method` is \"chebyshev\" (default), \"auto\",\n\
 \"exact\", \"points:K\" or \"mc:N\"; `tolerance` (chebyshev, auto) defaults to 1e-6.\n\
+`light` may also be a shape with a scene file's keys: {\"type\":\"sphere\",\"center\":[0,0,2],\n  \
+\"radius\":0.3,\"tolerance\":1e-6}, \"disk\" (center, normal, radius), \"cylinder\" (p0, p1,\n  \
+radius, caps) or \"box\" (min, max); curved shapes take `tolerance` or `segments`.\n\
 Output, one line per query: {\"diffuse\":D,\"specular\":S} or {\"error\":\"line N: ...\"}.")]
 pub struct Args {}
 
@@ -116,6 +121,10 @@ pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
 
 /// The reply to one line, or the reason it failed.
 fn answer(line: &str, kernels: &mut Kernels) -> Result<serde_json::Value, String> {
+    // A light given as an object with a scene file's keys is a shape light.
+    if shape::is_shape(line) {
+        return shape::answer(line, kernels);
+    }
     let query: Query = serde_json::from_str(line).map_err(|e| format!("invalid query: {e}"))?;
     let method = method_of(&query)?;
     let light = query.light.region().map_err(|e| format!("light: {e}"))?;
@@ -133,9 +142,14 @@ fn answer(line: &str, kernels: &mut Kernels) -> Result<serde_json::Value, String
 }
 
 fn method_of(query: &Query) -> Result<Method, String> {
-    let name = query.method.as_deref().unwrap_or("chebyshev");
+    method_from(query.method.as_deref(), query.tolerance)
+}
+
+/// The method from a query's `method` and `tolerance` keys.
+fn method_from(name: Option<&str>, tolerance: Option<f64>) -> Result<Method, String> {
+    let name = name.unwrap_or("chebyshev");
     let method: Method = name.parse().map_err(|e: arealight::Error| e.to_string())?;
-    match (method, query.tolerance) {
+    match (method, tolerance) {
         (Method::Chebyshev { .. }, Some(tolerance)) => Ok(Method::Chebyshev { tolerance }),
         (Method::Auto { .. }, Some(tolerance)) => Ok(Method::Auto { tolerance }),
         (_, None) => Ok(method),

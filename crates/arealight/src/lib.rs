@@ -88,6 +88,7 @@ mod points;
 mod region;
 mod sampling;
 mod shading;
+mod shape;
 mod simplicity;
 mod specular;
 mod spherical;
@@ -104,6 +105,11 @@ pub use sampling::{
     sample_spherical_triangle, spherical_triangle_pdf, SphericalSample, SphericalTriangle,
 };
 pub use shading::Shading;
+pub use shape::{
+    ConvexPolyhedron, CylinderLight, DiskLight, Resolution, ShapeLight, SphereLight,
+    CONVEXITY_TOLERANCE, DEFAULT_SHAPE_TOLERANCE, MAX_SEGMENTS, MAX_SHAPE_TOLERANCE,
+    MIN_ADAPTIVE_SEGMENTS, MIN_SEGMENTS, MIN_SHAPE_TOLERANCE, SPHERE_NEAR_SURFACE,
+};
 pub use triangulate::Triangle;
 
 pub use glam::DVec3;

@@ -9,6 +9,7 @@ pub(crate) mod lights;
 mod loader;
 pub(crate) mod materials;
 pub(crate) mod objects;
+mod shapes;
 pub(crate) mod view;
 
 use std::collections::BTreeMap;
@@ -19,6 +20,7 @@ use crate::format::SceneFile;
 use crate::light::Light;
 use crate::material::Material;
 use crate::mesh::Mesh;
+use crate::shape_light::ShapeLamp;
 use crate::source::FileSource;
 
 use loader::{Loader, Result};
@@ -32,6 +34,7 @@ pub(crate) struct Parts {
     pub materials: Vec<Material>,
     pub meshes: Vec<Mesh>,
     pub lights: Vec<Light>,
+    pub shape_lights: Vec<ShapeLamp>,
 }
 
 /// Parses and validates scene text; `file` names it in errors and
@@ -57,12 +60,16 @@ fn parts(loader: &Loader<'_>, file: SceneFile) -> Result<Parts> {
         let field = format!("objects[{index}]");
         meshes.extend(loader.object(&field, def, &by_name, &mut materials)?);
     }
-    let lights = file
-        .lights
-        .iter()
-        .enumerate()
-        .map(|(index, def)| loader.light(&format!("lights[{index}]"), def))
-        .collect::<Result<Vec<_>>>()?;
+    let (mut lights, mut shape_lights) = (Vec::new(), Vec::new());
+    for (index, def) in file.lights.iter().enumerate() {
+        let field = format!("lights[{index}]");
+        match def.get_ref().kind.as_ref() {
+            Some(kind) if kind.get_ref().is_shape() => {
+                shape_lights.push(loader.shape_light(&field, def)?)
+            }
+            _ => lights.push(loader.light(&field, def)?),
+        }
+    }
     Ok(Parts {
         camera,
         resolution,
@@ -70,5 +77,6 @@ fn parts(loader: &Loader<'_>, file: SceneFile) -> Result<Parts> {
         materials,
         meshes,
         lights,
+        shape_lights,
     })
 }
