@@ -59,11 +59,13 @@ pub mod sampling;
 pub mod specular;
 pub mod spherical;
 pub mod triangulate;
+pub mod visibility;
 
 pub use error::{Error, Result};
 pub use frame::ShadingPoint;
 pub use kernel::{diffuse, shade, Kernel, Shading, MAX_EXPONENT};
 pub use light::PolygonLight;
 pub use method::{Method, DEFAULT_TOLERANCE};
+pub use visibility::{Occluder, Visibility, VisibleRegion};
 
 pub use glam::DVec3;

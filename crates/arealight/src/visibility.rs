@@ -1,0 +1,989 @@
+//! Exact visibility of a light from a shading point: the part of the light
+//! that occluding triangles leave visible, as a region of the light's plane
+//! (Tanaka & Takahashi 1997, "Fast analytic shading and shadowing for area
+//! light sources", §3–4: the uncovered part of the light is integrated with
+//! the same D and S; Nishita & Nakamae 1985 for the contour form).
+//!
+//! Per shading point P (normal N) and light region L:
+//! 1. **Horizon.** Central projection from P keeps every point on its side of
+//!    any plane through P, so the part of L above P's tangent plane is a
+//!    straight cut of L in its own plane.
+//! 2. **Shadow pyramid.** Apex P, base the convex hull of the cut L: the
+//!    planes through P and each hull edge, the light's plane, and a near
+//!    plane just short of P's parallel plane ([`NEAR_APEX`]).
+//! 3. **Clip and project.** Each occluder is clipped in 3D to the pyramid and
+//!    projected centrally from P onto L's plane; after the clip every
+//!    projection lies inside the hull, so nothing runs off to infinity.
+//!    Triangles whose plane contains P project to a segment and are dropped.
+//!    Every projected piece is turned counter-clockwise about L's normal, so
+//!    the winding number counts layers and the shadow is `{w ≥ 1}`.
+//! 4. **Boolean.** visible = cut L − ∪ shadows, by `i_overlay`'s exact
+//!    integer boolean on a fixed grid per light (2^27 cells across half the
+//!    hull: ~4e-9 of its size). Vertices of the result are then put back in
+//!    f64: input vertices exactly, new crossings by intersecting the two f64
+//!    source edges, so the region is accurate to rounding, not to the grid.
+//!
+//! Edges, not triangles: for an indexed mesh (each [`Occluder`] knows its
+//! neighbours), an edge shared by two unclipped candidates that traverse it
+//! in opposite directions after orientation cancels in the winding number
+//! and is not given to the boolean. What remains are silhouette (fold)
+//! edges, boundary edges, edges next to culled triangles and clipped
+//! triangles' whole outlines.
+//!
+//! Lights are not occluders here: callers pass only the triangles that may
+//! block light (a renderer leaves out the lights and the receiver's own
+//! triangle).
+
+use std::collections::HashMap;
+
+use glam::{DVec2, DVec3};
+use i_overlay::core::edge_data::{EdgeDataMerge, OverlayEdgeData};
+use i_overlay::core::edge_overlay::{EdgeOverlay, InputEdge};
+use i_overlay::core::fill_rule::FillRule;
+use i_overlay::core::overlay::ShapeType;
+use i_overlay::core::overlay_rule::OverlayRule;
+use i_overlay::i_float::int::point::IntPoint;
+use i_overlay::segm::boolean::ShapeCountBoolean;
+use smallvec::SmallVec;
+
+use crate::error::{Error, Result};
+use crate::frame::ShadingPoint;
+
+/// Points closer to P's plane parallel to the light than this fraction of
+/// P's distance to the light are cut off the shadow pyramid. Projecting a
+/// point at relative distance δ from that plane magnifies the rounding of
+/// `x − P` by 1/δ; at 1e-9 the projected position stays accurate to ~1e-7
+/// of the light's size. Only an occluder within 1e-9·d of P itself loses
+/// the sliver inside that slab.
+pub const NEAR_APEX: f64 = 1e-9;
+
+/// A triangle whose plane passes within this fraction of its distance to P
+/// (its largest vertex distance) contains P numerically: seen from P it is a
+/// segment with no area, and it is dropped.
+pub const PLANE_THROUGH_APEX: f64 = 1e-12;
+
+/// Grid cells per half extent of the cut light's hull: coordinates stay
+/// within ±2^27·(1 + margin), well inside i32's boolean range of ±2^30.
+const GRID_HALF_CELLS: f64 = 134_217_728.0; // 2^27
+
+/// Projections are clamped to the hull's box enlarged by this fraction of
+/// its half extent (they lie inside the hull up to rounding).
+const BOX_MARGIN: f64 = 1e-6;
+
+/// A piece covers the light when every hull vertex is inside it or within
+/// this fraction of the hull's size outside it. Pieces clipped to the shadow
+/// pyramid project onto the hull's own outline up to rounding (~1e-16), so
+/// an exact test would miss them; a sliver this thin changes D and S by
+/// less than ~1e-12.
+pub const COVER_TOLERANCE: f64 = 1e-12;
+
+/// An occluding triangle, with the triangles across its edges when it is
+/// part of an indexed mesh.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Occluder {
+    /// The corners, in either orientation.
+    pub vertices: [DVec3; 3],
+    /// `neighbours[k]`: index, in the same slice, of the triangle sharing
+    /// edge `vertices[k] → vertices[(k + 1) % 3]` (the same two corner
+    /// values, bit for bit), or `None` at a boundary, a non-manifold edge or
+    /// when adjacency is unknown. Adjacency only saves work: the visible
+    /// region does not depend on it.
+    pub neighbours: [Option<u32>; 3],
+}
+
+impl Occluder {
+    /// A triangle without known neighbours.
+    pub fn triangle(vertices: [DVec3; 3]) -> Self {
+        Self {
+            vertices,
+            neighbours: [None; 3],
+        }
+    }
+}
+
+/// Builds occluders with adjacency from a triangle soup: corners with equal
+/// coordinates (bit for bit, −0 = +0) are one vertex; an edge used by exactly
+/// two triangles links them. Non-finite corners are an
+/// [`Error::NonFinite`] naming the triangle's corner (index `3·t + k`).
+pub fn weld_triangles(triangles: &[[DVec3; 3]]) -> Result<Vec<Occluder>> {
+    let mut ids: HashMap<[u64; 3], u32> = HashMap::new();
+    let mut corner_ids = Vec::with_capacity(triangles.len());
+    for (t, triangle) in triangles.iter().enumerate() {
+        let mut tri_ids = [0u32; 3];
+        for (k, &v) in triangle.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(Error::NonFinite {
+                    what: "occluder corner",
+                    index: 3 * t + k,
+                    value: v.to_array(),
+                });
+            }
+            let key = (v + DVec3::ZERO).to_array().map(f64::to_bits);
+            let next = ids.len() as u32;
+            tri_ids[k] = *ids.entry(key).or_insert(next);
+        }
+        corner_ids.push(tri_ids);
+    }
+    Ok(link_neighbours(triangles, &corner_ids))
+}
+
+/// Occluders from triangles with welded corner ids, linked across every
+/// edge that exactly two triangles share.
+fn link_neighbours(triangles: &[[DVec3; 3]], corner_ids: &[[u32; 3]]) -> Vec<Occluder> {
+    let mut edges: HashMap<(u32, u32), SmallVec<[(u32, usize); 2]>> = HashMap::new();
+    for (t, ids) in corner_ids.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (ids[k], ids[(k + 1) % 3]);
+            if a != b {
+                edges
+                    .entry((a.min(b), a.max(b)))
+                    .or_default()
+                    .push((t as u32, k));
+            }
+        }
+    }
+    let mut occluders: Vec<Occluder> = triangles.iter().map(|&v| Occluder::triangle(v)).collect();
+    for sharing in edges.values() {
+        if let [(t0, k0), (t1, k1)] = sharing[..] {
+            if t0 != t1 {
+                occluders[t0 as usize].neighbours[k0] = Some(t1);
+                occluders[t1 as usize].neighbours[k1] = Some(t0);
+            }
+        }
+    }
+    occluders
+}
+
+/// How much of a light a point sees.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Visibility {
+    /// No occluder meets the shadow pyramid (or the light is not above P's
+    /// horizon, where the kernel gives zero anyway): shade the whole light.
+    Unoccluded,
+    /// The occluders cover all of the light above P's horizon: D = S = 0.
+    Covered,
+    /// Part of the light is hidden: what is left, from the exact boolean.
+    Partial(VisibleRegion),
+}
+
+/// The visible part of a light: closed contours on the light's plane, outer
+/// boundaries counter-clockwise seen from the light's front, holes
+/// clockwise, pieces disjoint or touching at vertices.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VisibleRegion {
+    normal: DVec3,
+    contours: Vec<Vec<DVec3>>,
+}
+
+impl VisibleRegion {
+    /// Unit front normal of the light's plane.
+    pub fn normal(&self) -> DVec3 {
+        self.normal
+    }
+
+    /// The contours.
+    pub fn contours(&self) -> &[Vec<DVec3>] {
+        &self.contours
+    }
+
+    /// Net area (holes subtracted).
+    pub fn area(&self) -> f64 {
+        self.contours
+            .iter()
+            .map(|c| 0.5 * newell(c).dot(self.normal))
+            .sum()
+    }
+}
+
+/// Twice the vector area of a closed polygon.
+fn newell(vertices: &[DVec3]) -> DVec3 {
+    let n = vertices.len();
+    (0..n)
+        .map(|i| vertices[i].cross(vertices[(i + 1) % n]))
+        .sum()
+}
+
+/// The light as the visibility step sees it: a front normal and closed
+/// contours (outer counter-clockwise about the normal, holes clockwise).
+#[derive(Debug, Clone, Copy)]
+pub struct LightOutline<'a> {
+    /// Unit front normal.
+    pub normal: DVec3,
+    /// The contours.
+    pub contours: &'a [&'a [DVec3]],
+}
+
+/// Counts of the work one visibility query did, for reports.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct VisibilityStats {
+    /// Occluders that met the shadow pyramid.
+    pub candidates: u32,
+    /// Edges given to the boolean (0 when no boolean was needed).
+    pub boolean_edges: u32,
+}
+
+/// The part of `light` that `point` sees past `occluders` (see the module
+/// notes for the steps). Errors: a non-finite occluder corner
+/// ([`Error::NonFinite`], index `3·t + k`) or a neighbour index out of
+/// range ([`Error::InvalidParameter`]).
+pub fn visible_outline(
+    light: LightOutline<'_>,
+    point: &ShadingPoint,
+    occluders: &[Occluder],
+) -> Result<(Visibility, VisibilityStats)> {
+    check_occluders(occluders)?;
+    let Some(frame) = PlaneFrame::new(light, point) else {
+        return Ok((Visibility::Unoccluded, VisibilityStats::default()));
+    };
+    let cut = frame.horizon_cut(light, point);
+    let Some(pyramid) = Pyramid::new(&frame, &cut) else {
+        return Ok((Visibility::Unoccluded, VisibilityStats::default()));
+    };
+    let shadows = pyramid.shadows(&frame, occluders);
+    let mut stats = VisibilityStats {
+        candidates: shadows.candidates,
+        boolean_edges: 0,
+    };
+    if shadows.covers {
+        return Ok((Visibility::Covered, stats));
+    }
+    if shadows.pieces.is_empty() {
+        return Ok((Visibility::Unoccluded, stats));
+    }
+    let edges = shadow_edges(&shadows, occluders);
+    stats.boolean_edges = edges.len() as u32;
+    let contours = subtract(&pyramid, &cut, &edges);
+    if contours.is_empty() {
+        return Ok((Visibility::Covered, stats));
+    }
+    let region = VisibleRegion {
+        normal: frame.n,
+        contours: contours
+            .into_iter()
+            .map(|c| c.into_iter().map(|q| frame.lift(q)).collect())
+            .collect(),
+    };
+    Ok((Visibility::Partial(region), stats))
+}
+
+fn check_occluders(occluders: &[Occluder]) -> Result<()> {
+    for (t, occluder) in occluders.iter().enumerate() {
+        if let Some(k) = occluder.vertices.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "occluder corner",
+                index: 3 * t + k,
+                value: occluder.vertices[k].to_array(),
+            });
+        }
+        if let Some(&Some(j)) = occluder
+            .neighbours
+            .iter()
+            .find(|j| j.is_some_and(|j| j as usize >= occluders.len()))
+        {
+            return Err(Error::InvalidParameter {
+                what: "occluder neighbour",
+                reason: format!(
+                    "triangle {t} names neighbour {j}, but there are only {} occluders",
+                    occluders.len()
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// An orthonormal frame (o; u, v) of the light's plane with u × v = n, and
+/// P's place relative to it.
+struct PlaneFrame {
+    o: DVec3,
+    u: DVec3,
+    v: DVec3,
+    n: DVec3,
+    p: DVec3,
+    /// d_P: P's height above the light's plane (positive).
+    height: f64,
+}
+
+impl PlaneFrame {
+    /// `None` when P is on or behind the light's plane (nothing is seen).
+    fn new(light: LightOutline<'_>, point: &ShadingPoint) -> Option<Self> {
+        let n = light.normal;
+        let o = *light.contours.first()?.first()?;
+        let p = point.position();
+        let height = (p - o).dot(n);
+        if !(height > 0.0) {
+            return None;
+        }
+        let (u, v) = orthonormal_basis(n);
+        Some(Self {
+            o,
+            u,
+            v,
+            n,
+            p,
+            height,
+        })
+    }
+
+    fn flatten(&self, x: DVec3) -> DVec2 {
+        let d = x - self.o;
+        DVec2::new(d.dot(self.u), d.dot(self.v))
+    }
+
+    fn lift(&self, q: DVec2) -> DVec3 {
+        self.o + q.x * self.u + q.y * self.v
+    }
+
+    /// Height of x above the light's plane.
+    fn height_of(&self, x: DVec3) -> f64 {
+        (x - self.o).dot(self.n)
+    }
+
+    /// Central projection from P onto the light's plane, in plane
+    /// coordinates: P + (x − P)·d_P/(d_P − d_x). Needs d_x < d_P.
+    fn project(&self, x: DVec3) -> DVec2 {
+        let t = self.height / (self.height - self.height_of(x));
+        let w = x - self.p;
+        self.flatten(self.p) + t * DVec2::new(w.dot(self.u), w.dot(self.v))
+    }
+
+    /// Each contour cut to the half-plane above P's tangent plane (step 1):
+    /// h(q) = (o + q_x u + q_y v − P)·N > 0, Sutherland–Hodgman per contour.
+    fn horizon_cut(&self, light: LightOutline<'_>, point: &ShadingPoint) -> Vec<Vec<DVec2>> {
+        let normal = point.normal();
+        let h0 = (self.o - self.p).dot(normal);
+        let gradient = DVec2::new(self.u.dot(normal), self.v.dot(normal));
+        light
+            .contours
+            .iter()
+            .map(|contour| {
+                let flat: Vec<DVec2> = contour.iter().map(|&x| self.flatten(x)).collect();
+                clip_polygon_2d(&flat, |q| h0 + gradient.dot(q))
+            })
+            .filter(|c| c.len() >= 3)
+            .collect()
+    }
+}
+
+/// An orthonormal (u, v) with u × v = n, for unit n (Duff et al. 2017,
+/// "Building an orthonormal basis, revisited").
+fn orthonormal_basis(n: DVec3) -> (DVec3, DVec3) {
+    let sign = 1.0f64.copysign(n.z);
+    let a = -1.0 / (sign + n.z);
+    let b = n.x * n.y * a;
+    let u = DVec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x);
+    let v = DVec3::new(b, sign + n.y * n.y * a, -n.y);
+    (u, v)
+}
+
+/// Keeps the part of a closed 2D polygon where `f ≥ 0` (Sutherland–Hodgman).
+fn clip_polygon_2d(polygon: &[DVec2], f: impl Fn(DVec2) -> f64) -> Vec<DVec2> {
+    let mut out = Vec::with_capacity(polygon.len() + 2);
+    let n = polygon.len();
+    for i in 0..n {
+        let (a, b) = (polygon[i], polygon[(i + 1) % n]);
+        let (fa, fb) = (f(a), f(b));
+        if fa >= 0.0 {
+            out.push(a);
+        }
+        if (fa >= 0.0) != (fb >= 0.0) {
+            out.push(a + (b - a) * (fa / (fa - fb)));
+        }
+    }
+    out
+}
+
+/// A plane `m·x + c ≥ 0` bounding the shadow pyramid.
+#[derive(Debug, Clone, Copy)]
+struct Plane {
+    m: DVec3,
+    c: f64,
+}
+
+impl Plane {
+    fn distance(&self, x: DVec3) -> f64 {
+        self.m.dot(x) + self.c
+    }
+}
+
+/// The shadow pyramid over the cut light's convex hull (step 2).
+struct Pyramid {
+    planes: SmallVec<[Plane; 12]>,
+    /// The hull, counter-clockwise about n, in plane coordinates.
+    hull: Vec<DVec2>,
+    lo: DVec2,
+    hi: DVec2,
+}
+
+/// The projected shadows of the occluders (step 3).
+struct Shadows {
+    pieces: Vec<Piece>,
+    /// Index into `pieces` per occluder, for unclipped candidates only.
+    unclipped: Vec<Option<u32>>,
+    candidates: u32,
+    /// One convex piece contains the whole hull.
+    covers: bool,
+}
+
+/// One occluder's projection, counter-clockwise about n.
+struct Piece {
+    occluder: u32,
+    /// The 3D corners in the order used (reversed when the projection was
+    /// clockwise), for unclipped triangles; empty for clipped ones.
+    corners: SmallVec<[DVec3; 3]>,
+    outline: SmallVec<[DVec2; 8]>,
+}
+
+impl Pyramid {
+    fn new(frame: &PlaneFrame, cut: &[Vec<DVec2>]) -> Option<Self> {
+        let hull = convex_hull(cut.iter().flatten().copied().collect());
+        if hull.len() < 3 {
+            return None;
+        }
+        let centroid = frame.lift(hull.iter().copied().sum::<DVec2>() / hull.len() as f64);
+        let mut planes = SmallVec::new();
+        for i in 0..hull.len() {
+            let a = frame.lift(hull[i]) - frame.p;
+            let b = frame.lift(hull[(i + 1) % hull.len()]) - frame.p;
+            let mut m = a.cross(b);
+            if m.dot(centroid - frame.p) < 0.0 {
+                m = -m;
+            }
+            let m = m.normalize_or_zero();
+            if m != DVec3::ZERO {
+                planes.push(Plane {
+                    m,
+                    c: -m.dot(frame.p),
+                });
+            }
+        }
+        // The light's plane (keep P's side) and the near plane.
+        let c0 = -frame.n.dot(frame.o);
+        planes.push(Plane { m: frame.n, c: c0 });
+        planes.push(Plane {
+            m: -frame.n,
+            c: -c0 + frame.height * (1.0 - NEAR_APEX),
+        });
+        let lo = hull.iter().copied().fold(DVec2::INFINITY, DVec2::min);
+        let hi = hull.iter().copied().fold(DVec2::NEG_INFINITY, DVec2::max);
+        Some(Self {
+            planes,
+            hull,
+            lo,
+            hi,
+        })
+    }
+
+    /// Clips every occluder to the pyramid and projects what is left.
+    fn shadows(&self, frame: &PlaneFrame, occluders: &[Occluder]) -> Shadows {
+        let mut shadows = Shadows {
+            pieces: Vec::new(),
+            unclipped: vec![None; occluders.len()],
+            candidates: 0,
+            covers: false,
+        };
+        let size = (self.hi - self.lo).max_element();
+        let margin = size * BOX_MARGIN;
+        let (lo, hi) = (self.lo - margin, self.hi + margin);
+        for (t, occluder) in occluders.iter().enumerate() {
+            let [a, b, c] = occluder.vertices;
+            // Seen from P, the triangle runs counter-clockwise iff
+            // n_t·(P − a) > 0; so does its projection about the light's n.
+            let normal = (b - a).cross(c - a);
+            let facing = normal.dot(frame.p - a);
+            let reach = (a - frame.p)
+                .length()
+                .max((b - frame.p).length())
+                .max((c - frame.p).length());
+            if !(facing.abs() > PLANE_THROUGH_APEX * reach * normal.length()) {
+                continue;
+            }
+            let Some(clip) = self.clip(&occluder.vertices) else {
+                continue;
+            };
+            shadows.candidates += 1;
+            let mut corners: SmallVec<[DVec3; 3]> = SmallVec::new();
+            let mut polygon = clip.polygon;
+            if facing < 0.0 {
+                polygon.reverse();
+            }
+            if !clip.clipped {
+                corners.extend(polygon.iter().copied());
+                shadows.unclipped[t] = Some(shadows.pieces.len() as u32);
+            }
+            let outline: SmallVec<[DVec2; 8]> = polygon
+                .iter()
+                .map(|&x| frame.project(x).clamp(lo, hi))
+                .collect();
+            if contains_all(&outline, &self.hull, COVER_TOLERANCE * size) {
+                shadows.covers = true;
+                return shadows;
+            }
+            shadows.pieces.push(Piece {
+                occluder: t as u32,
+                corners,
+                outline,
+            });
+        }
+        shadows
+    }
+
+    /// The triangle clipped to every plane of the pyramid (Sutherland–
+    /// Hodgman in 3D); `None` when nothing is left.
+    fn clip(&self, triangle: &[DVec3; 3]) -> Option<Clipped> {
+        let mut polygon: SmallVec<[DVec3; 8]> = SmallVec::from_slice(triangle);
+        let mut clipped = false;
+        for plane in &self.planes {
+            let distances: SmallVec<[f64; 8]> =
+                polygon.iter().map(|&x| plane.distance(x)).collect();
+            if distances.iter().all(|&d| d >= 0.0) {
+                continue;
+            }
+            clipped = true;
+            if distances.iter().all(|&d| d < 0.0) {
+                return None;
+            }
+            let mut next = SmallVec::new();
+            let n = polygon.len();
+            for i in 0..n {
+                let j = (i + 1) % n;
+                let (da, db) = (distances[i], distances[j]);
+                if da >= 0.0 {
+                    next.push(polygon[i]);
+                }
+                if (da >= 0.0) != (db >= 0.0) {
+                    next.push(polygon[i] + (polygon[j] - polygon[i]) * (da / (da - db)));
+                }
+            }
+            polygon = next;
+            if polygon.len() < 3 {
+                return None;
+            }
+        }
+        Some(Clipped { polygon, clipped })
+    }
+}
+
+struct Clipped {
+    polygon: SmallVec<[DVec3; 8]>,
+    clipped: bool,
+}
+
+/// The 2D convex hull, counter-clockwise (Andrew's monotone chain);
+/// collinear points dropped.
+fn convex_hull(mut points: Vec<DVec2>) -> Vec<DVec2> {
+    points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    points.dedup();
+    if points.len() < 3 {
+        return points;
+    }
+    let cross = |o: DVec2, a: DVec2, b: DVec2| (a - o).perp_dot(b - o);
+    let mut hull: Vec<DVec2> = Vec::with_capacity(points.len() + 1);
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &DVec2>> = if pass == 0 {
+            Box::new(points.iter())
+        } else {
+            Box::new(points.iter().rev())
+        };
+        for &p in iter {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+/// Whether every hull vertex is inside the convex counter-clockwise
+/// outline or within `tolerance` outside it.
+fn contains_all(outline: &[DVec2], hull: &[DVec2], tolerance: f64) -> bool {
+    let n = outline.len();
+    hull.iter().all(|&q| {
+        (0..n).all(|i| {
+            let edge = outline[(i + 1) % n] - outline[i];
+            edge.perp_dot(q - outline[i]) >= -tolerance * edge.length()
+        })
+    })
+}
+
+/// A directed edge for the boolean, in plane coordinates.
+#[derive(Debug, Clone, Copy)]
+struct Segment2 {
+    a: DVec2,
+    b: DVec2,
+}
+
+/// The shadows' boundary as directed edges: unclipped triangles give each
+/// edge unless the neighbour across it is an unclipped candidate running it
+/// the other way (the two cancel); clipped pieces give their outlines.
+fn shadow_edges(shadows: &Shadows, occluders: &[Occluder]) -> Vec<Segment2> {
+    let mut edges = Vec::new();
+    for piece in &shadows.pieces {
+        let m = piece.outline.len();
+        let occluder = &occluders[piece.occluder as usize];
+        for i in 0..m {
+            let segment = Segment2 {
+                a: piece.outline[i],
+                b: piece.outline[(i + 1) % m],
+            };
+            if !piece.corners.is_empty() && cancels(piece, i, occluder, shadows) {
+                continue;
+            }
+            edges.push(segment);
+        }
+    }
+    edges
+}
+
+/// Whether edge `i` of an unclipped piece is run the other way by the
+/// unclipped neighbour across it.
+fn cancels(piece: &Piece, i: usize, occluder: &Occluder, shadows: &Shadows) -> bool {
+    let (p, q) = (piece.corners[i], piece.corners[(i + 1) % 3]);
+    // Which edge of the original triangle this is (corners may be reversed).
+    let Some(k) = (0..3).find(|&k| {
+        let (a, b) = (occluder.vertices[k], occluder.vertices[(k + 1) % 3]);
+        (a == p && b == q) || (a == q && b == p)
+    }) else {
+        return false;
+    };
+    let Some(j) = occluder.neighbours[k] else {
+        return false;
+    };
+    let Some(other) = shadows.unclipped[j as usize] else {
+        return false;
+    };
+    let other = &shadows.pieces[other as usize];
+    (0..3).any(|e| other.corners[e] == q && other.corners[(e + 1) % 3] == p)
+}
+
+/// Source edge of a boolean output edge, to put its vertices back in f64.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct SourceEdge(u32);
+
+impl OverlayEdgeData for SourceEdge {
+    type Store = ();
+
+    fn merge(ctx: EdgeDataMerge<ShapeCountBoolean, Self>, _: &mut Self::Store) -> Self {
+        // Overlapping edges lie on one line: either names it.
+        ctx.lhs_data
+    }
+}
+
+/// The integer grid of the boolean.
+struct Grid {
+    centre: DVec2,
+    scale: f64,
+}
+
+impl Grid {
+    fn new(pyramid: &Pyramid) -> Self {
+        let centre = 0.5 * (pyramid.lo + pyramid.hi);
+        let half = 0.5 * (pyramid.hi - pyramid.lo).max_element();
+        // A power of two, so that dyadic coordinates snap exactly.
+        let scale = (GRID_HALF_CELLS / half).log2().floor().exp2();
+        Self { centre, scale }
+    }
+
+    fn snap(&self, q: DVec2) -> IntPoint<i32> {
+        let s = ((q - self.centre) * self.scale).round();
+        IntPoint::new(s.x as i32, s.y as i32)
+    }
+
+    fn unsnap(&self, p: IntPoint<i32>) -> DVec2 {
+        DVec2::new(p.x as f64, p.y as f64) / self.scale + self.centre
+    }
+}
+
+/// cut L − ∪ shadows (step 4), as contours in plane coordinates.
+fn subtract(pyramid: &Pyramid, cut: &[Vec<DVec2>], shadow_edges: &[Segment2]) -> Vec<Vec<DVec2>> {
+    let grid = Grid::new(pyramid);
+    let mut sources: Vec<Segment2> = Vec::with_capacity(shadow_edges.len() + 16);
+    let mut originals: HashMap<IntPoint<i32>, DVec2> = HashMap::new();
+    let light_edges = cut.iter().flat_map(|c| {
+        (0..c.len()).map(move |i| Segment2 {
+            a: c[i],
+            b: c[(i + 1) % c.len()],
+        })
+    });
+    let mut overlay = EdgeOverlay::<i32, SourceEdge>::new(shadow_edges.len() + 16);
+    overlay.options.preserve_output_collinear = false;
+    let mut add = |segment: Segment2, shape: ShapeType| {
+        let (a, b) = (grid.snap(segment.a), grid.snap(segment.b));
+        originals.entry(a).or_insert(segment.a);
+        originals.entry(b).or_insert(segment.b);
+        overlay.add_edge(
+            InputEdge {
+                a,
+                b,
+                data: SourceEdge(sources.len() as u32),
+            },
+            shape,
+        );
+        sources.push(segment);
+    };
+    for segment in light_edges {
+        add(segment, ShapeType::Subject);
+    }
+    for &segment in shadow_edges {
+        add(segment, ShapeType::Clip);
+    }
+    let shapes = overlay.build_vector_shapes(OverlayRule::Difference, FillRule::NonZero);
+    shapes
+        .iter()
+        .flatten()
+        .map(|path| {
+            (0..path.len())
+                .map(|k| {
+                    let edge = path[k];
+                    let before = path[(k + path.len() - 1) % path.len()];
+                    recover(&grid, &originals, &sources, edge.a, before.data, edge.data)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// A vertex of the boolean's output back in f64: the input vertex that
+/// snapped there, else the crossing of the two f64 source edges meeting
+/// there (when it lies within two grid cells), else the grid point.
+fn recover(
+    grid: &Grid,
+    originals: &HashMap<IntPoint<i32>, DVec2>,
+    sources: &[Segment2],
+    at: IntPoint<i32>,
+    before: SourceEdge,
+    after: SourceEdge,
+) -> DVec2 {
+    if let Some(&q) = originals.get(&at) {
+        return q;
+    }
+    let snapped = grid.unsnap(at);
+    let (s, t) = (sources[before.0 as usize], sources[after.0 as usize]);
+    let (d1, d2) = (s.b - s.a, t.b - t.a);
+    let det = d1.perp_dot(d2);
+    if det.abs() <= 1e-12 * d1.length() * d2.length() {
+        return snapped;
+    }
+    let crossing = s.a + d1 * ((t.a - s.a).perp_dot(d2) / det);
+    if (crossing - snapped).length() * grid.scale <= 2.0 {
+        crossing
+    } else {
+        snapped
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square_light() -> Vec<DVec3> {
+        // Unit square at height 2 facing down: counter-clockwise from below.
+        vec![
+            DVec3::new(-0.5, -0.5, 2.0),
+            DVec3::new(-0.5, 0.5, 2.0),
+            DVec3::new(0.5, 0.5, 2.0),
+            DVec3::new(0.5, -0.5, 2.0),
+        ]
+    }
+
+    fn query(occluders: &[Occluder], point: &ShadingPoint) -> (Visibility, VisibilityStats) {
+        let light = square_light();
+        let contours = [light.as_slice()];
+        let outline = LightOutline {
+            normal: -DVec3::Z,
+            contours: &contours,
+        };
+        visible_outline(outline, point, occluders).unwrap()
+    }
+
+    fn quad(lo: DVec2, hi: DVec2, z: f64) -> [[DVec3; 3]; 2] {
+        let a = DVec3::new(lo.x, lo.y, z);
+        let b = DVec3::new(hi.x, lo.y, z);
+        let c = DVec3::new(hi.x, hi.y, z);
+        let d = DVec3::new(lo.x, hi.y, z);
+        [[a, b, c], [a, c, d]]
+    }
+
+    fn up_point(p: DVec3) -> ShadingPoint {
+        ShadingPoint::new(p, DVec3::Z, DVec3::Z).unwrap()
+    }
+
+    fn area(v: &Visibility) -> f64 {
+        match v {
+            Visibility::Unoccluded => 1.0,
+            Visibility::Covered => 0.0,
+            Visibility::Partial(region) => region.area(),
+        }
+    }
+
+    #[test]
+    fn basis_is_right_handed() {
+        for n in [DVec3::Z, -DVec3::Z, DVec3::new(0.3, -0.4, 0.5).normalize()] {
+            let (u, v) = orthonormal_basis(n);
+            assert!((u.cross(v) - n).length() < 1e-15);
+            assert!(u.dot(n).abs() < 1e-15 && (u.length() - 1.0).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn parallel_square_inside_leaves_a_square_annulus() {
+        // Occluder [-0.1, 0.2]² at height 1 seen from the origin projects
+        // (×2) onto [-0.2, 0.4]² on the light: visible 1 − 0.36.
+        let tris = quad(DVec2::new(-0.1, -0.1), DVec2::new(0.2, 0.2), 1.0);
+        let occluders = weld_triangles(&tris).unwrap();
+        let (v, stats) = query(&occluders, &up_point(DVec3::ZERO));
+        assert!((area(&v) - 0.64).abs() < 1e-14, "{}", area(&v));
+        // The shared diagonal cancels: only the four outline edges remain.
+        assert_eq!(stats.boolean_edges, 4);
+        let Visibility::Partial(region) = v else {
+            panic!("expected a partial region");
+        };
+        assert_eq!(region.contours().len(), 2);
+    }
+
+    #[test]
+    fn partial_overlap_matches_closed_form() {
+        // Projects onto [0.2, 1.0] × [-0.3, 0.6] ∩ light = [0.2, 0.5] × [-0.3, 0.5].
+        let tris = quad(DVec2::new(0.1, -0.15), DVec2::new(0.5, 0.3), 1.0);
+        let occluders = weld_triangles(&tris).unwrap();
+        let (v, _) = query(&occluders, &up_point(DVec3::ZERO));
+        assert!((area(&v) - (1.0 - 0.3 * 0.8)).abs() < 1e-14, "{}", area(&v));
+    }
+
+    #[test]
+    fn orientation_and_adjacency_do_not_change_the_area() {
+        // A fan of triangles, some reversed, with and without adjacency.
+        let centre = DVec3::new(0.05, 0.02, 1.2);
+        let ring: Vec<DVec3> = (0..12)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / 12.0;
+                DVec3::new(0.25 * a.cos(), 0.2 * a.sin(), 1.0 + 0.1 * (3.0 * a).sin())
+            })
+            .collect();
+        let fan: Vec<[DVec3; 3]> = (0..12)
+            .map(|i| {
+                let t = [centre, ring[i], ring[(i + 1) % 12]];
+                if i % 3 == 0 {
+                    [t[0], t[2], t[1]]
+                } else {
+                    t
+                }
+            })
+            .collect();
+        let point = up_point(DVec3::new(0.1, -0.05, 0.0));
+        let welded = weld_triangles(&fan).unwrap();
+        let soup: Vec<Occluder> = fan.iter().map(|&t| Occluder::triangle(t)).collect();
+        let (a, sa) = query(&welded, &point);
+        let (b, sb) = query(&soup, &point);
+        assert!((area(&a) - area(&b)).abs() < 1e-13);
+        assert!(sa.boolean_edges < sb.boolean_edges);
+        assert!(area(&a) > 0.3 && area(&a) < 0.99);
+    }
+
+    #[test]
+    fn covering_occluder_is_covered_without_a_boolean() {
+        let big = [[
+            DVec3::new(-2.0, -2.0, 1.0),
+            DVec3::new(3.0, -2.0, 1.0),
+            DVec3::new(-2.0, 3.0, 1.0),
+        ]];
+        let (v, stats) = query(&weld_triangles(&big).unwrap(), &up_point(DVec3::ZERO));
+        assert_eq!(v, Visibility::Covered);
+        assert_eq!(stats.boolean_edges, 0);
+        // Two triangles that only cover it together: the boolean leaves nothing.
+        let tris = quad(DVec2::splat(-1.0), DVec2::splat(1.0), 1.0);
+        let (v, stats) = query(&weld_triangles(&tris).unwrap(), &up_point(DVec3::ZERO));
+        assert_eq!(v, Visibility::Covered);
+        assert!(stats.boolean_edges > 0);
+    }
+
+    #[test]
+    fn occluders_behind_p_or_beyond_the_light_are_ignored() {
+        let behind = quad(DVec2::splat(-1.0), DVec2::splat(1.0), -1.0);
+        let beyond = quad(DVec2::splat(-1.0), DVec2::splat(1.0), 3.0);
+        for tris in [behind, beyond] {
+            let (v, stats) = query(&weld_triangles(&tris).unwrap(), &up_point(DVec3::ZERO));
+            assert_eq!(v, Visibility::Unoccluded);
+            assert_eq!(stats.candidates, 0);
+        }
+    }
+
+    #[test]
+    fn triangle_crossing_the_light_plane_keeps_its_near_part() {
+        // A wall x = 0.25, z ∈ [1, 3], crossing the light's plane z = 2.
+        let wall = [
+            [
+                DVec3::new(0.25, -2.0, 1.0),
+                DVec3::new(0.25, 2.0, 1.0),
+                DVec3::new(0.25, 2.0, 3.0),
+            ],
+            [
+                DVec3::new(0.25, -2.0, 1.0),
+                DVec3::new(0.25, 2.0, 3.0),
+                DVec3::new(0.25, -2.0, 3.0),
+            ],
+        ];
+        let (v, _) = query(&weld_triangles(&wall).unwrap(), &up_point(DVec3::ZERO));
+        // The ray from the origin to (x, y, 2), x > 0.25, meets x = 0.25 at
+        // height 0.5/x ∈ [1, 2): every light point with x > 0.25 is hidden.
+        assert!((area(&v) - 0.75).abs() < 1e-14, "{}", area(&v));
+    }
+
+    #[test]
+    fn horizon_cut_is_a_straight_cut() {
+        // N = −x keeps the half x < 0 of the light.
+        let p = ShadingPoint::new(DVec3::ZERO, -DVec3::X, DVec3::Z).unwrap();
+        let tris = quad(DVec2::new(-0.1, -0.1), DVec2::new(0.1, 0.1), 1.0);
+        let (v, _) = query(&weld_triangles(&tris).unwrap(), &p);
+        // Visible: x ∈ [-0.5, 0] minus the shadow [-0.2, 0] × [-0.2, 0.2].
+        assert!((area(&v) - (0.5 - 0.08)).abs() < 1e-14, "{}", area(&v));
+    }
+
+    #[test]
+    fn occluder_through_p_is_dropped_and_touching_one_is_finite() {
+        // A triangle in a plane through P: a segment seen from P.
+        let through = [[
+            DVec3::new(-1.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(0.0, 0.0, 1.5),
+        ]];
+        let (v, stats) = query(&weld_triangles(&through).unwrap(), &up_point(DVec3::ZERO));
+        assert_eq!(v, Visibility::Unoccluded);
+        assert_eq!(stats.candidates, 0);
+        // A tilted triangle with a corner just above P.
+        let touching = [[
+            DVec3::new(0.0, 0.0, 1e-12),
+            DVec3::new(0.5, 0.1, 1.0),
+            DVec3::new(-0.2, 0.5, 1.0),
+        ]];
+        let (v, _) = query(&weld_triangles(&touching).unwrap(), &up_point(DVec3::ZERO));
+        let a = area(&v);
+        assert!(a.is_finite() && (0.0..=1.0).contains(&a), "{a}");
+    }
+
+    #[test]
+    fn bad_occluders_are_rejected() {
+        let nan = [[DVec3::ZERO, DVec3::X, DVec3::new(0.0, f64::NAN, 0.0)]];
+        assert!(matches!(
+            weld_triangles(&nan),
+            Err(Error::NonFinite { index: 2, .. })
+        ));
+        let mut occluder = Occluder::triangle([DVec3::ZERO, DVec3::X, DVec3::Y]);
+        occluder.neighbours[1] = Some(5);
+        let light = square_light();
+        let contours = [light.as_slice()];
+        let outline = LightOutline {
+            normal: -DVec3::Z,
+            contours: &contours,
+        };
+        assert!(matches!(
+            visible_outline(outline, &up_point(DVec3::ZERO), &[occluder]),
+            Err(Error::InvalidParameter { .. })
+        ));
+    }
+}
