@@ -122,6 +122,17 @@ pub enum GeometryError {
         /// Its three vertices.
         vertices: [[f64; 3]; 3],
     },
+    /// Welding coincident corners for shadows merges two corners of a
+    /// triangle: it is too small for the mesh to be welded.
+    #[error("{}: triangle {index} has two corners closer than the weld tolerance {tolerance:.3e}, so the mesh cannot be welded for shadows", path.display())]
+    Unweldable {
+        /// The geometry file (or object) the triangle belongs to.
+        path: PathBuf,
+        /// 0-based index of the triangle in its mesh.
+        index: usize,
+        /// The weld distance ([`crate::mesh::WELD_TOLERANCE`] × the mesh's diagonal).
+        tolerance: f64,
+    },
     /// The mesh has no triangles at all.
     #[error("{}: no triangles", path.display())]
     Empty {
@@ -149,6 +160,14 @@ pub enum RenderError {
         setting: &'static str,
         /// What is wrong with it.
         reason: String,
+    },
+    /// A mesh could not be welded for shadows.
+    #[error("mesh `{mesh}`: {error}")]
+    Weld {
+        /// The mesh's name.
+        mesh: String,
+        /// Why.
+        error: GeometryError,
     },
     /// The thread pool could not be created.
     #[error("cannot start {threads} render threads: {reason}")]

@@ -50,6 +50,9 @@ pub(crate) struct RenderDef {
     pub spp: Option<Spanned<u32>>,
     #[serde(default)]
     pub exposure: Option<Spanned<f64>>,
+    /// "exact", "none", "rays:N" or "ratio:N".
+    #[serde(default)]
+    pub shadows: Option<Spanned<String>>,
 }
 
 /// `[materials.NAME]`: the paper's reflection model.

@@ -64,6 +64,7 @@ pub mod primitives;
 pub mod render;
 pub mod sampling;
 pub mod scene;
+pub mod shadow;
 pub mod source;
 pub mod watertight;
 
@@ -77,3 +78,4 @@ pub use render::{
     SurfacePoint, Visible,
 };
 pub use scene::{Light, Material, Resolution, Scene, SceneDefaults};
+pub use shadow::ShadowMode;

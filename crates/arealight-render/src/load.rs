@@ -175,9 +175,18 @@ impl Loader<'_> {
                 ));
             }
         }
+        let shadows = match &render.shadows {
+            Some(text) => Some(
+                text.get_ref()
+                    .parse::<crate::shadow::ShadowMode>()
+                    .map_err(|reason| self.invalid(text.span(), "render.shadows", reason))?,
+            ),
+            None => None,
+        };
         Ok(SceneDefaults {
             spp: render.spp.as_ref().map(|s| *s.get_ref()),
             exposure: render.exposure.as_ref().map(|e| *e.get_ref()),
+            shadows,
         })
     }
 

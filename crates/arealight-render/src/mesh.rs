@@ -1,8 +1,10 @@
 //! Triangle meshes: positions, optional smooth normals, one material.
 
+use std::collections::HashMap;
 use std::path::Path;
 
 use glam::{DAffine3, DMat3, DVec3};
+use smallvec::SmallVec;
 
 use crate::error::GeometryError;
 
@@ -11,6 +13,27 @@ use crate::error::GeometryError;
 /// normal is rounding noise), so it cannot be shaded. Relative, so that the
 /// test does not depend on the scene's units.
 pub const DEGENERATE_TRIANGLE_TOLERANCE: f64 = 1e-10;
+
+/// Corners closer than this fraction of the mesh's bounding-box diagonal
+/// are one vertex for shadowing. Patch tessellations evaluate a shared
+/// boundary from each patch and meet to rounding (~1e-16 relative); OBJ
+/// files repeat a position per normal or texture seam exactly. 1e-9 welds
+/// both and stays far below any feature a scene models.
+pub const WELD_TOLERANCE: f64 = 1e-9;
+
+/// The mesh's triangles with coincident corners welded, and which triangle
+/// lies across each edge: what exact shadows need to give the boolean only
+/// silhouette and boundary edges.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Adjacency {
+    /// Per position of the mesh, the welded position (the first position
+    /// within [`WELD_TOLERANCE`] of it): triangles that share an edge share
+    /// these values bit for bit.
+    pub welded: Vec<DVec3>,
+    /// `neighbours[t][k]`: the triangle across edge `k` (corners `k` and
+    /// `k + 1`) of triangle `t`, when exactly one other triangle has it.
+    pub neighbours: Vec<[Option<u32>; 3]>,
+}
 
 /// A triangle mesh with one material.
 #[derive(Debug, Clone, PartialEq)]
@@ -93,6 +116,43 @@ impl Mesh {
         self.triangles[index].map(|i| self.positions[i as usize])
     }
 
+    /// Welds coincident corners (within [`WELD_TOLERANCE`] of the bounding
+    /// box's diagonal) and links triangles across shared edges. A triangle
+    /// two of whose corners weld into one is a [`GeometryError::Unweldable`]
+    /// naming it. `origin` names the file or object in errors.
+    pub fn adjacency(&self, origin: &Path) -> Result<Adjacency, GeometryError> {
+        let lo = self.positions.iter().copied().fold(DVec3::INFINITY, DVec3::min);
+        let hi = self.positions.iter().copied().fold(DVec3::NEG_INFINITY, DVec3::max);
+        let tolerance = WELD_TOLERANCE * (hi - lo).length();
+        let (ids, welded) = weld(&self.positions, tolerance);
+        let mut edges: HashMap<(u32, u32), SmallVec<[(u32, usize); 2]>> = HashMap::new();
+        for (t, triangle) in self.triangles.iter().enumerate() {
+            let corner = triangle.map(|i| ids[i as usize]);
+            for k in 0..3 {
+                let (a, b) = (corner[k], corner[(k + 1) % 3]);
+                if a == b {
+                    return Err(GeometryError::Unweldable {
+                        path: origin.to_path_buf(),
+                        index: t,
+                        tolerance,
+                    });
+                }
+                edges
+                    .entry((a.min(b), a.max(b)))
+                    .or_default()
+                    .push((t as u32, k));
+            }
+        }
+        let mut neighbours = vec![[None; 3]; self.triangles.len()];
+        for sharing in edges.values() {
+            if let [(t0, k0), (t1, k1)] = sharing[..] {
+                neighbours[t0 as usize][k0] = Some(t1);
+                neighbours[t1 as usize][k1] = Some(t0);
+            }
+        }
+        Ok(Adjacency { welded, neighbours })
+    }
+
     /// Applies an affine transform to positions, and its inverse transpose
     /// to normals (renormalised).
     pub fn transform(&mut self, transform: &DAffine3) {
@@ -112,6 +172,52 @@ impl Mesh {
             }
         }
     }
+}
+
+/// Welded ids and positions: each position maps to the first earlier one
+/// within `tolerance` (a hash grid of cells `tolerance` wide, searched in
+/// the 27 cells around the position).
+fn weld(positions: &[DVec3], tolerance: f64) -> (Vec<u32>, Vec<DVec3>) {
+    let cell = |p: DVec3| -> [i64; 3] {
+        if tolerance > 0.0 {
+            (p / tolerance).floor().to_array().map(|c| c as i64)
+        } else {
+            p.to_array().map(|c| c.to_bits() as i64)
+        }
+    };
+    let mut grid: HashMap<[i64; 3], SmallVec<[u32; 2]>> = HashMap::new();
+    let mut ids = Vec::with_capacity(positions.len());
+    let mut welded = Vec::with_capacity(positions.len());
+    for (i, &p) in positions.iter().enumerate() {
+        let c = cell(p);
+        let mut found = None;
+        'search: for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    let key = [c[0] + dx, c[1] + dy, c[2] + dz];
+                    if let Some(list) = grid.get(&key) {
+                        if let Some(&j) = list
+                            .iter()
+                            .find(|&&j| (positions[j as usize] - p).length() <= tolerance)
+                        {
+                            found = Some(j);
+                            break 'search;
+                        }
+                    }
+                }
+            }
+        }
+        let id = match found {
+            Some(j) => ids[j as usize],
+            None => {
+                grid.entry(c).or_default().push(i as u32);
+                i as u32
+            }
+        };
+        ids.push(id);
+        welded.push(positions[id as usize]);
+    }
+    (ids, welded)
 }
 
 #[cfg(test)]
@@ -154,6 +260,43 @@ mod tests {
         let mut out_of_range = triangle();
         out_of_range.triangles[0][2] = 7;
         assert!(out_of_range.validate(Path::new("t")).is_err());
+    }
+
+    #[test]
+    fn adjacency_welds_repeated_corners_and_links_shared_edges() {
+        // Two triangles of a square, the shared diagonal's corners repeated
+        // (as an OBJ seam would) and one nudged by rounding.
+        let mesh = Mesh {
+            name: "square".into(),
+            positions: vec![
+                DVec3::ZERO,
+                DVec3::X,
+                DVec3::new(1.0, 1.0, 0.0),
+                DVec3::new(1.0, 1.0, 1e-14),
+                DVec3::Y,
+                DVec3::ZERO,
+            ],
+            normals: None,
+            triangles: vec![[0, 1, 2], [5, 3, 4]],
+            material: 0,
+        };
+        let adjacency = mesh.adjacency(Path::new("square")).unwrap();
+        assert_eq!(adjacency.neighbours[0], [None, None, Some(1)]);
+        assert_eq!(adjacency.neighbours[1], [Some(0), None, None]);
+        assert_eq!(adjacency.welded[3], adjacency.welded[2]);
+        assert_eq!(adjacency.welded[5], adjacency.welded[0]);
+    }
+
+    #[test]
+    fn a_triangle_collapsed_by_the_weld_is_named() {
+        let mut mesh = triangle();
+        mesh.positions.push(DVec3::new(1000.0, 0.0, 0.0));
+        mesh.positions[2] = DVec3::new(0.0, 1e-8, 0.0);
+        mesh.normals = None;
+        assert!(matches!(
+            mesh.adjacency(Path::new("t")),
+            Err(GeometryError::Unweldable { index: 0, .. })
+        ));
     }
 
     #[test]

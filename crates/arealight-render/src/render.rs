@@ -19,6 +19,7 @@ use crate::accel::{Accel, Hit, Surface};
 use crate::error::RenderError;
 use crate::sampling::{pixel_offsets, Offset};
 use crate::scene::Scene;
+use crate::shadow::ShadowMode;
 
 /// Largest accepted samples per pixel.
 pub const MAX_SPP: u32 = 4096;
@@ -38,6 +39,8 @@ pub struct RenderSettings {
     pub method: Method,
     /// Exposure in stops, applied when writing 8-bit images.
     pub exposure: f64,
+    /// How shadows are computed.
+    pub shadows: ShadowMode,
 }
 
 impl RenderSettings {
@@ -50,6 +53,7 @@ impl RenderSettings {
             threads: 0,
             method: Method::default(),
             exposure: scene.defaults.exposure.unwrap_or(0.0),
+            shadows: scene.defaults.shadows.unwrap_or_default(),
         }
     }
 

@@ -61,6 +61,9 @@ pub struct SceneDefaults {
     pub spp: Option<u32>,
     /// Exposure in stops for 8-bit output.
     pub exposure: Option<f64>,
+    /// How shadows are computed (`[render] shadows`); files that do not say
+    /// get [`ShadowMode::Exact`](crate::ShadowMode::Exact).
+    pub shadows: Option<crate::shadow::ShadowMode>,
 }
 
 /// A loaded, validated scene.

@@ -57,6 +57,12 @@ use crate::frame::ShadingPoint;
 /// the sliver inside that slab.
 pub const NEAR_APEX: f64 = 1e-9;
 
+/// A triangle with no corner farther than this fraction of P's height in
+/// front of the light's plane lies in that plane (or beyond it): a surface
+/// the light is set into (a ceiling around a ceiling light) must not
+/// cover it, so such triangles are dropped.
+pub const ON_LIGHT_PLANE: f64 = 1e-9;
+
 /// A triangle whose plane passes within this fraction of its distance to P
 /// (its largest vertex distance) contains P numerically: seen from P it is a
 /// segment with no area, and it is dropped.
@@ -220,6 +226,45 @@ pub struct VisibilityStats {
     pub candidates: u32,
     /// Edges given to the boolean (0 when no boolean was needed).
     pub boolean_edges: u32,
+}
+
+/// A half-space `normal·x + offset ≥ 0` (unit normal).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HalfSpace {
+    /// Unit normal, pointing inside.
+    pub normal: DVec3,
+    /// Offset: minus the normal's dot product with any point of the plane.
+    pub offset: f64,
+}
+
+impl HalfSpace {
+    /// Signed distance of `x` from the plane, positive inside.
+    pub fn distance(&self, x: DVec3) -> f64 {
+        self.normal.dot(x) + self.offset
+    }
+}
+
+/// The shadow pyramid of `point` and `light` (apex P, base the convex hull
+/// of the light's part above P's horizon) as the half-spaces whose
+/// intersection it is: what a candidate occluder must meet. Empty when P
+/// sees none of the light. For acceleration structures: the exact test is
+/// the clip inside [`visible_outline`].
+pub fn shadow_pyramid(light: LightOutline<'_>, point: &ShadingPoint) -> Vec<HalfSpace> {
+    let Some(frame) = PlaneFrame::new(light, point) else {
+        return Vec::new();
+    };
+    let cut = frame.horizon_cut(light, point);
+    match Pyramid::new(&frame, &cut) {
+        Some(pyramid) => pyramid
+            .planes
+            .iter()
+            .map(|p| HalfSpace {
+                normal: p.m,
+                offset: p.c,
+            })
+            .collect(),
+        None => Vec::new(),
+    }
 }
 
 /// The part of `light` that `point` sees past `occluders` (see the module
@@ -496,6 +541,13 @@ impl Pyramid {
                 .max((b - frame.p).length())
                 .max((c - frame.p).length());
             if !(facing.abs() > PLANE_THROUGH_APEX * reach * normal.length()) {
+                continue;
+            }
+            let front = frame
+                .height_of(a)
+                .max(frame.height_of(b))
+                .max(frame.height_of(c));
+            if front <= ON_LIGHT_PLANE * frame.height {
                 continue;
             }
             let Some(clip) = self.clip(&occluder.vertices) else {
@@ -906,7 +958,9 @@ mod tests {
     fn occluders_behind_p_or_beyond_the_light_are_ignored() {
         let behind = quad(DVec2::splat(-1.0), DVec2::splat(1.0), -1.0);
         let beyond = quad(DVec2::splat(-1.0), DVec2::splat(1.0), 3.0);
-        for tris in [behind, beyond] {
+        // A ceiling in the light's own plane, around it.
+        let around = quad(DVec2::splat(-1.0), DVec2::splat(1.0), 2.0);
+        for tris in [behind, beyond, around] {
             let (v, stats) = query(&weld_triangles(&tris).unwrap(), &up_point(DVec3::ZERO));
             assert_eq!(v, Visibility::Unoccluded);
             assert_eq!(stats.candidates, 0);

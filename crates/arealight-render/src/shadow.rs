@@ -1,0 +1,369 @@
+//! Shadows: which part of each light a shading point sees.
+//!
+//! * [`ShadowMode::Exact`]: the visible part of the light, by the kernel's
+//!   exact visibility step ([`arealight::visibility`]): candidate occluders
+//!   from a BVH query against the shadow pyramid, clipped, projected and
+//!   subtracted from the light by an exact boolean; D and S over what is
+//!   left. No noise.
+//! * [`ShadowMode::Rays`]: the usual baseline, N stratified solid-angle
+//!   samples per light with a shadow ray each (as `mc:N`).
+//! * [`ShadowMode::Ratio`]: the ratio estimator of Heitz, Hill & McGuire
+//!   2018: the analytic unshadowed D and S times the shadow-ray estimate of
+//!   the visible fraction, each weighted by its own integrand.
+//!
+//! What casts shadows: every triangle of every mesh (quads, boxes,
+//! polygons, OBJ meshes, tessellated Bézier patches). Lights do not
+//! occlude: they are not in the shadow BVH. A shading point never shadows
+//! itself through its own triangle, and triangles whose plane passes
+//! through it (its flat neighbours) are seen edge-on and dropped. Smooth
+//! (interpolated-normal) surfaces are shadowed as their flat triangles
+//! are: near the terminator of a coarse tessellation, neighbouring
+//! triangles can hide light that the shading normal still sees, which
+//! darkens the terminator slightly along the triangle edges.
+
+use std::fmt;
+use std::str::FromStr;
+use std::time::Duration;
+
+use arealight::visibility::{HalfSpace, Occluder};
+use glam::{DVec3, UVec2, Vec3A};
+use obvhs::cwbvh::builder::build_cwbvh_from_tris;
+use obvhs::cwbvh::node::{extract_byte64, CwBvhNode};
+use obvhs::cwbvh::CwBvh;
+use obvhs::ray::Ray;
+use obvhs::triangle::Triangle;
+use obvhs::BvhBuildParams;
+
+use crate::error::RenderError;
+use crate::scene::Scene;
+use crate::watertight::WatertightRay;
+
+/// How shadows are computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ShadowMode {
+    /// No shadows: every light reaches every point (the paper's model).
+    None,
+    /// Exact, noise-free: the visible part of each light, integrated.
+    #[default]
+    Exact,
+    /// N stratified solid-angle samples per light and point, each with a
+    /// shadow ray (Monte Carlo for D, S and visibility together).
+    Rays {
+        /// N ≥ 1.
+        samples: u32,
+    },
+    /// Heitz, Hill & McGuire 2018: analytic unshadowed D and S times the
+    /// ratio of shadowed to unshadowed estimates from N samples.
+    Ratio {
+        /// N ≥ 1.
+        samples: u32,
+    },
+}
+
+impl ShadowMode {
+    /// Whether occluders are needed at all.
+    pub fn casts(&self) -> bool {
+        !matches!(self, ShadowMode::None)
+    }
+}
+
+impl fmt::Display for ShadowMode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ShadowMode::None => write!(f, "none"),
+            ShadowMode::Exact => write!(f, "exact"),
+            ShadowMode::Rays { samples } => write!(f, "rays:{samples}"),
+            ShadowMode::Ratio { samples } => write!(f, "ratio:{samples}"),
+        }
+    }
+}
+
+impl FromStr for ShadowMode {
+    type Err = String;
+
+    /// `"exact"`, `"none"`, `"rays:N"` or `"ratio:N"` with N ≥ 1.
+    fn from_str(text: &str) -> Result<Self, String> {
+        let samples = |n: &str, mode: &str| -> Result<u32, String> {
+            match n.parse::<u32>() {
+                Ok(0) => Err(format!(
+                    "`{mode}:0`: the number of shadow rays must be at least 1"
+                )),
+                Ok(n) => Ok(n),
+                Err(_) => Err(format!(
+                    "`{mode}:{n}`: the number of shadow rays must be a positive integer"
+                )),
+            }
+        };
+        match text.split_once(':') {
+            None if text == "exact" => Ok(ShadowMode::Exact),
+            None if text == "none" => Ok(ShadowMode::None),
+            Some(("rays", n)) => Ok(ShadowMode::Rays {
+                samples: samples(n, "rays")?,
+            }),
+            Some(("ratio", n)) => Ok(ShadowMode::Ratio {
+                samples: samples(n, "ratio")?,
+            }),
+            _ => Err(format!(
+                "unknown shadow mode `{text}`: expected \"exact\", \"none\", \"rays:N\" or \"ratio:N\""
+            )),
+        }
+    }
+}
+
+/// One triangle that casts shadows.
+#[derive(Debug, Clone, Copy)]
+struct Caster {
+    /// Welded corners (shared edges agree bit for bit).
+    corners: [DVec3; 3],
+    /// Casters across each edge (global ids).
+    neighbours: [Option<u32>; 3],
+}
+
+/// Every mesh triangle that casts shadows, with adjacency, and a BVH over
+/// them for pyramid and shadow-ray queries.
+#[derive(Debug, Clone)]
+pub struct ShadowCasters {
+    casters: Vec<Caster>,
+    /// First global id of each mesh's triangles.
+    first: Vec<u32>,
+    bvh: Option<CwBvh>,
+    /// f32 corners in BVH primitive order.
+    primitives: Vec<[Vec3A; 3]>,
+    /// Global id of each BVH primitive.
+    ids: Vec<u32>,
+    /// Padding of the f32 pyramid test: rounding of `m·x` at the scene's size.
+    pad: f32,
+    /// Shadow rays start this far along their direction (scene-relative).
+    ray_start: f32,
+}
+
+/// Padding of the BVH's plane tests, relative to the scene's extent: f32
+/// boxes and plane products carry ~1e-7 relative error; the exact clip
+/// follows, so padding only costs a few extra candidates.
+const PLANE_PAD: f64 = 1e-5;
+
+/// Shadow rays ignore hits closer than this fraction of the scene's extent
+/// (f32 rounding of the hit point on its own surface).
+const RAY_START: f64 = 1e-6;
+
+impl ShadowCasters {
+    /// Welds every mesh (see [`crate::mesh::Mesh::adjacency`]) and builds
+    /// the BVH over all their triangles. A mesh that cannot be welded is a
+    /// [`RenderError::Weld`].
+    pub fn build(scene: &Scene) -> Result<Self, RenderError> {
+        let mut casters = Vec::with_capacity(scene.triangle_count());
+        let mut first = Vec::with_capacity(scene.meshes.len());
+        for mesh in &scene.meshes {
+            let base = casters.len() as u32;
+            first.push(base);
+            let adjacency = mesh
+                .adjacency(std::path::Path::new(&mesh.name))
+                .map_err(|error| RenderError::Weld {
+                    mesh: mesh.name.clone(),
+                    error,
+                })?;
+            for (t, triangle) in mesh.triangles.iter().enumerate() {
+                casters.push(Caster {
+                    corners: triangle.map(|i| adjacency.welded[i as usize]),
+                    neighbours: adjacency.neighbours[t].map(|n| n.map(|n| n + base)),
+                });
+            }
+        }
+        let lo = casters
+            .iter()
+            .flat_map(|c| c.corners)
+            .fold(DVec3::INFINITY, DVec3::min);
+        let hi = casters
+            .iter()
+            .flat_map(|c| c.corners)
+            .fold(DVec3::NEG_INFINITY, DVec3::max);
+        let extent = if casters.is_empty() {
+            1.0
+        } else {
+            (hi - lo).length().max(lo.abs().max(hi.abs()).max_element())
+        };
+        let to_f32 = |v: DVec3| Vec3A::new(v.x as f32, v.y as f32, v.z as f32);
+        let triangles: Vec<Triangle> = casters
+            .iter()
+            .map(|c| {
+                let [v0, v1, v2] = c.corners.map(to_f32);
+                Triangle { v0, v1, v2 }
+            })
+            .collect();
+        let (bvh, primitives, ids) = if triangles.is_empty() {
+            (None, Vec::new(), Vec::new())
+        } else {
+            let bvh = build_cwbvh_from_tris(
+                &triangles,
+                BvhBuildParams::fast_build(),
+                &mut Duration::default(),
+            );
+            let ids: Vec<u32> = bvh.primitive_indices.clone();
+            let primitives = ids
+                .iter()
+                .map(|&i| {
+                    let t = &triangles[i as usize];
+                    [t.v0, t.v1, t.v2]
+                })
+                .collect();
+            (Some(bvh), primitives, ids)
+        };
+        Ok(Self {
+            casters,
+            first,
+            bvh,
+            primitives,
+            ids,
+            pad: (PLANE_PAD * extent) as f32,
+            ray_start: (RAY_START * extent) as f32,
+        })
+    }
+
+    /// Global id of triangle `triangle` of mesh `mesh`.
+    pub fn id(&self, mesh: usize, triangle: usize) -> u32 {
+        self.first[mesh] + triangle as u32
+    }
+
+    /// Appends to `out` the ids of every triangle that may meet the convex
+    /// volume `planes` (conservative: f32 boxes, padded planes), except
+    /// `skip`; sorted.
+    pub fn candidates(&self, planes: &[HalfSpace], skip: Option<u32>, out: &mut Vec<u32>) {
+        out.clear();
+        let Some(bvh) = &self.bvh else {
+            return;
+        };
+        let planes: smallvec::SmallVec<[(Vec3A, f32); 12]> = planes
+            .iter()
+            .map(|p| {
+                let n = p.normal;
+                (
+                    Vec3A::new(n.x as f32, n.y as f32, n.z as f32),
+                    p.offset as f32 + self.pad,
+                )
+            })
+            .collect();
+        let outside = |lo: Vec3A, hi: Vec3A| {
+            planes.iter().any(|&(m, c)| {
+                // The box corner farthest along m.
+                let far = Vec3A::select(m.cmpgt(Vec3A::ZERO), hi, lo);
+                m.dot(far) + c < 0.0
+            })
+        };
+        let mut state = bvh.new_traversal(Vec3A::ONE);
+        let mut node: &CwBvhNode;
+        obvhs::traverse!(
+            bvh,
+            node,
+            state,
+            child_mask(node, state.oct_inv4, &outside),
+            {
+                let primitive = state.primitive_id as usize;
+                let [a, b, c] = self.primitives[primitive];
+                let all_outside = planes.iter().any(|&(m, d)| {
+                    m.dot(a) + d < 0.0 && m.dot(b) + d < 0.0 && m.dot(c) + d < 0.0
+                });
+                let id = self.ids[primitive];
+                if !all_outside && Some(id) != skip {
+                    out.push(id);
+                }
+            }
+        );
+        out.sort_unstable();
+    }
+
+    /// The occluders for the candidate ids (sorted), their neighbours
+    /// renumbered into the list.
+    pub fn occluders(&self, ids: &[u32], out: &mut Vec<Occluder>) {
+        out.clear();
+        out.extend(ids.iter().map(|&id| {
+            let caster = &self.casters[id as usize];
+            let local = |n: Option<u32>| n.and_then(|n| ids.binary_search(&n).ok().map(|i| i as u32));
+            Occluder {
+                vertices: caster.corners,
+                neighbours: caster.neighbours.map(local),
+            }
+        }));
+    }
+
+    /// Whether any caster other than `skip` blocks the segment from
+    /// `origin` along the unit `direction` to distance `distance`.
+    pub fn occluded(&self, origin: DVec3, direction: DVec3, distance: f64, skip: Option<u32>) -> bool {
+        let Some(bvh) = &self.bvh else {
+            return false;
+        };
+        let to_f32 = |v: DVec3| Vec3A::new(v.x as f32, v.y as f32, v.z as f32);
+        let (o, d) = (to_f32(origin), to_f32(direction));
+        let t_max = (distance as f32) * (1.0 - 1e-5);
+        let ray = Ray::new(o, d, 0.0, t_max);
+        let test = WatertightRay::new(o, d);
+        let mut state = bvh.new_traversal(d);
+        let mut node: &CwBvhNode;
+        let mut hit = false;
+        obvhs::traverse!(
+            bvh,
+            node,
+            state,
+            node.intersect_ray(&ray, state.oct_inv4),
+            {
+                let primitive = state.primitive_id as usize;
+                if Some(self.ids[primitive]) != skip {
+                    let [a, b, c] = self.primitives[primitive];
+                    if let Some(h) = test.intersect(a, b, c, t_max) {
+                        if h.t > self.ray_start {
+                            hit = true;
+                            break;
+                        }
+                    }
+                }
+            }
+        );
+        hit
+    }
+}
+
+/// The node's child mask for the children whose boxes are not wholly
+/// outside (modelled on obvhs's `CwBvhNode::intersect_aabb`).
+#[inline]
+fn child_mask(node: &CwBvhNode, oct_inv4: u32, outside: &impl Fn(Vec3A, Vec3A) -> bool) -> u32 {
+    let (child_bits8, bit_index8) = node.get_child_and_index_bits(oct_inv4);
+    let mut hit_mask = 0;
+    for child in 0..8 {
+        let child_bits = extract_byte64(child_bits8, child);
+        if child_bits == 0 {
+            continue;
+        }
+        let aabb = node.child_aabb(child);
+        if !outside(aabb.min, aabb.max) {
+            hit_mask |= child_bits << extract_byte64(bit_index8, child);
+        }
+    }
+    hit_mask
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn modes_parse_and_print() {
+        for text in ["exact", "none", "rays:16", "ratio:4"] {
+            let mode: ShadowMode = text.parse().unwrap();
+            assert_eq!(mode.to_string(), text);
+        }
+        assert_eq!(
+            "rays:64".parse::<ShadowMode>(),
+            Ok(ShadowMode::Rays { samples: 64 })
+        );
+    }
+
+    #[test]
+    fn bad_modes_are_explained() {
+        let zero = "rays:0".parse::<ShadowMode>().unwrap_err();
+        assert!(zero.contains("at least 1"), "{zero}");
+        let unknown = "soft".parse::<ShadowMode>().unwrap_err();
+        assert!(unknown.contains("unknown shadow mode `soft`"), "{unknown}");
+        assert!("rays:x".parse::<ShadowMode>().is_err());
+        assert!("ratio:-3".parse::<ShadowMode>().is_err());
+        assert!("exact:3".parse::<ShadowMode>().is_err());
+    }
+}
