@@ -48,6 +48,10 @@ use smallvec::SmallVec;
 
 use crate::error::{Error, Result};
 use crate::frame::ShadingPoint;
+use crate::geometry::newell_normal;
+use crate::kernel::{diffuse, Kernel};
+use crate::region::Region;
+use crate::shading::Shading;
 
 /// Points closer to P's plane parallel to the light than this fraction of
 /// P's distance to the light are cut off the shadow pyramid. Projecting a
@@ -168,55 +172,78 @@ pub enum Visibility {
     Unoccluded,
     /// The occluders cover all of the light above P's horizon: D = S = 0.
     Covered,
-    /// Part of the light is hidden: what is left, from the exact boolean.
-    Partial(VisibleRegion),
+    /// Part of the light is hidden: what is left, from the exact boolean
+    /// (outer contours counter-clockwise seen from the light's front,
+    /// holes clockwise, on the light's plane).
+    Partial(Region),
 }
 
-/// The visible part of a light: closed contours on the light's plane, outer
-/// boundaries counter-clockwise seen from the light's front, holes
-/// clockwise, pieces disjoint or touching at vertices.
+impl Visibility {
+    /// The region to integrate: the whole `light` when unoccluded, the
+    /// visible part when partly hidden, `None` when covered.
+    pub fn region<'a>(&'a self, light: &'a Region) -> Option<&'a Region> {
+        match self {
+            Visibility::Unoccluded => Some(light),
+            Visibility::Covered => None,
+            Visibility::Partial(region) => Some(region),
+        }
+    }
+
+    /// Whether the exact boolean ran (the light is partly hidden).
+    pub fn is_partial(&self) -> bool {
+        matches!(self, Visibility::Partial(_))
+    }
+}
+
+/// A visibility query's result and the work it did.
 #[derive(Debug, Clone, PartialEq)]
-pub struct VisibleRegion {
-    normal: DVec3,
-    contours: Vec<Vec<DVec3>>,
+pub struct VisibilityReport {
+    /// What the point sees of the light.
+    pub visibility: Visibility,
+    /// Counts, for reports.
+    pub stats: VisibilityStats,
 }
 
-impl VisibleRegion {
-    /// Unit front normal of the light's plane.
-    pub fn normal(&self) -> DVec3 {
-        self.normal
+impl Kernel {
+    /// D and S at `point` from the part of `light` that `occluders` leave
+    /// visible (triangles in either orientation; shared corners are welded
+    /// by exact equality so that shared edges need no boolean). Errors:
+    /// non-finite corners ([`Error::NonFinite`], index `3·t + k`).
+    pub fn shade_occluded(
+        &self,
+        light: &(impl AsRef<Region> + ?Sized),
+        point: &ShadingPoint,
+        occluders: &[[DVec3; 3]],
+    ) -> Result<Shading> {
+        let occluders = weld_triangles(occluders)?;
+        let visibility = visible_region(light, point, &occluders)?;
+        Ok(self.shade_visibility(light, point, &visibility))
     }
 
-    /// The contours.
-    pub fn contours(&self) -> &[Vec<DVec3>] {
-        &self.contours
-    }
-
-    /// Net area (holes subtracted).
-    pub fn area(&self) -> f64 {
-        self.contours
-            .iter()
-            .map(|c| 0.5 * newell(c).dot(self.normal))
-            .sum()
+    /// D and S over what `visibility` says `point` sees of `light`.
+    pub fn shade_visibility(
+        &self,
+        light: &(impl AsRef<Region> + ?Sized),
+        point: &ShadingPoint,
+        visibility: &Visibility,
+    ) -> Shading {
+        match visibility.region(light.as_ref()) {
+            Some(region) => self.shade(region, point),
+            None => Shading::default(),
+        }
     }
 }
 
-/// Twice the vector area of a closed polygon.
-fn newell(vertices: &[DVec3]) -> DVec3 {
-    let n = vertices.len();
-    (0..n)
-        .map(|i| vertices[i].cross(vertices[(i + 1) % n]))
-        .sum()
-}
-
-/// The light as the visibility step sees it: a front normal and closed
-/// contours (outer counter-clockwise about the normal, holes clockwise).
-#[derive(Debug, Clone, Copy)]
-pub struct LightOutline<'a> {
-    /// Unit front normal.
-    pub normal: DVec3,
-    /// The contours.
-    pub contours: &'a [&'a [DVec3]],
+/// Lambert's D over what `visibility` says `point` sees of `light`, for
+/// materials without a specular term.
+pub fn diffuse_visibility(
+    light: &(impl AsRef<Region> + ?Sized),
+    point: &ShadingPoint,
+    visibility: &Visibility,
+) -> f64 {
+    visibility
+        .region(light.as_ref())
+        .map_or(0.0, |region| diffuse(region, point))
 }
 
 /// Counts of the work one visibility query did, for reports.
@@ -248,8 +275,12 @@ impl HalfSpace {
 /// of the light's part above P's horizon) as the half-spaces whose
 /// intersection it is: what a candidate occluder must meet. Empty when P
 /// sees none of the light. For acceleration structures: the exact test is
-/// the clip inside [`visible_outline`].
-pub fn shadow_pyramid(light: LightOutline<'_>, point: &ShadingPoint) -> Vec<HalfSpace> {
+/// the clip inside [`visible_region`].
+pub fn shadow_pyramid(
+    light: &(impl AsRef<Region> + ?Sized),
+    point: &ShadingPoint,
+) -> Vec<HalfSpace> {
+    let light = light.as_ref();
     let Some(frame) = PlaneFrame::new(light, point) else {
         return Vec::new();
     };
@@ -267,22 +298,34 @@ pub fn shadow_pyramid(light: LightOutline<'_>, point: &ShadingPoint) -> Vec<Half
     }
 }
 
-/// The part of `light` that `point` sees past `occluders` (see the module
-/// notes for the steps). Errors: a non-finite occluder corner
-/// ([`Error::NonFinite`], index `3·t + k`) or a neighbour index out of
-/// range ([`Error::InvalidParameter`]).
-pub fn visible_outline(
-    light: LightOutline<'_>,
+/// The part of `light` (a [`crate::PolygonLight`] or any [`Region`]) that
+/// `point` sees past `occluders` (see the module notes for the steps).
+/// Errors: a non-finite occluder corner ([`Error::NonFinite`], index
+/// `3·t + k`) or a neighbour index out of range
+/// ([`Error::InvalidParameter`]).
+pub fn visible_region(
+    light: &(impl AsRef<Region> + ?Sized),
     point: &ShadingPoint,
     occluders: &[Occluder],
-) -> Result<(Visibility, VisibilityStats)> {
+) -> Result<Visibility> {
+    Ok(visible_region_with_stats(light, point, occluders)?.visibility)
+}
+
+/// [`visible_region`] with counts of the work done.
+pub fn visible_region_with_stats(
+    light: &(impl AsRef<Region> + ?Sized),
+    point: &ShadingPoint,
+    occluders: &[Occluder],
+) -> Result<VisibilityReport> {
+    let light = light.as_ref();
     check_occluders(occluders)?;
+    let report = |visibility, stats| Ok(VisibilityReport { visibility, stats });
     let Some(frame) = PlaneFrame::new(light, point) else {
-        return Ok((Visibility::Unoccluded, VisibilityStats::default()));
+        return report(Visibility::Unoccluded, VisibilityStats::default());
     };
     let cut = frame.horizon_cut(light, point);
     let Some(pyramid) = Pyramid::new(&frame, &cut) else {
-        return Ok((Visibility::Unoccluded, VisibilityStats::default()));
+        return report(Visibility::Unoccluded, VisibilityStats::default());
     };
     let shadows = pyramid.shadows(&frame, occluders);
     let mut stats = VisibilityStats {
@@ -290,25 +333,29 @@ pub fn visible_outline(
         boolean_edges: 0,
     };
     if shadows.covers {
-        return Ok((Visibility::Covered, stats));
+        return report(Visibility::Covered, stats);
     }
     if shadows.pieces.is_empty() {
-        return Ok((Visibility::Unoccluded, stats));
+        return report(Visibility::Unoccluded, stats);
     }
     let edges = shadow_edges(&shadows, occluders);
     stats.boolean_edges = edges.len() as u32;
-    let contours = subtract(&pyramid, &cut, &edges);
-    if contours.is_empty() {
-        return Ok((Visibility::Covered, stats));
+    let contours: Vec<Vec<DVec3>> = subtract(&pyramid, &cut, &edges)
+        .into_iter()
+        .map(|c| c.into_iter().map(|q| frame.lift(q)).collect())
+        .collect();
+    let area: f64 = contours
+        .iter()
+        .map(|c| 0.5 * newell_normal(c).dot(frame.n))
+        .sum();
+    // Nothing left, or only slivers whose rounding leaves no positive area.
+    if contours.is_empty() || !(area > 0.0) {
+        return report(Visibility::Covered, stats);
     }
-    let region = VisibleRegion {
-        normal: frame.n,
-        contours: contours
-            .into_iter()
-            .map(|c| c.into_iter().map(|q| frame.lift(q)).collect())
-            .collect(),
-    };
-    Ok((Visibility::Partial(region), stats))
+    report(
+        Visibility::Partial(Region::from_trusted(frame.n, contours)),
+        stats,
+    )
 }
 
 fn check_occluders(occluders: &[Occluder]) -> Result<()> {
@@ -351,9 +398,9 @@ struct PlaneFrame {
 
 impl PlaneFrame {
     /// `None` when P is on or behind the light's plane (nothing is seen).
-    fn new(light: LightOutline<'_>, point: &ShadingPoint) -> Option<Self> {
-        let n = light.normal;
-        let o = *light.contours.first()?.first()?;
+    fn new(light: &Region, point: &ShadingPoint) -> Option<Self> {
+        let n = light.normal();
+        let o = *light.contours().next()?.first()?;
         let p = point.position();
         let height = (p - o).dot(n);
         if !(height > 0.0) {
@@ -394,13 +441,12 @@ impl PlaneFrame {
 
     /// Each contour cut to the half-plane above P's tangent plane (step 1):
     /// h(q) = (o + q_x u + q_y v − P)·N > 0, Sutherland–Hodgman per contour.
-    fn horizon_cut(&self, light: LightOutline<'_>, point: &ShadingPoint) -> Vec<Vec<DVec2>> {
+    fn horizon_cut(&self, light: &Region, point: &ShadingPoint) -> Vec<Vec<DVec2>> {
         let normal = point.normal();
         let h0 = (self.o - self.p).dot(normal);
         let gradient = DVec2::new(self.u.dot(normal), self.v.dot(normal));
         light
-            .contours
-            .iter()
+            .contours()
             .map(|contour| {
                 let flat: Vec<DVec2> = contour.iter().map(|&x| self.flatten(x)).collect();
                 clip_polygon_2d(&flat, |q| h0 + gradient.dot(q))
@@ -832,6 +878,7 @@ fn recover(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::PolygonLight;
 
     fn square_light() -> Vec<DVec3> {
         // Unit square at height 2 facing down: counter-clockwise from below.
@@ -844,13 +891,9 @@ mod tests {
     }
 
     fn query(occluders: &[Occluder], point: &ShadingPoint) -> (Visibility, VisibilityStats) {
-        let light = square_light();
-        let contours = [light.as_slice()];
-        let outline = LightOutline {
-            normal: -DVec3::Z,
-            contours: &contours,
-        };
-        visible_outline(outline, point, occluders).unwrap()
+        let light = PolygonLight::new(square_light()).unwrap();
+        let r = visible_region_with_stats(&light, point, occluders).unwrap();
+        (r.visibility, r.stats)
     }
 
     fn quad(lo: DVec2, hi: DVec2, z: f64) -> [[DVec3; 3]; 2] {
@@ -1029,14 +1072,9 @@ mod tests {
         ));
         let mut occluder = Occluder::triangle([DVec3::ZERO, DVec3::X, DVec3::Y]);
         occluder.neighbours[1] = Some(5);
-        let light = square_light();
-        let contours = [light.as_slice()];
-        let outline = LightOutline {
-            normal: -DVec3::Z,
-            contours: &contours,
-        };
+        let light = PolygonLight::new(square_light()).unwrap();
         assert!(matches!(
-            visible_outline(outline, &up_point(DVec3::ZERO), &[occluder]),
+            visible_region(&light, &up_point(DVec3::ZERO), &[occluder]),
             Err(Error::InvalidParameter { .. })
         ));
     }

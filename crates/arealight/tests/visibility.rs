@@ -2,8 +2,8 @@
 //! fraction of uniformly sampled light points that a ray from P reaches past
 //! every triangle (Möller–Trumbore, written here), times the light's area.
 
-use arealight::visibility::{visible_outline, weld_triangles, LightOutline, Occluder, Visibility};
-use arealight::{DVec3, ShadingPoint};
+use arealight::visibility::{visible_region, weld_triangles, Occluder, Visibility};
+use arealight::{DVec3, Kernel, Method, PolygonLight, Region, ShadingPoint};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
@@ -18,13 +18,8 @@ fn light() -> Vec<DVec3> {
 }
 
 fn visible_area(point: &ShadingPoint, occluders: &[Occluder]) -> f64 {
-    let light = light();
-    let contours = [light.as_slice()];
-    let outline = LightOutline {
-        normal: -DVec3::Z,
-        contours: &contours,
-    };
-    match visible_outline(outline, point, occluders).unwrap().0 {
+    let light = PolygonLight::new(light()).unwrap();
+    match visible_region(&light, point, occluders).unwrap() {
         Visibility::Unoccluded => 1.0,
         Visibility::Covered => 0.0,
         Visibility::Partial(region) => region.area(),
@@ -150,4 +145,170 @@ fn welded_sphere_uses_its_silhouette_and_matches_ray_casting() {
         (a - mc).abs() < 5.0 * se,
         "exact {a}, ray casting {mc} ± {se}"
     );
+}
+
+/// The visible region of the unit square light at height 2 behind the
+/// square occluder [a, b]² at height 1, seen from P on the floor: the
+/// central projection from P = (p, q, 0) maps (x, y, 1) to (2x − p, 2y − q, 2),
+/// so the shadow is a square, and light minus shadow is built by hand.
+fn occluder_square(a: f64, b: f64) -> Vec<[DVec3; 3]> {
+    let c = |x: f64, y: f64| DVec3::new(x, y, 1.0);
+    vec![[c(a, a), c(b, a), c(b, b)], [c(a, a), c(b, b), c(a, b)]]
+}
+
+fn hand_built(contours: Vec<Vec<[f64; 2]>>) -> Region {
+    Region::new(
+        contours
+            .into_iter()
+            .map(|c| c.into_iter().map(|[x, y]| DVec3::new(x, y, 2.0)).collect())
+            .collect(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn square_over_parallel_square_matches_the_hand_built_region() {
+    // Tanaka–Takahashi 1991, eq. 12 (D) and eq. 18–25 (S), over the visible
+    // region (Tanaka & Takahashi 1997: the same integrals over the uncovered
+    // part of the light).
+    let light = PolygonLight::new(light()).unwrap();
+    let kernels = [
+        Kernel::new(20.0, Method::Exact).unwrap(),
+        Kernel::new(37.5, Method::Chebyshev { tolerance: 1e-9 }).unwrap(),
+    ];
+    // (P, occluder, region): the light seen from below runs (−,−) → (−,+)
+    // → (+,+) → (+,−) counter-clockwise; holes the other way.
+    let (h0, h1) = (-0.1, 0.15);
+    let cases = [
+        // Shadow [2·h0 − p, 2·h1 − p]² strictly inside: a square hole.
+        (
+            [0.05, -0.02],
+            (h0, h1),
+            vec![
+                vec![[-0.5, -0.5], [-0.5, 0.5], [0.5, 0.5], [0.5, -0.5]],
+                vec![[-0.25, -0.18], [0.25, -0.18], [0.25, 0.32], [-0.25, 0.32]],
+            ],
+        ),
+        // Occluder [0.1, 0.4]² from P = (0, 0): shadow [0.2, 0.8]², cut by
+        // the light's corner: an L-shaped region with two new vertices.
+        (
+            [0.0, 0.0],
+            (0.1, 0.4),
+            vec![vec![
+                [-0.5, -0.5],
+                [-0.5, 0.5],
+                [0.2, 0.5],
+                [0.2, 0.2],
+                [0.5, 0.2],
+                [0.5, -0.5],
+            ]],
+        ),
+    ];
+    for (k, (p, (a, b), contours)) in cases.into_iter().enumerate() {
+        let region = hand_built(contours);
+        let occluders = occluder_square(a, b);
+        for view in [
+            DVec3::Z,
+            DVec3::new(0.4, -0.3, 1.0),
+            DVec3::new(-1.0, 0.2, 0.5),
+        ] {
+            for normal in [DVec3::Z, DVec3::new(0.2, 0.1, 1.0)] {
+                let point = ShadingPoint::new(DVec3::new(p[0], p[1], 0.0), normal, view).unwrap();
+                for kernel in &kernels {
+                    let got = kernel.shade_occluded(&light, &point, &occluders).unwrap();
+                    let want = kernel.shade(&region, &point);
+                    assert!(
+                        (got.diffuse - want.diffuse).abs() <= 1e-12
+                            && (got.specular - want.specular).abs() <= 1e-12,
+                        "case {k}: {got:?} against {want:?}"
+                    );
+                    assert!(
+                        got.diffuse > 0.0 && got.diffuse < kernel.shade(&light, &point).diffuse
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn edge_cases_give_finite_shading_in_the_unit_interval() {
+    let light = PolygonLight::new(light()).unwrap();
+    let kernel = Kernel::new(30.0, Method::Exact).unwrap();
+    let p = DVec3::new(0.1, 0.05, 0.0);
+    let point = ShadingPoint::new(p, DVec3::Z, DVec3::new(0.3, 0.1, 1.0)).unwrap();
+    let cases: Vec<(&str, Vec<[DVec3; 3]>)> = vec![
+        (
+            "touching the receiver at P",
+            vec![[
+                p,
+                p + DVec3::new(0.6, 0.1, 1.0),
+                p + DVec3::new(-0.2, 0.5, 1.2),
+            ]],
+        ),
+        (
+            "lying on the receiver around P",
+            vec![[
+                DVec3::new(-1.0, -1.0, 0.0),
+                DVec3::new(1.0, -1.0, 0.0),
+                DVec3::new(0.0, 1.0, 0.0),
+            ]],
+        ),
+        (
+            "crossing the light's plane",
+            vec![[
+                DVec3::new(-1.0, 0.1, 1.0),
+                DVec3::new(1.0, 0.1, 1.0),
+                DVec3::new(0.0, 0.3, 3.0),
+            ]],
+        ),
+        (
+            "behind P",
+            vec![[
+                DVec3::new(-1.0, -1.0, -0.5),
+                DVec3::new(1.0, -1.0, -0.5),
+                DVec3::new(0.0, 1.0, -0.5),
+            ]],
+        ),
+        (
+            "a shadow edge through P's line of sight to a light corner",
+            // The occluder's edge x = 0.3 at height 1 projects from
+            // P = (0.1, ·, 0) to x = 0.5: exactly the light's edge.
+            occluder_square(0.3, 0.45),
+        ),
+    ];
+    for (what, occluders) in cases {
+        let s = kernel.shade_occluded(&light, &point, &occluders).unwrap();
+        for v in [s.diffuse, s.specular] {
+            assert!(v.is_finite() && (0.0..=1.0).contains(&v), "{what}: {s:?}");
+        }
+    }
+    // A point exactly on a shadow boundary: the occluder [0, 0.2]² projects
+    // from the origin to [0, 0.4]², whose edge x = 0 passes over P's own
+    // vertical line; and a point on the penumbra's outer boundary.
+    for p in [DVec3::ZERO, DVec3::new(-0.5, 0.0, 0.0)] {
+        let point = ShadingPoint::new(p, DVec3::Z, DVec3::Z).unwrap();
+        let s = kernel
+            .shade_occluded(&light, &point, &occluder_square(0.0, 0.2))
+            .unwrap();
+        assert!(s.diffuse.is_finite() && (0.0..=1.0).contains(&s.diffuse));
+        assert!(s.specular.is_finite() && (0.0..=1.0).contains(&s.specular));
+    }
+}
+
+#[test]
+fn non_finite_occluders_are_named() {
+    let light = PolygonLight::new(light()).unwrap();
+    let kernel = Kernel::new(10.0, Method::Exact).unwrap();
+    let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::Z).unwrap();
+    let bad = [
+        [DVec3::ZERO, DVec3::X, DVec3::Y],
+        [DVec3::ZERO, DVec3::new(f64::INFINITY, 0.0, 1.0), DVec3::Y],
+    ];
+    match kernel.shade_occluded(&light, &point, &bad) {
+        Err(arealight::Error::NonFinite { what, index, .. }) => {
+            assert_eq!((what, index), ("occluder corner", 4));
+        }
+        other => panic!("expected a non-finite error, got {other:?}"),
+    }
 }
