@@ -9,7 +9,7 @@ use anyhow::{bail, Context};
 use arealight::{Kernel, Method};
 use arealight_render::{
     render, write_image, ExrLayers, ImageFormat, OutputOptions, Progress, RenderSettings,
-    RenderStats, Scene,
+    RenderStats, Scene, ShadowMode,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -37,6 +37,10 @@ pub struct SettingsArgs {
     /// Exposure in stops for PNG output (values × 2^exposure).
     #[arg(long, allow_hyphen_values = true)]
     pub exposure: Option<f64>,
+    /// Shadows: "exact", "none", "rays:N" or "ratio:N" (default: the
+    /// scene's `[render] shadows`, else "exact").
+    #[arg(long)]
+    pub shadows: Option<String>,
 }
 
 impl SettingsArgs {
@@ -77,6 +81,12 @@ impl SettingsArgs {
             s.exposure = exposure;
         }
         s.method = self.method()?;
+        if let Some(text) = &self.shadows {
+            s.shadows = text
+                .parse::<ShadowMode>()
+                .map_err(anyhow::Error::msg)
+                .with_context(|| format!("--shadows {text:?}"))?;
+        }
         Ok(s)
     }
 
@@ -155,7 +165,23 @@ impl Timing {
             self.write.as_secs_f64(),
             self.stats.evaluations,
             self.evaluations_per_second() / 1e6,
-        )
+        ) + &self.shadow_summary(settings)
+    }
+
+    /// The shadow mode, and for exact shadows how many point–light pairs
+    /// needed the boolean (partly hidden) or were wholly hidden.
+    fn shadow_summary(&self, settings: &RenderSettings) -> String {
+        let pairs = self.stats.evaluations.max(1) as f64;
+        match settings.shadows {
+            ShadowMode::Exact => format!(
+                ", shadows exact: boolean for {} pairs ({:.1} %), {} wholly hidden ({:.1} %)",
+                self.stats.booleans,
+                100.0 * self.stats.booleans as f64 / pairs,
+                self.stats.covered,
+                100.0 * self.stats.covered as f64 / pairs,
+            ),
+            mode => format!(", shadows {mode}"),
+        }
     }
 }
 

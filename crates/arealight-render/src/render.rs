@@ -11,15 +11,16 @@
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
-use arealight::{Kernel, Method, Shading, ShadingPoint};
+use arealight::visibility::{self, Visibility};
+use arealight::{montecarlo, Kernel, Method, Shading, ShadingPoint, DEFAULT_SEED};
 use glam::{DVec3, Vec3A};
 use rayon::prelude::*;
 
 use crate::accel::{Accel, Hit, Surface};
 use crate::error::RenderError;
 use crate::sampling::{pixel_offsets, Offset};
-use crate::scene::Scene;
-use crate::shadow::ShadowMode;
+use crate::scene::{Light, Material, Scene};
+use crate::shadow::{ShadowCasters, ShadowMode};
 
 /// Largest accepted samples per pixel.
 pub const MAX_SPP: u32 = 4096;
@@ -114,6 +115,8 @@ pub struct SurfacePoint {
     pub mesh: usize,
     /// Index into [`Scene::materials`].
     pub material: usize,
+    /// Index of the triangle in its mesh (it does not shadow the point).
+    pub triangle: usize,
 }
 
 /// What a camera ray sees first.
@@ -165,6 +168,11 @@ pub struct RenderStats {
     pub shading_points: u64,
     /// Kernel evaluations (shading points × lights).
     pub evaluations: u64,
+    /// Exact shadows: point–light pairs whose visible part needed the
+    /// boolean (the light partly hidden).
+    pub booleans: u64,
+    /// Exact shadows: point–light pairs with the light wholly hidden.
+    pub covered: u64,
 }
 
 /// An image and the counts that produced it.
@@ -205,6 +213,30 @@ pub struct Renderer<'s> {
     /// and the method is analytic).
     material_kernel: Vec<Option<usize>>,
     offsets: Vec<Offset>,
+    /// Occluders, when the shadow mode needs them.
+    casters: Option<ShadowCasters>,
+}
+
+/// How one light reached one point, for the counts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Reach {
+    /// Wholly, or not measured.
+    Unshadowed,
+    /// Partly hidden: the boolean ran.
+    Partial,
+    /// Wholly hidden.
+    Covered,
+}
+
+/// Per-thread buffers of the exact-shadow query.
+#[derive(Default)]
+struct Scratch {
+    ids: Vec<u32>,
+    occluders: Vec<arealight::Occluder>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::default();
 }
 
 /// Renders `scene`; `progress` is called after every row, from any thread.
@@ -255,6 +287,10 @@ impl<'s> Renderer<'s> {
             kernels,
             material_kernel,
             offsets: pixel_offsets(settings.spp),
+            casters: match settings.shadows.casts() {
+                true => Some(ShadowCasters::build(scene)?),
+                false => None,
+            },
         })
     }
 
@@ -317,6 +353,7 @@ impl<'s> Renderer<'s> {
                     geometric_normal: geometric,
                     mesh: mesh as usize,
                     material: m.material,
+                    triangle: triangle as usize,
                 })
             }
         }
@@ -325,6 +362,11 @@ impl<'s> Renderer<'s> {
     /// Radiance toward the camera from `point`: Σ over lights of
     /// `L (k_d R_d D + k_s R_s S)` (Tanaka–Takahashi 1991, eq. 9–11).
     pub fn shade(&self, point: &SurfacePoint) -> Radiance {
+        self.shade_counted(point, &mut RenderStats::default())
+    }
+
+    /// [`Renderer::shade`], counting the exact-shadow cases in `stats`.
+    fn shade_counted(&self, point: &SurfacePoint, stats: &mut RenderStats) -> Radiance {
         let material = &self.scene.materials[point.material];
         let kernel = self.material_kernel[point.material].map(|k| &self.kernels[k]);
         let view = self.scene.camera.position() - point.position;
@@ -332,19 +374,109 @@ impl<'s> Renderer<'s> {
             log::debug!("unshadeable point {:?}", point.position);
             return Radiance::default();
         };
+        let receiver = self
+            .casters
+            .as_ref()
+            .map(|c| c.id(point.mesh, point.triangle));
         let mut radiance = Radiance::default();
         for light in &self.scene.lights {
-            let s = match kernel {
-                Some(kernel) => kernel.shade(&light.polygon, &shading_point),
-                None => Shading {
-                    diffuse: arealight::diffuse(&light.polygon, &shading_point),
-                    specular: 0.0,
-                },
-            };
+            let (s, reach) = self.light_shading(kernel, material, light, &shading_point, receiver);
+            match reach {
+                Reach::Unshadowed => {}
+                Reach::Partial => stats.booleans += 1,
+                Reach::Covered => stats.covered += 1,
+            }
             radiance.diffuse += light.radiance * (material.kd * s.diffuse) * material.diffuse;
             radiance.specular += light.radiance * (material.ks * s.specular) * material.specular;
         }
         radiance
+    }
+
+    /// D and S of one light at one point, with the scene's shadow mode.
+    fn light_shading(
+        &self,
+        kernel: Option<&Kernel>,
+        material: &Material,
+        light: &Light,
+        point: &ShadingPoint,
+        receiver: Option<u32>,
+    ) -> (Shading, Reach) {
+        let unshadowed = |region: &arealight::Region| match kernel {
+            Some(kernel) => kernel.shade(region, point),
+            None => Shading {
+                diffuse: arealight::diffuse(region, point),
+                specular: 0.0,
+            },
+        };
+        let region = light.polygon.region();
+        let Some(casters) = &self.casters else {
+            return (unshadowed(region), Reach::Unshadowed);
+        };
+        match self.settings.shadows {
+            ShadowMode::None => (unshadowed(region), Reach::Unshadowed),
+            ShadowMode::Exact => SCRATCH.with(|scratch| {
+                let scratch = &mut *scratch.borrow_mut();
+                let planes = visibility::shadow_pyramid(region, point);
+                if planes.is_empty() {
+                    return (unshadowed(region), Reach::Unshadowed);
+                }
+                casters.candidates(&planes, receiver, &mut scratch.ids);
+                if scratch.ids.is_empty() {
+                    return (unshadowed(region), Reach::Unshadowed);
+                }
+                casters.occluders(&scratch.ids, &mut scratch.occluders);
+                match visibility::visible_region(region, point, &scratch.occluders) {
+                    Ok(Visibility::Unoccluded) => (unshadowed(region), Reach::Unshadowed),
+                    Ok(Visibility::Covered) => (Shading::default(), Reach::Covered),
+                    Ok(Visibility::Partial(visible)) => (unshadowed(&visible), Reach::Partial),
+                    Err(error) => {
+                        // Scene triangles are validated finite and linked
+                        // within the list: this cannot happen.
+                        log::error!("shadow query failed: {error}");
+                        (unshadowed(region), Reach::Unshadowed)
+                    }
+                }
+            }),
+            ShadowMode::Rays { samples } | ShadowMode::Ratio { samples } => {
+                let p = point.position();
+                let d_p = region.signed_distance(p);
+                let n_l = region.normal();
+                let sampled = montecarlo::shade_with_visibility(
+                    region,
+                    point,
+                    material.exponent,
+                    samples,
+                    DEFAULT_SEED,
+                    |u| {
+                        // Distance along u to the light's plane.
+                        let distance = d_p / -n_l.dot(u);
+                        !casters.occluded(p, u, distance, receiver)
+                    },
+                );
+                let shading = match self.settings.shadows {
+                    ShadowMode::Ratio { .. } => {
+                        // Heitz, Hill & McGuire 2018: the exact unshadowed
+                        // factor times the sampled visible fraction of it.
+                        let exact = unshadowed(region);
+                        let ratio = |shadowed: f64, all: f64| {
+                            if all > 0.0 {
+                                shadowed / all
+                            } else {
+                                0.0
+                            }
+                        };
+                        Shading {
+                            diffuse: exact.diffuse
+                                * ratio(sampled.shadowed.diffuse, sampled.unshadowed.diffuse),
+                            specular: exact.specular
+                                * ratio(sampled.shadowed.specular, sampled.unshadowed.specular),
+                        }
+                    }
+                    _ => sampled.shadowed,
+                };
+                (shading, Reach::Unshadowed)
+            }
+        }
     }
 
     /// The mean radiance over the pixel's samples, and the work done.
@@ -366,7 +498,7 @@ impl<'s> Renderer<'s> {
                 Visible::Surface(point) => {
                     stats.shading_points += 1;
                     stats.evaluations += self.scene.lights.len() as u64;
-                    self.shade(&point)
+                    self.shade_counted(&point, &mut stats)
                 }
             };
             sum.diffuse += sample.diffuse;
@@ -408,6 +540,8 @@ impl<'s> Renderer<'s> {
         let rays = AtomicU64::new(0);
         let points = AtomicU64::new(0);
         let evaluations = AtomicU64::new(0);
+        let booleans = AtomicU64::new(0);
+        let covered = AtomicU64::new(0);
         let rows: Vec<Vec<Radiance>> = (0..height)
             .into_par_iter()
             .map(|y| {
@@ -418,12 +552,16 @@ impl<'s> Renderer<'s> {
                         row_stats.rays += stats.rays;
                         row_stats.shading_points += stats.shading_points;
                         row_stats.evaluations += stats.evaluations;
+                        row_stats.booleans += stats.booleans;
+                        row_stats.covered += stats.covered;
                         radiance
                     })
                     .collect();
                 rays.fetch_add(row_stats.rays, Ordering::Relaxed);
                 points.fetch_add(row_stats.shading_points, Ordering::Relaxed);
                 evaluations.fetch_add(row_stats.evaluations, Ordering::Relaxed);
+                booleans.fetch_add(row_stats.booleans, Ordering::Relaxed);
+                covered.fetch_add(row_stats.covered, Ordering::Relaxed);
                 let rows_done = done.fetch_add(1, Ordering::Relaxed) + 1;
                 progress(Progress {
                     rows_done,
@@ -448,6 +586,8 @@ impl<'s> Renderer<'s> {
                 rays: rays.into_inner(),
                 shading_points: points.into_inner(),
                 evaluations: evaluations.into_inner(),
+                booleans: booleans.into_inner(),
+                covered: covered.into_inner(),
             },
         }
     }

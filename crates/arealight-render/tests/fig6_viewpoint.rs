@@ -50,6 +50,7 @@ fn floor_point(scene: &Scene, position: DVec3) -> SurfacePoint {
         geometric_normal: DVec3::Y,
         mesh,
         material: scene.meshes[mesh].material,
+        triangle: 0,
     }
 }
 

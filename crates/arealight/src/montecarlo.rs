@@ -198,17 +198,43 @@ pub fn shade(
     samples: u32,
     seed: u64,
 ) -> Shading {
+    shade_with_visibility(light, point, exponent, samples, seed, |_| true).unshadowed
+}
+
+/// The two estimates of [`shade_with_visibility`], from the same samples.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SampledShading {
+    /// `(1/N) Σ f(u_k) / p(u_k)`: D and S as if nothing occluded.
+    pub unshadowed: Shading,
+    /// `(1/N) Σ f(u_k) V(u_k) / p(u_k)`: D and S with the visibility V.
+    pub shadowed: Shading,
+}
+
+/// The estimator of [`shade`] with a visibility test per sample: `visible`
+/// gets each sampled unit direction from P toward the light and says
+/// whether a shadow ray reaches the light. It is called only where the
+/// integrand is non-zero. The shadowed estimate is the usual shadow-ray
+/// baseline; the ratio `shadowed / unshadowed` of each factor is the
+/// shadow term of the ratio estimator (Heitz, Hill & McGuire 2018).
+pub fn shade_with_visibility(
+    light: &Region,
+    point: &ShadingPoint,
+    exponent: f64,
+    samples: u32,
+    seed: u64,
+    mut visible: impl FnMut(DVec3) -> bool,
+) -> SampledShading {
     let p = point.position();
     if samples == 0 || light.signed_distance(p) <= 0.0 {
-        return Shading::default();
+        return SampledShading::default();
     }
     let sampler = LightSampler::new(light, p);
     if sampler.parts.is_empty() {
-        return Shading::default();
+        return SampledShading::default();
     }
     let integrand = Integrand::new(point, exponent);
     let mut rng = Pcg64Mcg::seed_from_u64(point_seed(seed, p));
-    let mut sum = Shading::default();
+    let mut sum = SampledShading::default();
     let n = samples as usize;
     let rows = ((n as f64).sqrt().floor() as usize).max(1);
     for row in 0..rows {
@@ -220,13 +246,26 @@ pub fn shade(
             let u1 = (cell as f64 + rng.gen::<f64>()) / cells as f64;
             let s = sampler.sample([u0, u1]);
             let f = integrand.at(s.direction);
-            sum.diffuse += f.diffuse / s.pdf;
-            sum.specular += f.specular / s.pdf;
+            if f.diffuse == 0.0 && f.specular == 0.0 {
+                continue;
+            }
+            let (d, sp) = (f.diffuse / s.pdf, f.specular / s.pdf);
+            sum.unshadowed.diffuse += d;
+            sum.unshadowed.specular += sp;
+            if visible(s.direction) {
+                sum.shadowed.diffuse += d;
+                sum.shadowed.specular += sp;
+            }
         }
     }
-    Shading {
-        diffuse: sum.diffuse / n as f64,
-        specular: sum.specular / n as f64,
+    let k = 1.0 / n as f64;
+    let scale = |s: Shading| Shading {
+        diffuse: s.diffuse * k,
+        specular: s.specular * k,
+    };
+    SampledShading {
+        unshadowed: scale(sum.unshadowed),
+        shadowed: scale(sum.shadowed),
     }
 }
 
