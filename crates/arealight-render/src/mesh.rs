@@ -121,8 +121,16 @@ impl Mesh {
     /// two of whose corners weld into one is a [`GeometryError::Unweldable`]
     /// naming it. `origin` names the file or object in errors.
     pub fn adjacency(&self, origin: &Path) -> Result<Adjacency, GeometryError> {
-        let lo = self.positions.iter().copied().fold(DVec3::INFINITY, DVec3::min);
-        let hi = self.positions.iter().copied().fold(DVec3::NEG_INFINITY, DVec3::max);
+        let lo = self
+            .positions
+            .iter()
+            .copied()
+            .fold(DVec3::INFINITY, DVec3::min);
+        let hi = self
+            .positions
+            .iter()
+            .copied()
+            .fold(DVec3::NEG_INFINITY, DVec3::max);
         let tolerance = WELD_TOLERANCE * (hi - lo).length();
         let (ids, welded) = weld(&self.positions, tolerance);
         let mut edges: HashMap<(u32, u32), SmallVec<[(u32, usize); 2]>> = HashMap::new();

@@ -259,9 +259,9 @@ impl ShadowCasters {
             {
                 let primitive = state.primitive_id as usize;
                 let [a, b, c] = self.primitives[primitive];
-                let all_outside = planes.iter().any(|&(m, d)| {
-                    m.dot(a) + d < 0.0 && m.dot(b) + d < 0.0 && m.dot(c) + d < 0.0
-                });
+                let all_outside = planes
+                    .iter()
+                    .any(|&(m, d)| m.dot(a) + d < 0.0 && m.dot(b) + d < 0.0 && m.dot(c) + d < 0.0);
                 let id = self.ids[primitive];
                 if !all_outside && Some(id) != skip {
                     out.push(id);
@@ -277,7 +277,8 @@ impl ShadowCasters {
         out.clear();
         out.extend(ids.iter().map(|&id| {
             let caster = &self.casters[id as usize];
-            let local = |n: Option<u32>| n.and_then(|n| ids.binary_search(&n).ok().map(|i| i as u32));
+            let local =
+                |n: Option<u32>| n.and_then(|n| ids.binary_search(&n).ok().map(|i| i as u32));
             Occluder {
                 vertices: caster.corners,
                 neighbours: caster.neighbours.map(local),
@@ -287,7 +288,13 @@ impl ShadowCasters {
 
     /// Whether any caster other than `skip` blocks the segment from
     /// `origin` along the unit `direction` to distance `distance`.
-    pub fn occluded(&self, origin: DVec3, direction: DVec3, distance: f64, skip: Option<u32>) -> bool {
+    pub fn occluded(
+        &self,
+        origin: DVec3,
+        direction: DVec3,
+        distance: f64,
+        skip: Option<u32>,
+    ) -> bool {
         let Some(bvh) = &self.bvh else {
             return false;
         };

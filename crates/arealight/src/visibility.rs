@@ -80,6 +80,12 @@ const GRID_HALF_CELLS: f64 = 134_217_728.0; // 2^27
 /// its half extent (they lie inside the hull up to rounding).
 const BOX_MARGIN: f64 = 1e-6;
 
+/// Occluders are clipped to the shadow pyramid widened by this factor
+/// about its axis (see [`Pyramid`]): wide enough that a mesh finer than
+/// the pyramid's cross-section is rarely clipped, narrow enough to keep
+/// the boolean's grid fine (2^27 cells over 3× the hull: ~1e-8 of it).
+const CLIP_WIDENING: f64 = 3.0;
+
 /// A piece covers the light when every hull vertex is inside it or within
 /// this fraction of the hull's size outside it. Pieces clipped to the shadow
 /// pyramid project onto the hull's own outline up to rounding (~1e-16), so
@@ -497,11 +503,46 @@ impl Plane {
     }
 }
 
+/// The planes through P and each edge of the convex `polygon` (plane
+/// coordinates), facing its inside `centre`.
+fn side_planes(frame: &PlaneFrame, polygon: &[DVec2], centre: DVec2) -> SmallVec<[Plane; 12]> {
+    let centre = frame.lift(centre) - frame.p;
+    let mut planes = SmallVec::new();
+    for i in 0..polygon.len() {
+        let a = frame.lift(polygon[i]) - frame.p;
+        let b = frame.lift(polygon[(i + 1) % polygon.len()]) - frame.p;
+        let mut m = a.cross(b);
+        if m.dot(centre) < 0.0 {
+            m = -m;
+        }
+        let m = m.normalize_or_zero();
+        if m != DVec3::ZERO {
+            planes.push(Plane {
+                m,
+                c: -m.dot(frame.p),
+            });
+        }
+    }
+    planes
+}
+
 /// The shadow pyramid over the cut light's convex hull (step 2).
+///
+/// Occluders that miss it are dropped; those that meet it are clipped to a
+/// wider pyramid, over the hull scaled by [`CLIP_WIDENING`] about its
+/// centre (and to the light's and the near plane). Clipping to the wider
+/// one still keeps every projection bounded, but leaves whole the
+/// triangles that only straddle the real pyramid's sides, so their shared
+/// edges cancel and only silhouettes reach the boolean; what they project
+/// outside the light, the boolean's difference removes.
 struct Pyramid {
     planes: SmallVec<[Plane; 12]>,
+    clip_planes: SmallVec<[Plane; 12]>,
     /// The hull, counter-clockwise about n, in plane coordinates.
     hull: Vec<DVec2>,
+    /// Largest side of the hull's box.
+    hull_size: f64,
+    /// The widened hull's box: every projection lies in it.
     lo: DVec2,
     hi: DVec2,
 }
@@ -531,35 +572,33 @@ impl Pyramid {
         if hull.len() < 3 {
             return None;
         }
-        let centroid = frame.lift(hull.iter().copied().sum::<DVec2>() / hull.len() as f64);
-        let mut planes = SmallVec::new();
-        for i in 0..hull.len() {
-            let a = frame.lift(hull[i]) - frame.p;
-            let b = frame.lift(hull[(i + 1) % hull.len()]) - frame.p;
-            let mut m = a.cross(b);
-            if m.dot(centroid - frame.p) < 0.0 {
-                m = -m;
-            }
-            let m = m.normalize_or_zero();
-            if m != DVec3::ZERO {
-                planes.push(Plane {
-                    m,
-                    c: -m.dot(frame.p),
-                });
-            }
-        }
+        let centre = hull.iter().copied().sum::<DVec2>() / hull.len() as f64;
+        let wide: Vec<DVec2> = hull
+            .iter()
+            .map(|&q| centre + CLIP_WIDENING * (q - centre))
+            .collect();
         // The light's plane (keep P's side) and the near plane.
         let c0 = -frame.n.dot(frame.o);
-        planes.push(Plane { m: frame.n, c: c0 });
-        planes.push(Plane {
-            m: -frame.n,
-            c: -c0 + frame.height * (1.0 - NEAR_APEX),
-        });
-        let lo = hull.iter().copied().fold(DVec2::INFINITY, DVec2::min);
-        let hi = hull.iter().copied().fold(DVec2::NEG_INFINITY, DVec2::max);
+        let caps = [
+            Plane { m: frame.n, c: c0 },
+            Plane {
+                m: -frame.n,
+                c: -c0 + frame.height * (1.0 - NEAR_APEX),
+            },
+        ];
+        let mut planes = side_planes(frame, &hull, centre);
+        planes.extend(caps);
+        let mut clip_planes = side_planes(frame, &wide, centre);
+        clip_planes.extend(caps);
+        let lo = wide.iter().copied().fold(DVec2::INFINITY, DVec2::min);
+        let hi = wide.iter().copied().fold(DVec2::NEG_INFINITY, DVec2::max);
+        let hull_size = hull.iter().fold(DVec2::NEG_INFINITY, |m, &q| m.max(q))
+            - hull.iter().fold(DVec2::INFINITY, |m, &q| m.min(q));
         Some(Self {
             planes,
+            clip_planes,
             hull,
+            hull_size: hull_size.max_element(),
             lo,
             hi,
         })
@@ -573,8 +612,8 @@ impl Pyramid {
             candidates: 0,
             covers: false,
         };
-        let size = (self.hi - self.lo).max_element();
-        let margin = size * BOX_MARGIN;
+        let size = self.hull_size;
+        let margin = (self.hi - self.lo).max_element() * BOX_MARGIN;
         let (lo, hi) = (self.lo - margin, self.hi + margin);
         for (t, occluder) in occluders.iter().enumerate() {
             let [a, b, c] = occluder.vertices;
@@ -596,6 +635,13 @@ impl Pyramid {
             if front <= ON_LIGHT_PLANE * frame.height {
                 continue;
             }
+            let misses = self
+                .planes
+                .iter()
+                .any(|plane| occluder.vertices.iter().all(|&x| plane.distance(x) < 0.0));
+            if misses {
+                continue;
+            }
             let Some(clip) = self.clip(&occluder.vertices) else {
                 continue;
             };
@@ -605,17 +651,22 @@ impl Pyramid {
             if facing < 0.0 {
                 polygon.reverse();
             }
-            if !clip.clipped {
-                corners.extend(polygon.iter().copied());
-                shadows.unclipped[t] = Some(shadows.pieces.len() as u32);
-            }
             let outline: SmallVec<[DVec2; 8]> = polygon
                 .iter()
                 .map(|&x| frame.project(x).clamp(lo, hi))
                 .collect();
+            // A piece beside the hull changes nothing inside it: leave it
+            // out (its neighbours then give their shared edges themselves).
+            if separated(&outline, &self.hull) {
+                continue;
+            }
             if contains_all(&outline, &self.hull, COVER_TOLERANCE * size) {
                 shadows.covers = true;
                 return shadows;
+            }
+            if !clip.clipped {
+                corners.extend(polygon.iter().copied());
+                shadows.unclipped[t] = Some(shadows.pieces.len() as u32);
             }
             shadows.pieces.push(Piece {
                 occluder: t as u32,
@@ -631,7 +682,7 @@ impl Pyramid {
     fn clip(&self, triangle: &[DVec3; 3]) -> Option<Clipped> {
         let mut polygon: SmallVec<[DVec3; 8]> = SmallVec::from_slice(triangle);
         let mut clipped = false;
-        for plane in &self.planes {
+        for plane in &self.clip_planes {
             let distances: SmallVec<[f64; 8]> =
                 polygon.iter().map(|&x| plane.distance(x)).collect();
             if distances.iter().all(|&d| d >= 0.0) {
@@ -695,6 +746,18 @@ fn convex_hull(mut points: Vec<DVec2>) -> Vec<DVec2> {
         hull.pop();
     }
     hull
+}
+
+/// Whether two convex counter-clockwise polygons are strictly apart: some
+/// edge of one has every vertex of the other strictly on its outer side.
+fn separated(a: &[DVec2], b: &[DVec2]) -> bool {
+    let apart = |p: &[DVec2], q: &[DVec2]| {
+        (0..p.len()).any(|i| {
+            let (u, v) = (p[i], p[(i + 1) % p.len()]);
+            q.iter().all(|&x| (v - u).perp_dot(x - u) < 0.0)
+        })
+    };
+    apart(a, b) || apart(b, a)
 }
 
 /// Whether every hull vertex is inside the convex counter-clockwise
@@ -801,7 +864,6 @@ impl Grid {
 fn subtract(pyramid: &Pyramid, cut: &[Vec<DVec2>], shadow_edges: &[Segment2]) -> Vec<Vec<DVec2>> {
     let grid = Grid::new(pyramid);
     let mut sources: Vec<Segment2> = Vec::with_capacity(shadow_edges.len() + 16);
-    let mut originals: HashMap<IntPoint<i32>, DVec2> = HashMap::new();
     let light_edges = cut.iter().flat_map(|c| {
         (0..c.len()).map(move |i| Segment2 {
             a: c[i],
@@ -812,8 +874,6 @@ fn subtract(pyramid: &Pyramid, cut: &[Vec<DVec2>], shadow_edges: &[Segment2]) ->
     overlay.options.preserve_output_collinear = false;
     let mut add = |segment: Segment2, shape: ShapeType| {
         let (a, b) = (grid.snap(segment.a), grid.snap(segment.b));
-        originals.entry(a).or_insert(segment.a);
-        originals.entry(b).or_insert(segment.b);
         overlay.add_edge(
             InputEdge {
                 a,
@@ -839,29 +899,31 @@ fn subtract(pyramid: &Pyramid, cut: &[Vec<DVec2>], shadow_edges: &[Segment2]) ->
                 .map(|k| {
                     let edge = path[k];
                     let before = path[(k + path.len() - 1) % path.len()];
-                    recover(&grid, &originals, &sources, edge.a, before.data, edge.data)
+                    recover(&grid, &sources, edge.a, before.data, edge.data)
                 })
                 .collect()
         })
         .collect()
 }
 
-/// A vertex of the boolean's output back in f64: the input vertex that
-/// snapped there, else the crossing of the two f64 source edges meeting
-/// there (when it lies within two grid cells), else the grid point.
+/// A vertex of the boolean's output back in f64: an end of the f64 source
+/// edges meeting there that snapped to it, else their crossing (when it
+/// lies within two grid cells), else the grid point.
 fn recover(
     grid: &Grid,
-    originals: &HashMap<IntPoint<i32>, DVec2>,
     sources: &[Segment2],
     at: IntPoint<i32>,
     before: SourceEdge,
     after: SourceEdge,
 ) -> DVec2 {
-    if let Some(&q) = originals.get(&at) {
+    let (s, t) = (sources[before.0 as usize], sources[after.0 as usize]);
+    if let Some(q) = [s.a, s.b, t.a, t.b]
+        .into_iter()
+        .find(|&q| grid.snap(q) == at)
+    {
         return q;
     }
     let snapped = grid.unsnap(at);
-    let (s, t) = (sources[before.0 as usize], sources[after.0 as usize]);
     let (d1, d2) = (s.b - s.a, t.b - t.a);
     let det = d1.perp_dot(d2);
     if det.abs() <= 1e-12 * d1.length() * d2.length() {
