@@ -161,8 +161,8 @@ pub enum RenderError {
         /// What is wrong with it.
         reason: String,
     },
-    /// A mesh could not be welded for shadows.
-    #[error("mesh `{mesh}`: {error}")]
+    /// A mesh could not be welded for shadows (the error names the mesh).
+    #[error("{error}")]
     Weld {
         /// The mesh's name.
         mesh: String,

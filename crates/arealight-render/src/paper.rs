@@ -1,4 +1,6 @@
-//! The paper's figures (Tanaka & Takahashi 1991, §4) as built-in scenes.
+//! The paper's figures (Tanaka & Takahashi 1991, §4) as built-in scenes,
+//! and two shadowed companions (the paper's model has no shadows, §4.6; its
+//! figures keep `shadows = "none"`).
 //!
 //! The scene files live in `scenes/` (mapped to the figures in
 //! `scenes/README.md`) and are compiled in, with the teapot data they
@@ -46,7 +48,7 @@ static DATA: [EmbeddedFile; 1] = [EmbeddedFile {
 /// Label of built-in files in messages.
 pub const BUILT_IN: &str = "built-in scenes";
 
-static SCENES: [PaperScene; 8] = [
+static SCENES: [PaperScene; 10] = [
     PaperScene {
         name: "fig5a",
         figure: "Fig. 5(a)",
@@ -94,6 +96,18 @@ static SCENES: [PaperScene; 8] = [
         figure: "Fig. 9",
         shows: "teapot and wall under a blue-white-red flag light, different exponents on pot and wall",
         toml: scene_file!("fig9"),
+    },
+    PaperScene {
+        name: "fig9-shadows",
+        figure: "Fig. 9 + shadows",
+        shows: "Fig. 9 with exact soft shadows: the teapot's tricolour penumbra on the wall and floor",
+        toml: scene_file!("fig9-shadows"),
+    },
+    PaperScene {
+        name: "room-shadows",
+        figure: "Fig. 5 + shadows",
+        shows: "the Fig. 5 room with a box and a teapot on the floor, exact soft shadows",
+        toml: scene_file!("room-shadows"),
     },
 ];
 
@@ -160,6 +174,19 @@ mod tests {
                 "{} missing from scenes/README.md",
                 paper.name
             );
+        }
+    }
+
+    #[test]
+    fn the_paper_figures_have_no_shadows_and_the_companions_exact_ones() {
+        for paper in scenes() {
+            let scene = paper.load().unwrap();
+            let want = if paper.name.ends_with("-shadows") {
+                crate::ShadowMode::Exact
+            } else {
+                crate::ShadowMode::None
+            };
+            assert_eq!(scene.defaults.shadows, Some(want), "{}", paper.name);
         }
     }
 

@@ -12,7 +12,7 @@
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 use arealight::visibility::{self, Visibility};
-use arealight::{montecarlo, Kernel, Method, Shading, ShadingPoint, DEFAULT_SEED};
+use arealight::{montecarlo, Kernel, Method, Shading, ShadingPoint};
 use glam::{DVec3, Vec3A};
 use rayon::prelude::*;
 
@@ -392,6 +392,25 @@ impl<'s> Renderer<'s> {
         radiance
     }
 
+    /// D and S of light `light` (an index into [`Scene::lights`]) at
+    /// `point`, with the settings' shadow mode and method; `None` when the
+    /// point cannot be shaded (a zero normal).
+    pub fn light_factors(&self, point: &SurfacePoint, light: usize) -> Option<Shading> {
+        let material = &self.scene.materials[point.material];
+        let kernel = self.material_kernel[point.material].map(|k| &self.kernels[k]);
+        let view = self.scene.camera.position() - point.position;
+        let shading_point = ShadingPoint::new(point.position, point.normal, view).ok()?;
+        let receiver = self
+            .casters
+            .as_ref()
+            .map(|c| c.id(point.mesh, point.triangle));
+        let light = &self.scene.lights[light];
+        Some(
+            self.light_shading(kernel, material, light, &shading_point, receiver)
+                .0,
+        )
+    }
+
     /// D and S of one light at one point, with the scene's shadow mode.
     fn light_shading(
         &self,
@@ -437,7 +456,7 @@ impl<'s> Renderer<'s> {
                     }
                 }
             }),
-            ShadowMode::Rays { samples } | ShadowMode::Ratio { samples } => {
+            ShadowMode::Rays { samples, seed } | ShadowMode::Ratio { samples, seed } => {
                 let p = point.position();
                 let d_p = region.signed_distance(p);
                 let n_l = region.normal();
@@ -446,7 +465,7 @@ impl<'s> Renderer<'s> {
                     point,
                     material.exponent,
                     samples,
-                    DEFAULT_SEED,
+                    seed,
                     |u| {
                         // Distance along u to the light's plane.
                         let distance = d_p / -n_l.dot(u);

@@ -51,12 +51,16 @@ pub enum ShadowMode {
     Rays {
         /// N ≥ 1.
         samples: u32,
+        /// Seed of the per-point generators (as for `mc:N:SEED`).
+        seed: u64,
     },
     /// Heitz, Hill & McGuire 2018: analytic unshadowed D and S times the
     /// ratio of shadowed to unshadowed estimates from N samples.
     Ratio {
         /// N ≥ 1.
         samples: u32,
+        /// Seed of the per-point generators.
+        seed: u64,
     },
 }
 
@@ -72,8 +76,10 @@ impl fmt::Display for ShadowMode {
         match self {
             ShadowMode::None => write!(f, "none"),
             ShadowMode::Exact => write!(f, "exact"),
-            ShadowMode::Rays { samples } => write!(f, "rays:{samples}"),
-            ShadowMode::Ratio { samples } => write!(f, "ratio:{samples}"),
+            ShadowMode::Rays { samples, seed: 0 } => write!(f, "rays:{samples}"),
+            ShadowMode::Rays { samples, seed } => write!(f, "rays:{samples}:{seed}"),
+            ShadowMode::Ratio { samples, seed: 0 } => write!(f, "ratio:{samples}"),
+            ShadowMode::Ratio { samples, seed } => write!(f, "ratio:{samples}:{seed}"),
         }
     }
 }
@@ -81,28 +87,42 @@ impl fmt::Display for ShadowMode {
 impl FromStr for ShadowMode {
     type Err = String;
 
-    /// `"exact"`, `"none"`, `"rays:N"` or `"ratio:N"` with N ≥ 1.
+    /// `"exact"`, `"none"`, `"rays:N[:SEED]"` or `"ratio:N[:SEED]"` with
+    /// N ≥ 1 (seed 0 when not given).
     fn from_str(text: &str) -> Result<Self, String> {
-        let samples = |n: &str, mode: &str| -> Result<u32, String> {
-            match n.parse::<u32>() {
+        let parameters = |rest: &str, mode: &str| -> Result<(u32, u64), String> {
+            let (n, seed) = match rest.split_once(':') {
+                Some((n, seed)) => (n, Some(seed)),
+                None => (rest, None),
+            };
+            let samples = match n.parse::<u32>() {
                 Ok(0) => Err(format!(
-                    "`{mode}:0`: the number of shadow rays must be at least 1"
+                    "`{text}`: the number of shadow rays must be at least 1"
                 )),
                 Ok(n) => Ok(n),
                 Err(_) => Err(format!(
-                    "`{mode}:{n}`: the number of shadow rays must be a positive integer"
+                    "`{text}`: the number of shadow rays N in `{mode}:N` must be a positive integer"
                 )),
-            }
+            }?;
+            let seed = match seed {
+                None => 0,
+                Some(seed) => seed.parse::<u64>().map_err(|_| {
+                    format!("`{text}`: the seed in `{mode}:N:SEED` must be a non-negative integer")
+                })?,
+            };
+            Ok((samples, seed))
         };
         match text.split_once(':') {
             None if text == "exact" => Ok(ShadowMode::Exact),
             None if text == "none" => Ok(ShadowMode::None),
-            Some(("rays", n)) => Ok(ShadowMode::Rays {
-                samples: samples(n, "rays")?,
-            }),
-            Some(("ratio", n)) => Ok(ShadowMode::Ratio {
-                samples: samples(n, "ratio")?,
-            }),
+            Some(("rays", rest)) => {
+                let (samples, seed) = parameters(rest, "rays")?;
+                Ok(ShadowMode::Rays { samples, seed })
+            }
+            Some(("ratio", rest)) => {
+                let (samples, seed) = parameters(rest, "ratio")?;
+                Ok(ShadowMode::Ratio { samples, seed })
+            }
             _ => Err(format!(
                 "unknown shadow mode `{text}`: expected \"exact\", \"none\", \"rays:N\" or \"ratio:N\""
             )),
@@ -353,13 +373,16 @@ mod tests {
 
     #[test]
     fn modes_parse_and_print() {
-        for text in ["exact", "none", "rays:16", "ratio:4"] {
+        for text in ["exact", "none", "rays:16", "ratio:4", "rays:8:3"] {
             let mode: ShadowMode = text.parse().unwrap();
             assert_eq!(mode.to_string(), text);
         }
         assert_eq!(
             "rays:64".parse::<ShadowMode>(),
-            Ok(ShadowMode::Rays { samples: 64 })
+            Ok(ShadowMode::Rays {
+                samples: 64,
+                seed: 0
+            })
         );
     }
 

@@ -1,0 +1,275 @@
+//! Shadows in the renderer: exact shadows against shadow rays at random
+//! points of the shadowed scenes, determinism, and bad input.
+
+use std::path::Path;
+
+use arealight::Method;
+use arealight_render::paper;
+use arealight_render::{
+    render, RenderError, RenderSettings, Renderer, Scene, ShadowMode, SurfacePoint, Visible,
+};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+
+const MINIMAL: &str = include_str!("data/minimal.toml");
+
+/// Surface points seen through random film positions.
+fn random_points(renderer: &Renderer, scene: &Scene, count: usize, seed: u64) -> Vec<SurfacePoint> {
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let (w, h) = (
+        scene.resolution.width as f64,
+        scene.resolution.height as f64,
+    );
+    let mut points = Vec::new();
+    while points.len() < count {
+        if let Visible::Surface(p) = renderer.trace(rng.gen::<f64>() * w, rng.gen::<f64>() * h) {
+            points.push(p);
+        }
+    }
+    points
+}
+
+#[test]
+fn exact_shadows_agree_with_many_shadow_rays_at_random_points() {
+    // D and S over the visible part of each light (Tanaka & Takahashi 1997)
+    // against the shadow-ray estimator with 32 independent batches of 256
+    // samples: within 5 standard errors of the batch mean.
+    const BATCHES: u64 = 32;
+    let mut compared = 0;
+    let mut shadowed = 0;
+    for (name, count) in [("room-shadows", 100), ("fig9-shadows", 100)] {
+        let scene = paper::find(name).unwrap().load().unwrap();
+        // The exact recurrence for S (the exponents are integers), so that
+        // the comparison is not limited by the Chebyshev tolerance.
+        let exact_settings = RenderSettings {
+            method: Method::Exact,
+            ..RenderSettings::for_scene(&scene)
+        };
+        assert_eq!(exact_settings.shadows, ShadowMode::Exact);
+        let exact = Renderer::new(&scene, &exact_settings).unwrap();
+        let unshadowed = Renderer::new(
+            &scene,
+            &RenderSettings {
+                shadows: ShadowMode::None,
+                ..exact_settings
+            },
+        )
+        .unwrap();
+        let batches: Vec<Renderer> = (0..BATCHES)
+            .map(|seed| {
+                let settings = RenderSettings {
+                    shadows: ShadowMode::Rays { samples: 256, seed },
+                    ..exact_settings
+                };
+                Renderer::new(&scene, &settings).unwrap()
+            })
+            .collect();
+        // Random points, kept so that at least half of them are shadowed
+        // from some light: the penumbrae are what is tested.
+        let in_shadow = |p: &SurfacePoint| {
+            (0..scene.lights.len()).any(|l| {
+                exact.light_factors(p, l).unwrap().diffuse
+                    < unshadowed.light_factors(p, l).unwrap().diffuse - 1e-9
+            })
+        };
+        let candidates = random_points(&exact, &scene, 40 * count, 7);
+        let (dark, lit): (Vec<_>, Vec<_>) = candidates.into_iter().partition(in_shadow);
+        let points: Vec<_> = dark
+            .into_iter()
+            .take(count / 2)
+            .chain(lit.into_iter().take(count / 2))
+            .collect();
+        assert_eq!(points.len(), count, "{name}: too few shadowed points");
+        for point in points {
+            for light in 0..scene.lights.len() {
+                let want = exact.light_factors(&point, light).unwrap();
+                let free = unshadowed.light_factors(&point, light).unwrap();
+                if want.diffuse < free.diffuse - 1e-9 {
+                    shadowed += 1;
+                }
+                let estimates: Vec<_> = batches
+                    .iter()
+                    .map(|r| r.light_factors(&point, light).unwrap())
+                    .collect();
+                for (what, exact_value, values) in [
+                    (
+                        "D",
+                        want.diffuse,
+                        estimates.iter().map(|s| s.diffuse).collect::<Vec<_>>(),
+                    ),
+                    (
+                        "S",
+                        want.specular,
+                        estimates.iter().map(|s| s.specular).collect(),
+                    ),
+                ] {
+                    let n = values.len() as f64;
+                    let mean = values.iter().sum::<f64>() / n;
+                    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+                    let se = (var / n).sqrt();
+                    assert!(
+                        (exact_value - mean).abs() <= 5.0 * se + 1e-9,
+                        "{name}, light {light}, P = {:?}: {what} exact {exact_value}, rays {mean} ± {se}",
+                        point.position
+                    );
+                }
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared >= 200);
+    // The comparison means something: many of the pairs are in shadow.
+    assert!(shadowed >= 100, "only {shadowed} shadowed pairs");
+}
+
+#[test]
+fn ratio_estimator_is_exact_where_unshadowed_and_close_in_penumbrae() {
+    let scene = paper::find("room-shadows").unwrap().load().unwrap();
+    let settings = RenderSettings::for_scene(&scene);
+    let exact = Renderer::new(&scene, &settings).unwrap();
+    let ratio = Renderer::new(
+        &scene,
+        &RenderSettings {
+            shadows: ShadowMode::Ratio {
+                samples: 1024,
+                seed: 1,
+            },
+            ..settings
+        },
+    )
+    .unwrap();
+    let unshadowed = Renderer::new(
+        &scene,
+        &RenderSettings {
+            shadows: ShadowMode::None,
+            ..settings
+        },
+    )
+    .unwrap();
+    for point in random_points(&exact, &scene, 60, 3) {
+        let (e, r, u) = (
+            exact.light_factors(&point, 0).unwrap(),
+            ratio.light_factors(&point, 0).unwrap(),
+            unshadowed.light_factors(&point, 0).unwrap(),
+        );
+        if e == u {
+            // Nothing hides the light: every shadow ray gets through.
+            assert_eq!(r.diffuse, u.diffuse);
+        }
+        assert!((r.diffuse - e.diffuse).abs() < 0.05 * u.diffuse + 1e-12);
+    }
+}
+
+#[test]
+fn shadowed_images_do_not_depend_on_the_thread_count() {
+    let scene = paper::find("room-shadows").unwrap().load().unwrap();
+    for shadows in [
+        ShadowMode::Exact,
+        ShadowMode::Rays {
+            samples: 4,
+            seed: 0,
+        },
+    ] {
+        let base = RenderSettings {
+            width: 48,
+            height: 36,
+            shadows,
+            ..RenderSettings::for_scene(&scene)
+        };
+        let one = render(&scene, &RenderSettings { threads: 1, ..base }, &|_| {}).unwrap();
+        let two = render(&scene, &RenderSettings { threads: 2, ..base }, &|_| {}).unwrap();
+        assert_eq!(one.image, two.image, "{shadows}");
+    }
+}
+
+#[test]
+fn a_box_on_the_floor_darkens_the_floor_beside_it() {
+    // The exact-shadow render against the unshadowed one: the shadowed image
+    // is nowhere brighter and somewhere much darker.
+    let scene = paper::find("room-shadows").unwrap().load().unwrap();
+    let settings = RenderSettings {
+        width: 64,
+        height: 48,
+        ..RenderSettings::for_scene(&scene)
+    };
+    let lit = render(
+        &scene,
+        &RenderSettings {
+            shadows: ShadowMode::None,
+            ..settings
+        },
+        &|_| {},
+    )
+    .unwrap();
+    let shadowed = render(&scene, &settings, &|_| {}).unwrap();
+    let mut darker = 0;
+    for (a, b) in lit.image.radiance.iter().zip(&shadowed.image.radiance) {
+        for c in 0..3 {
+            assert!(
+                b[c] <= a[c] * (1.0 + 1e-6) + 1e-7,
+                "{b:?} brighter than {a:?}"
+            );
+        }
+        if b[1] < 0.5 * a[1] {
+            darker += 1;
+        }
+    }
+    assert!(darker > 10, "{darker} pixels in shadow");
+    assert!(shadowed.stats.booleans > 0);
+}
+
+fn load(text: &str) -> Result<Scene, arealight_render::SceneError> {
+    Scene::from_toml_str(text, Path::new(env!("CARGO_TARGET_TMPDIR")), "bad.toml")
+}
+
+#[test]
+fn bad_shadow_modes_name_the_field_and_line() {
+    for (mode, words) in [
+        ("rays:0", "at least 1"),
+        ("ratio:0", "at least 1"),
+        ("soft", "unknown shadow mode `soft`"),
+        ("rays:many", "positive integer"),
+    ] {
+        let text = MINIMAL.replace(
+            "[materials.grey]",
+            &format!("[render]\nshadows = \"{mode}\"\n\n[materials.grey]"),
+        );
+        let message = load(&text).unwrap_err().to_string();
+        assert!(message.starts_with("bad.toml:8:"), "{message}");
+        assert!(message.contains("render.shadows"), "{message}");
+        assert!(message.contains(words), "{message}");
+    }
+}
+
+#[test]
+fn a_mesh_that_cannot_be_welded_is_an_error_only_with_shadows() {
+    // Two corners 5e-7 apart in a mesh 1000 wide: a valid (thin) triangle
+    // that welding merges.
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    std::fs::write(
+        dir.join("sliver.obj"),
+        "v 0 0 0\nv 1000 0 0\nv 0 0.0000005 0\nf 1 2 3\n",
+    )
+    .unwrap();
+    let text = MINIMAL.replace(
+        "[[lights]]",
+        "[[objects]]\nname = \"sliver\"\ntype = \"mesh\"\nmaterial = \"grey\"\n\
+         file = \"sliver.obj\"\n\n[[lights]]",
+    );
+    let scene = load(&text).unwrap();
+    let settings = RenderSettings::for_scene(&scene);
+    match Renderer::new(&scene, &settings) {
+        Err(RenderError::Weld { mesh, error }) => {
+            let message = error.to_string();
+            assert!(message.starts_with(&format!("{mesh}: ")), "{message}");
+            assert!(message.contains("triangle 0"), "{message}");
+            assert!(message.contains("cannot be welded"), "{message}");
+        }
+        other => panic!("expected a weld error, got {:?}", other.map(|_| ())),
+    }
+    let none = RenderSettings {
+        shadows: ShadowMode::None,
+        ..settings
+    };
+    assert!(Renderer::new(&scene, &none).is_ok());
+}
