@@ -23,6 +23,9 @@ points, counter-clockwise seen from the front) or a region: a list of contours, 
 list of points, outer boundaries counter-clockwise and holes clockwise seen from the\n\
 front, e.g. [[[x,y,z],...],[[x,y,z],...]]. `method` is \"chebyshev\" (default), \"exact\",\n\
 \"points:K\" or \"mc:N\"; `tolerance` (Chebyshev only) defaults to 1e-6.\n\
+Optional \"occluders\":[[[x,y,z],[x,y,z],[x,y,z]],...]: triangles (either orientation)\n\
+between the point and the light; D and S are then over the part of the light they\n\
+leave visible (exact shadows).\n\
 Output, one line per query: {\"diffuse\":D,\"specular\":S} or {\"error\":\"line N: ...\"}.")]
 pub struct Args {}
 
@@ -39,6 +42,10 @@ struct Query {
     method: Option<String>,
     #[serde(default)]
     tolerance: Option<f64>,
+    /// Occluding triangles, either orientation: D and S are then over the
+    /// part of the light they leave visible (exact shadows).
+    #[serde(default)]
+    occluders: Option<Vec<[[f64; 3]; 3]>>,
 }
 
 /// The `"light"` field: one outline, or a region of several contours.
@@ -128,7 +135,16 @@ fn answer(line: &str, kernels: &mut Kernels) -> Result<serde_json::Value, String
     let kernel = kernels
         .get(query.exponent, method)
         .map_err(|e| e.to_string())?;
-    let shading = kernel.shade(&light, &point);
+    let shading = match &query.occluders {
+        None => kernel.shade(&light, &point),
+        Some(triangles) => {
+            let triangles: Vec<[DVec3; 3]> =
+                triangles.iter().map(|t| t.map(DVec3::from)).collect();
+            kernel
+                .shade_occluded(&light, &point, &triangles)
+                .map_err(|e| format!("occluders: {e}"))?
+        }
+    };
     Ok(json!({ "diffuse": shading.diffuse, "specular": shading.specular }))
 }
 

@@ -201,3 +201,63 @@ fn a_region_with_a_hole_is_the_outline_minus_the_hole() {
     assert!((value(0, "diffuse") - expected.diffuse).abs() < 1e-15);
     assert!((value(0, "specular") - expected.specular).abs() < 1e-15);
 }
+
+#[test]
+fn occluders_give_the_kernel_on_the_hand_built_visible_region() {
+    // The unit square light at height 2 over the square occluder
+    // [-0.1, 0.15]² at height 1 (two triangles, one reversed), seen from
+    // P = (0.05, -0.02, 0): the shadow is [-0.25, 0.25] × [-0.18, 0.32]
+    // (x' = 2x − p), so the visible region is the light with that hole.
+    let c = |x: f64, y: f64| format!("[{x},{y},1]");
+    let occluders = format!(
+        "[[{},{},{}],[{},{},{}]]",
+        c(-0.1, -0.1),
+        c(0.15, -0.1),
+        c(0.15, 0.15),
+        c(-0.1, -0.1),
+        c(-0.1, 0.15),
+        c(0.15, 0.15)
+    );
+    let line = format!(
+        r#"{{"point":[0.05,-0.02,0],"normal":[0.1,0,1],"view":[0.3,-0.2,1],"light":{LIGHT},"exponent":20,"method":"exact","occluders":{occluders}}}"#
+    );
+    let (ok, lines) = run(&(line + "\n"));
+    assert!(ok, "{lines:?}");
+    let at = |x: f64, y: f64| DVec3::new(x, y, 2.0);
+    let region = Region::new(vec![
+        vec![at(-0.5, -0.5), at(-0.5, 0.5), at(0.5, 0.5), at(0.5, -0.5)],
+        vec![at(-0.25, -0.18), at(0.25, -0.18), at(0.25, 0.32), at(-0.25, 0.32)],
+    ])
+    .unwrap();
+    let point = ShadingPoint::new(
+        DVec3::new(0.05, -0.02, 0.0),
+        DVec3::new(0.1, 0.0, 1.0),
+        DVec3::new(0.3, -0.2, 1.0),
+    )
+    .unwrap();
+    let want = Kernel::new(20.0, Method::Exact).unwrap().shade(&region, &point);
+    let got_d = lines[0]["diffuse"].as_f64().unwrap();
+    let got_s = lines[0]["specular"].as_f64().unwrap();
+    assert!((got_d - want.diffuse).abs() <= 1e-12, "{got_d} vs {}", want.diffuse);
+    assert!((got_s - want.specular).abs() <= 1e-12, "{got_s} vs {}", want.specular);
+}
+
+#[test]
+fn bad_occluders_are_errors_in_place() {
+    let good = query("[0,0,1]", 8.0, "exact");
+    let nan_like = good.replace(
+        r#""method":"exact""#,
+        r#""method":"exact","occluders":[[[0,0,1],[1,0,1],[0,1e999,1]]]"#,
+    );
+    let short = good.replace(
+        r#""method":"exact""#,
+        r#""method":"exact","occluders":[[[0,0,1],[1,0,1]]]"#,
+    );
+    let (ok, lines) = run(&format!("{good}\n{nan_like}\n{short}\n"));
+    assert!(!ok);
+    assert!(lines[0]["diffuse"].is_f64());
+    let second = lines[1]["error"].as_str().unwrap();
+    assert!(second.starts_with("line 2: "), "{second}");
+    let third = lines[2]["error"].as_str().unwrap();
+    assert!(third.starts_with("line 3: invalid query"), "{third}");
+}
