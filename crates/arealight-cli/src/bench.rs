@@ -16,6 +16,7 @@ mod plan;
 mod plot;
 mod report;
 mod run;
+mod shadows;
 mod speedup;
 
 use std::path::PathBuf;
@@ -66,6 +67,11 @@ pub struct Args {
     /// ... or longer than this many seconds, whichever is smaller.
     #[arg(long, default_value_t = plan::DEFAULT_MAX_ROW_SECONDS, allow_hyphen_values = true)]
     pub max_row_seconds: f64,
+    /// Run the shadow case instead: shadowed Fig. 9 with exact shadows
+    /// against rays:N and ratio:N at equal error (writes shadows.json and
+    /// shadows.md).
+    #[arg(long)]
+    pub shadows: bool,
 }
 
 impl Args {
@@ -152,6 +158,22 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     tempfile::tempfile_in(&args.out)
         .with_context(|| format!("cannot write in {}", args.out.display()))?;
+    if args.shadows {
+        let report = shadows::run(&plan).context("bench shadow case")?;
+        let markdown = shadows::markdown(&report);
+        report::say(&markdown);
+        let json = serde_json::to_string_pretty(&report).context("serialising the report")?;
+        write_atomic(
+            &args.out.join("shadows.json"),
+            format!("{json}\n").as_bytes(),
+        )?;
+        write_atomic(&args.out.join("shadows.md"), markdown.as_bytes())?;
+        report::say(&format!(
+            "Wrote shadows.json and shadows.md to {}",
+            args.out.display()
+        ));
+        return Ok(ExitCode::SUCCESS);
+    }
     plot::register_font()?;
     let load_average = std::fs::read_to_string("/proc/loadavg")
         .ok()

@@ -138,8 +138,7 @@ fn answer(line: &str, kernels: &mut Kernels) -> Result<serde_json::Value, String
     let shading = match &query.occluders {
         None => kernel.shade(&light, &point),
         Some(triangles) => {
-            let triangles: Vec<[DVec3; 3]> =
-                triangles.iter().map(|t| t.map(DVec3::from)).collect();
+            let triangles: Vec<[DVec3; 3]> = triangles.iter().map(|t| t.map(DVec3::from)).collect();
             kernel
                 .shade_occluded(&light, &point, &triangles)
                 .map_err(|e| format!("occluders: {e}"))?

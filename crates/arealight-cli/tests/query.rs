@@ -226,7 +226,12 @@ fn occluders_give_the_kernel_on_the_hand_built_visible_region() {
     let at = |x: f64, y: f64| DVec3::new(x, y, 2.0);
     let region = Region::new(vec![
         vec![at(-0.5, -0.5), at(-0.5, 0.5), at(0.5, 0.5), at(0.5, -0.5)],
-        vec![at(-0.25, -0.18), at(0.25, -0.18), at(0.25, 0.32), at(-0.25, 0.32)],
+        vec![
+            at(-0.25, -0.18),
+            at(0.25, -0.18),
+            at(0.25, 0.32),
+            at(-0.25, 0.32),
+        ],
     ])
     .unwrap();
     let point = ShadingPoint::new(
@@ -235,11 +240,21 @@ fn occluders_give_the_kernel_on_the_hand_built_visible_region() {
         DVec3::new(0.3, -0.2, 1.0),
     )
     .unwrap();
-    let want = Kernel::new(20.0, Method::Exact).unwrap().shade(&region, &point);
+    let want = Kernel::new(20.0, Method::Exact)
+        .unwrap()
+        .shade(&region, &point);
     let got_d = lines[0]["diffuse"].as_f64().unwrap();
     let got_s = lines[0]["specular"].as_f64().unwrap();
-    assert!((got_d - want.diffuse).abs() <= 1e-12, "{got_d} vs {}", want.diffuse);
-    assert!((got_s - want.specular).abs() <= 1e-12, "{got_s} vs {}", want.specular);
+    assert!(
+        (got_d - want.diffuse).abs() <= 1e-12,
+        "{got_d} vs {}",
+        want.diffuse
+    );
+    assert!(
+        (got_s - want.specular).abs() <= 1e-12,
+        "{got_s} vs {}",
+        want.specular
+    );
 }
 
 #[test]
