@@ -166,8 +166,8 @@ pub enum RenderError {
     Weld {
         /// The mesh's name.
         mesh: String,
-        /// Why.
-        error: GeometryError,
+        /// Why (boxed: errors stay small on the happy path).
+        error: Box<GeometryError>,
     },
     /// The thread pool could not be created.
     #[error("cannot start {threads} render threads: {reason}")]

@@ -35,6 +35,10 @@ pub struct Adjacency {
     pub neighbours: Vec<[Option<u32>; 3]>,
 }
 
+/// For each undirected edge (welded ids), the triangles and edge slots
+/// that use it.
+type EdgeUses = HashMap<(u32, u32), SmallVec<[(u32, usize); 2]>>;
+
 /// A triangle mesh with one material.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
@@ -133,7 +137,7 @@ impl Mesh {
             .fold(DVec3::NEG_INFINITY, DVec3::max);
         let tolerance = WELD_TOLERANCE * (hi - lo).length();
         let (ids, welded) = weld(&self.positions, tolerance);
-        let mut edges: HashMap<(u32, u32), SmallVec<[(u32, usize); 2]>> = HashMap::new();
+        let mut edges: EdgeUses = HashMap::new();
         for (t, triangle) in self.triangles.iter().enumerate() {
             let corner = triangle.map(|i| ids[i as usize]);
             for k in 0..3 {

@@ -180,7 +180,7 @@ impl ShadowCasters {
                 .adjacency(std::path::Path::new(&mesh.name))
                 .map_err(|error| RenderError::Weld {
                     mesh: mesh.name.clone(),
-                    error,
+                    error: Box::new(error),
                 })?;
             for (t, triangle) in mesh.triangles.iter().enumerate() {
                 casters.push(Caster {

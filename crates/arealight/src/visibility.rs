@@ -143,10 +143,14 @@ pub fn weld_triangles(triangles: &[[DVec3; 3]]) -> Result<Vec<Occluder>> {
     Ok(link_neighbours(triangles, &corner_ids))
 }
 
+/// For each undirected edge (welded ids), the triangles and edge slots
+/// that use it.
+type EdgeUses = HashMap<(u32, u32), SmallVec<[(u32, usize); 2]>>;
+
 /// Occluders from triangles with welded corner ids, linked across every
 /// edge that exactly two triangles share.
 fn link_neighbours(triangles: &[[DVec3; 3]], corner_ids: &[[u32; 3]]) -> Vec<Occluder> {
-    let mut edges: HashMap<(u32, u32), SmallVec<[(u32, usize); 2]>> = HashMap::new();
+    let mut edges: EdgeUses = HashMap::new();
     for (t, ids) in corner_ids.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (ids[k], ids[(k + 1) % 3]);
@@ -181,7 +185,7 @@ pub enum Visibility {
     /// Part of the light is hidden: what is left, from the exact boolean
     /// (outer contours counter-clockwise seen from the light's front,
     /// holes clockwise, on the light's plane).
-    Partial(Region),
+    Partial(Box<Region>),
 }
 
 impl Visibility {
@@ -355,11 +359,11 @@ pub fn visible_region_with_stats(
         .map(|c| 0.5 * newell_normal(c).dot(frame.n))
         .sum();
     // Nothing left, or only slivers whose rounding leaves no positive area.
-    if contours.is_empty() || !(area > 0.0) {
+    if contours.is_empty() || area.is_nan() || area <= 0.0 {
         return report(Visibility::Covered, stats);
     }
     report(
-        Visibility::Partial(Region::from_trusted(frame.n, contours)),
+        Visibility::Partial(Box::new(Region::from_trusted(frame.n, contours))),
         stats,
     )
 }
@@ -409,7 +413,7 @@ impl PlaneFrame {
         let o = *light.contours().next()?.first()?;
         let p = point.position();
         let height = (p - o).dot(n);
-        if !(height > 0.0) {
+        if height.is_nan() || height <= 0.0 {
             return None;
         }
         let (u, v) = orthonormal_basis(n);
@@ -625,7 +629,8 @@ impl Pyramid {
                 .length()
                 .max((b - frame.p).length())
                 .max((c - frame.p).length());
-            if !(facing.abs() > PLANE_THROUGH_APEX * reach * normal.length()) {
+            let edge_on = facing.abs() <= PLANE_THROUGH_APEX * reach * normal.length();
+            if edge_on || facing.is_nan() {
                 continue;
             }
             let front = frame
