@@ -439,7 +439,7 @@ impl<'s> Renderer<'s> {
                 if planes.is_empty() {
                     return (unshadowed(region), Reach::Unshadowed);
                 }
-                casters.candidates(&planes, receiver, &mut scratch.ids);
+                casters.candidates(&planes, point.position(), receiver, &mut scratch.ids);
                 if scratch.ids.is_empty() {
                     return (unshadowed(region), Reach::Unshadowed);
                 }

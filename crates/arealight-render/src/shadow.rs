@@ -25,7 +25,7 @@ use std::fmt;
 use std::str::FromStr;
 use std::time::Duration;
 
-use arealight::visibility::{HalfSpace, Occluder};
+use arealight::visibility::{seen_edge_on, HalfSpace, Occluder};
 use glam::{DVec3, UVec2, Vec3A};
 use obvhs::cwbvh::builder::build_cwbvh_from_tris;
 use obvhs::cwbvh::node::{extract_byte64, CwBvhNode};
@@ -246,8 +246,15 @@ impl ShadowCasters {
 
     /// Appends to `out` the ids of every triangle that may meet the convex
     /// volume `planes` (conservative: f32 boxes, padded planes), except
-    /// `skip`; sorted.
-    pub fn candidates(&self, planes: &[HalfSpace], skip: Option<u32>, out: &mut Vec<u32>) {
+    /// `skip` and the triangles seen edge-on from `apex` (the receiver's
+    /// flat neighbours, which hide nothing); sorted.
+    pub fn candidates(
+        &self,
+        planes: &[HalfSpace],
+        apex: DVec3,
+        skip: Option<u32>,
+        out: &mut Vec<u32>,
+    ) {
         out.clear();
         let Some(bvh) = &self.bvh else {
             return;
@@ -283,7 +290,10 @@ impl ShadowCasters {
                     .iter()
                     .any(|&(m, d)| m.dot(a) + d < 0.0 && m.dot(b) + d < 0.0 && m.dot(c) + d < 0.0);
                 let id = self.ids[primitive];
-                if !all_outside && Some(id) != skip {
+                if !all_outside
+                    && Some(id) != skip
+                    && !seen_edge_on(&self.casters[id as usize].corners, apex)
+                {
                     out.push(id);
                 }
             }

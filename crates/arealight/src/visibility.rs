@@ -265,6 +265,18 @@ pub struct VisibilityStats {
     pub boolean_edges: u32,
 }
 
+/// Whether the triangle's plane passes through `p` (within
+/// [`PLANE_THROUGH_APEX`] of its farthest corner's distance): seen from
+/// `p` it is a segment and hides nothing. True for non-finite input.
+pub fn seen_edge_on(triangle: &[DVec3; 3], p: DVec3) -> bool {
+    let [a, b, c] = *triangle;
+    let normal = (b - a).cross(c - a);
+    let facing = normal.dot(p - a);
+    let reach = (a - p).length().max((b - p).length()).max((c - p).length());
+    let edge_on = facing.abs() <= PLANE_THROUGH_APEX * reach * normal.length();
+    edge_on || facing.is_nan()
+}
+
 /// A half-space `normal·x + offset ≥ 0` (unit normal).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HalfSpace {
@@ -625,12 +637,7 @@ impl Pyramid {
             // n_t·(P − a) > 0; so does its projection about the light's n.
             let normal = (b - a).cross(c - a);
             let facing = normal.dot(frame.p - a);
-            let reach = (a - frame.p)
-                .length()
-                .max((b - frame.p).length())
-                .max((c - frame.p).length());
-            let edge_on = facing.abs() <= PLANE_THROUGH_APEX * reach * normal.length();
-            if edge_on || facing.is_nan() {
+            if seen_edge_on(&occluder.vertices, frame.p) {
                 continue;
             }
             let front = frame
