@@ -28,6 +28,9 @@ front, e.g. [[[x,y,z],...],[[x,y,z],...]]. `method` is \"chebyshev\" (default), 
 `light` may also be a shape with a scene file's keys: {\"type\":\"sphere\",\"center\":[0,0,2],\n  \
 \"radius\":0.3,\"tolerance\":1e-6}, \"disk\" (center, normal, radius), \"cylinder\" (p0, p1,\n  \
 radius, caps) or \"box\" (min, max); curved shapes take `tolerance` or `segments`.\n\
+Optional \"occluders\":[[[x,y,z],[x,y,z],[x,y,z]],...]: triangles (either orientation)\n\
+between the point and the light; D and S are then over the part of the light they\n\
+leave visible (exact shadows). Shape lights take no occluders.\n\
 Output, one line per query: {\"diffuse\":D,\"specular\":S} or {\"error\":\"line N: ...\"}.")]
 pub struct Args {}
 
@@ -44,6 +47,10 @@ struct Query {
     method: Option<String>,
     #[serde(default)]
     tolerance: Option<f64>,
+    /// Occluding triangles, either orientation: D and S are then over the
+    /// part of the light they leave visible (exact shadows).
+    #[serde(default)]
+    occluders: Option<Vec<[[f64; 3]; 3]>>,
 }
 
 /// The `"light"` field: one outline, or a region of several contours.
@@ -137,7 +144,15 @@ fn answer(line: &str, kernels: &mut Kernels) -> Result<serde_json::Value, String
     let kernel = kernels
         .get(query.exponent, method)
         .map_err(|e| e.to_string())?;
-    let shading = kernel.shade(&light, &point);
+    let shading = match &query.occluders {
+        None => kernel.shade(&light, &point),
+        Some(triangles) => {
+            let triangles: Vec<[DVec3; 3]> = triangles.iter().map(|t| t.map(DVec3::from)).collect();
+            kernel
+                .shade_occluded(&light, &point, &triangles)
+                .map_err(|e| format!("occluders: {e}"))?
+        }
+    };
     Ok(json!({ "diffuse": shading.diffuse, "specular": shading.specular }))
 }
 

@@ -66,6 +66,7 @@ pub mod primitives;
 pub mod render;
 pub mod sampling;
 pub mod scene;
+pub mod shadow;
 pub mod shape_light;
 pub mod source;
 pub mod watertight;
@@ -88,4 +89,5 @@ pub use render::{
     SurfacePoint, Visible,
 };
 pub use scene::Scene;
+pub use shadow::ShadowMode;
 pub use shape_light::ShapeLamp;

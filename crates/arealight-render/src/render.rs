@@ -11,15 +11,21 @@
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
-use arealight::{Kernel, Method, Shading, ShadingPoint};
+use arealight::{
+    shade_with_visibility, shadow_pyramid, visible_region, Kernel, Method, Shading, ShadingPoint,
+    Visibility,
+};
 use glam::{DVec3, Vec3A};
 use rayon::prelude::*;
 
 use crate::accel::{Accel, Hit, Surface};
 use crate::camera::Resolution;
 use crate::error::RenderError;
+use crate::light::Light;
+use crate::material::Material;
 use crate::sampling::PixelPattern;
 use crate::scene::Scene;
+use crate::shadow::{ShadowCasters, ShadowMode};
 
 /// Largest accepted samples per pixel.
 pub const MAX_SPP: u32 = 4096;
@@ -40,6 +46,8 @@ pub struct RenderSettings {
     pub method: Method,
     /// Exposure in stops, applied when writing 8-bit images.
     pub exposure: f64,
+    /// How shadows are computed.
+    pub shadows: ShadowMode,
 }
 
 impl RenderSettings {
@@ -52,6 +60,7 @@ impl RenderSettings {
             threads: 0,
             method: Method::default(),
             exposure: scene.defaults.exposure.unwrap_or(0.0),
+            shadows: scene.defaults.shadows.unwrap_or_default(),
         }
     }
 
@@ -110,6 +119,8 @@ pub struct SurfacePoint {
     pub mesh: usize,
     /// Index into [`Scene::materials`].
     pub material: usize,
+    /// Index of the triangle in its mesh (it does not shadow the point).
+    pub triangle: usize,
 }
 
 /// What a camera ray sees first.
@@ -168,6 +179,11 @@ pub struct RenderStats {
     pub shading_points: u64,
     /// Kernel evaluations (shading points × lights).
     pub evaluations: u64,
+    /// Exact shadows: point–light pairs whose visible part needed the
+    /// boolean (the light partly hidden).
+    pub booleans: u64,
+    /// Exact shadows: point–light pairs with the light wholly hidden.
+    pub covered: u64,
 }
 
 /// An image and the counts that produced it.
@@ -207,6 +223,30 @@ pub struct Renderer<'s> {
     /// For each material, its kernel in `kernels` (`None` when `k_s = 0`
     /// and the method is analytic).
     material_kernel: Vec<Option<usize>>,
+    /// Occluders, when the shadow mode needs them.
+    casters: Option<ShadowCasters>,
+}
+
+/// How one light reached one point, for the counts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Reach {
+    /// Wholly, or not measured.
+    Unshadowed,
+    /// Partly hidden: the boolean ran.
+    Partial,
+    /// Wholly hidden.
+    Covered,
+}
+
+/// Per-thread buffers of the exact-shadow query.
+#[derive(Default)]
+struct Scratch {
+    ids: Vec<u32>,
+    occluders: Vec<arealight::Occluder>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::default();
 }
 
 /// Renders `scene`; `progress` is called after every row, from any thread.
@@ -256,6 +296,10 @@ impl<'s> Renderer<'s> {
             accel: Accel::build(scene),
             kernels,
             material_kernel,
+            casters: match settings.shadows.casts() {
+                true => Some(ShadowCasters::build(scene)?),
+                false => None,
+            },
         })
     }
 
@@ -324,6 +368,7 @@ impl<'s> Renderer<'s> {
                     geometric_normal: geometric,
                     mesh: mesh as usize,
                     material: m.material,
+                    triangle: triangle as usize,
                 })
             }
         }
@@ -332,6 +377,11 @@ impl<'s> Renderer<'s> {
     /// Radiance toward the camera from `point`: Σ over lights of
     /// `L (k_d R_d D + k_s R_s S)` (Tanaka–Takahashi 1991, eq. 9–11).
     pub fn shade(&self, point: &SurfacePoint) -> Radiance {
+        self.shade_counted(point, &mut RenderStats::default())
+    }
+
+    /// [`Renderer::shade`], counting the exact-shadow cases in `stats`.
+    fn shade_counted(&self, point: &SurfacePoint, stats: &mut RenderStats) -> Radiance {
         let material = &self.scene.materials[point.material];
         let kernel = self.material_kernel[point.material].map(|k| &self.kernels[k]);
         let view = self.scene.camera.position() - point.position;
@@ -339,15 +389,18 @@ impl<'s> Renderer<'s> {
             log::debug!("unshadeable point {:?}", point.position);
             return Radiance::default();
         };
+        let receiver = self
+            .casters
+            .as_ref()
+            .map(|c| c.id(point.mesh, point.triangle));
         let mut radiance = Radiance::default();
         for light in &self.scene.lights {
-            let s = match kernel {
-                Some(kernel) => kernel.shade(&light.polygon, &shading_point),
-                None => Shading {
-                    diffuse: arealight::diffuse(&light.polygon, &shading_point),
-                    specular: 0.0,
-                },
-            };
+            let (s, reach) = self.light_shading(kernel, material, light, &shading_point, receiver);
+            match reach {
+                Reach::Unshadowed => {}
+                Reach::Partial => stats.booleans += 1,
+                Reach::Covered => stats.covered += 1,
+            }
             radiance.diffuse += light.radiance * (material.kd * s.diffuse) * material.diffuse;
             radiance.specular += light.radiance * (material.ks * s.specular) * material.specular;
         }
@@ -398,7 +451,107 @@ impl<'s> Renderer<'s> {
                 stats.shading_points += 1;
                 stats.evaluations +=
                     (self.scene.lights.len() + self.scene.shape_lights.len()) as u64;
-                self.shade(&point)
+                self.shade_counted(&point, stats)
+            }
+        }
+    }
+
+    /// D and S of light `light` (an index into [`Scene::lights`]) at
+    /// `point`, with the settings' shadow mode and method; `None` when the
+    /// point cannot be shaded (a zero normal).
+    pub fn light_factors(&self, point: &SurfacePoint, light: usize) -> Option<Shading> {
+        let material = &self.scene.materials[point.material];
+        let kernel = self.material_kernel[point.material].map(|k| &self.kernels[k]);
+        let view = self.scene.camera.position() - point.position;
+        let shading_point = ShadingPoint::new(point.position, point.normal, view).ok()?;
+        let receiver = self
+            .casters
+            .as_ref()
+            .map(|c| c.id(point.mesh, point.triangle));
+        let light = &self.scene.lights[light];
+        Some(
+            self.light_shading(kernel, material, light, &shading_point, receiver)
+                .0,
+        )
+    }
+
+    /// D and S of one light at one point, with the scene's shadow mode.
+    fn light_shading(
+        &self,
+        kernel: Option<&Kernel>,
+        material: &Material,
+        light: &Light,
+        point: &ShadingPoint,
+        receiver: Option<u32>,
+    ) -> (Shading, Reach) {
+        let unshadowed = |region: &arealight::Region| match kernel {
+            Some(kernel) => kernel.shade(region, point),
+            None => Shading {
+                diffuse: arealight::diffuse(region, point),
+                specular: 0.0,
+            },
+        };
+        let region = light.polygon.region();
+        let Some(casters) = &self.casters else {
+            return (unshadowed(region), Reach::Unshadowed);
+        };
+        match self.settings.shadows {
+            ShadowMode::None => (unshadowed(region), Reach::Unshadowed),
+            ShadowMode::Exact => SCRATCH.with(|scratch| {
+                let scratch = &mut *scratch.borrow_mut();
+                let planes = shadow_pyramid(region, point);
+                if planes.is_empty() {
+                    return (unshadowed(region), Reach::Unshadowed);
+                }
+                casters.candidates(&planes, point.position(), receiver, &mut scratch.ids);
+                if scratch.ids.is_empty() {
+                    return (unshadowed(region), Reach::Unshadowed);
+                }
+                casters.occluders(&scratch.ids, &mut scratch.occluders);
+                match visible_region(region, point, &scratch.occluders) {
+                    Ok(Visibility::Unoccluded) => (unshadowed(region), Reach::Unshadowed),
+                    Ok(Visibility::Covered) => (Shading::default(), Reach::Covered),
+                    Ok(Visibility::Partial(visible)) => (unshadowed(&visible), Reach::Partial),
+                    Err(error) => {
+                        // Scene triangles are validated finite and linked
+                        // within the list: this cannot happen.
+                        log::error!("shadow query failed: {error}");
+                        (unshadowed(region), Reach::Unshadowed)
+                    }
+                }
+            }),
+            ShadowMode::Rays { samples, seed } | ShadowMode::Ratio { samples, seed } => {
+                let p = point.position();
+                let d_p = region.signed_distance(p);
+                let n_l = region.normal();
+                let sampled =
+                    shade_with_visibility(region, point, material.exponent, samples, seed, |u| {
+                        // Distance along u to the light's plane.
+                        let distance = d_p / -n_l.dot(u);
+                        !casters.occluded(p, u, distance, receiver)
+                    });
+                let shading = match self.settings.shadows {
+                    ShadowMode::Ratio { .. } => {
+                        // Heitz, Hill & McGuire 2018: the exact unshadowed
+                        // factor times the sampled visible fraction of it.
+                        let exact = unshadowed(region);
+                        let ratio = |shadowed: f64, all: f64| {
+                            if all > 0.0 {
+                                shadowed / all
+                            } else {
+                                0.0
+                            }
+                        };
+                        Shading {
+                            diffuse: exact.diffuse
+                                * ratio(sampled.shadowed.diffuse, sampled.unshadowed.diffuse),
+                            specular: exact.specular
+                                * ratio(sampled.shadowed.specular, sampled.unshadowed.specular),
+                        }
+                    }
+                    _ => sampled.shadowed,
+                };
+                (shading, Reach::Unshadowed)
             }
         }
     }
@@ -501,6 +654,8 @@ impl<'s> Renderer<'s> {
         let rays = AtomicU64::new(0);
         let points = AtomicU64::new(0);
         let evaluations = AtomicU64::new(0);
+        let booleans = AtomicU64::new(0);
+        let covered = AtomicU64::new(0);
         let rows: Vec<Vec<T>> = (0..height)
             .into_par_iter()
             .map(|y| {
@@ -511,12 +666,16 @@ impl<'s> Renderer<'s> {
                         row_stats.rays += stats.rays;
                         row_stats.shading_points += stats.shading_points;
                         row_stats.evaluations += stats.evaluations;
+                        row_stats.booleans += stats.booleans;
+                        row_stats.covered += stats.covered;
                         value
                     })
                     .collect();
                 rays.fetch_add(row_stats.rays, Ordering::Relaxed);
                 points.fetch_add(row_stats.shading_points, Ordering::Relaxed);
                 evaluations.fetch_add(row_stats.evaluations, Ordering::Relaxed);
+                booleans.fetch_add(row_stats.booleans, Ordering::Relaxed);
+                covered.fetch_add(row_stats.covered, Ordering::Relaxed);
                 let rows_done = done.fetch_add(1, Ordering::Relaxed) + 1;
                 progress(Progress {
                     rows_done,
@@ -529,6 +688,8 @@ impl<'s> Renderer<'s> {
             rays: rays.into_inner(),
             shading_points: points.into_inner(),
             evaluations: evaluations.into_inner(),
+            booleans: booleans.into_inner(),
+            covered: covered.into_inner(),
         };
         (rows, stats)
     }

@@ -5,8 +5,8 @@
 use std::path::Path;
 
 use arealight::{Kernel, Method, ShadingPoint};
-use arealight_render::render::{Renderer, Visible};
-use arealight_render::{RenderSettings, Scene, SceneError};
+use arealight_render::render::{render, Renderer, Visible};
+use arealight_render::{RenderSettings, Scene, SceneError, ShadowMode};
 
 /// The shared minimal scene (a grey floor under one square light).
 const GOOD: &str = include_str!("data/minimal.toml");
@@ -158,4 +158,44 @@ fn a_disk_seen_from_behind_shows_nothing() {
         }
     }
     assert!(hits > 10);
+}
+
+#[test]
+fn shape_lights_are_unshadowed_while_polygon_lights_are_shadowed() {
+    // A small quad between the floor and the light. The plane of the region
+    // a shape light shows a point is only a proxy for the source, so the
+    // renderer shades shape lights unshadowed in every shadow mode; the
+    // same occluder under the polygon light does cast a shadow, so the
+    // comparison below could fail.
+    const OCCLUDER: &str = "[[objects]]\ntype = \"quad\"\nmaterial = \"grey\"\n\
+origin = [-0.2, 0.6, 0.2]\nedge_u = [0.4, 0.0, 0.0]\nedge_v = [0.0, 0.0, -0.4]\n\n";
+    let with_occluder = |light: &str| {
+        let at = GOOD.find("[[lights]]").unwrap();
+        format!("{}{OCCLUDER}[[lights]]\n{light}\n", &GOOD[..at])
+    };
+    let quad = &GOOD[GOOD.find("[[lights]]").unwrap() + "[[lights]]\n".len()..];
+    let images = |text: &str| {
+        let scene = load(text).unwrap();
+        let settings = RenderSettings::for_scene(&scene);
+        assert_eq!(settings.shadows, ShadowMode::Exact);
+        let unshadowed = RenderSettings {
+            shadows: ShadowMode::None,
+            ..settings
+        };
+        let exact = render(&scene, &settings, &|_| {}).unwrap();
+        let none = render(&scene, &unshadowed, &|_| {}).unwrap();
+        (exact, none)
+    };
+    let (exact, none) = images(&with_occluder(SPHERE));
+    assert_eq!(exact.image.radiance, none.image.radiance);
+    assert_eq!(exact.stats.booleans + exact.stats.covered, 0);
+    let (exact, none) = images(&with_occluder(quad));
+    let darker = exact
+        .image
+        .radiance
+        .iter()
+        .zip(&none.image.radiance)
+        .filter(|(a, b)| a[1] < 0.9 * b[1])
+        .count();
+    assert!(darker > 0, "the occluder shadows the polygon light");
 }

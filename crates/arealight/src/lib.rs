@@ -93,6 +93,7 @@ mod simplicity;
 mod specular;
 mod spherical;
 mod triangulate;
+mod visibility;
 
 pub use error::{Error, Result};
 pub use frame::ShadingPoint;
@@ -100,6 +101,7 @@ pub use kernel::{diffuse, shade, Kernel};
 pub use light::PolygonLight;
 pub use lobe::{Coordinates, TableReport};
 pub use method::{Method, DEFAULT_SEED, DEFAULT_TOLERANCE, MAX_EXPONENT};
+pub use montecarlo::{shade_with_visibility, SampledShading};
 pub use region::Region;
 pub use sampling::{
     sample_spherical_triangle, spherical_triangle_pdf, SphericalSample, SphericalTriangle,
@@ -111,6 +113,11 @@ pub use shape::{
     MIN_ADAPTIVE_SEGMENTS, MIN_SEGMENTS, MIN_SHAPE_TOLERANCE, SPHERE_NEAR_SURFACE,
 };
 pub use triangulate::Triangle;
+pub use visibility::{
+    diffuse_visibility, seen_edge_on, shadow_pyramid, visible_region, visible_region_with_stats,
+    weld_triangles, HalfSpace, Occluder, Visibility, VisibilityReport, VisibilityStats,
+    COVER_TOLERANCE, NEAR_APEX, ON_LIGHT_PLANE, PLANE_THROUGH_APEX,
+};
 
 pub use glam::DVec3;
 

@@ -26,6 +26,9 @@ struct ShapeQuery {
     method: Option<String>,
     #[serde(default)]
     tolerance: Option<f64>,
+    /// Refused with a clear error: shape lights are not shadowed.
+    #[serde(default)]
+    occluders: Option<serde_json::Value>,
 }
 
 /// The shape light's keys, as in a scene file's `[[lights]]`.
@@ -57,6 +60,16 @@ pub(super) fn is_shape(line: &str) -> bool {
 pub(super) fn answer(line: &str, kernels: &mut Kernels) -> Result<serde_json::Value, String> {
     let query: ShapeQuery =
         serde_json::from_str(line).map_err(|e| format!("invalid query: {e}"))?;
+    if query.occluders.is_some() {
+        // The plane of the region a shape light shows a point is only a
+        // proxy for the curved or solid source: clipping it by occluders
+        // would not give the shadow of the shape itself.
+        return Err(
+            "occluders: shape lights are not shadowed; occluders apply to polygon \
+lights only"
+                .to_string(),
+        );
+    }
     let light = shape(&query.light).map_err(|e| format!("light ({}): {e}", query.light.kind))?;
     // The kernel's tolerance; the shape's is inside `light`.
     let method = super::method_from(query.method.as_deref(), query.tolerance)?;

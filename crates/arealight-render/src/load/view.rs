@@ -14,6 +14,9 @@ pub struct SceneDefaults {
     pub spp: Option<u32>,
     /// Exposure in stops for 8-bit output.
     pub exposure: Option<f64>,
+    /// How shadows are computed (`[render] shadows`); files that do not say
+    /// get [`ShadowMode::Exact`](crate::ShadowMode::Exact).
+    pub shadows: Option<crate::shadow::ShadowMode>,
 }
 
 impl Loader<'_> {
@@ -64,9 +67,18 @@ impl Loader<'_> {
                 ));
             }
         }
+        let shadows = match &render.shadows {
+            Some(text) => Some(
+                text.get_ref()
+                    .parse::<crate::shadow::ShadowMode>()
+                    .map_err(|reason| self.invalid(text.span(), "render.shadows", reason))?,
+            ),
+            None => None,
+        };
         Ok(SceneDefaults {
             spp: render.spp.as_ref().map(|s| *s.get_ref()),
             exposure: render.exposure.as_ref().map(|e| *e.get_ref()),
+            shadows,
         })
     }
 }
