@@ -11,8 +11,7 @@
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
-use arealight::visibility::{self, Visibility};
-use arealight::{montecarlo, Kernel, Method, Shading, ShadingPoint};
+use arealight::{Kernel, Method, Shading, ShadingPoint, Visibility};
 use glam::{DVec3, Vec3A};
 use rayon::prelude::*;
 
@@ -435,7 +434,7 @@ impl<'s> Renderer<'s> {
             ShadowMode::None => (unshadowed(region), Reach::Unshadowed),
             ShadowMode::Exact => SCRATCH.with(|scratch| {
                 let scratch = &mut *scratch.borrow_mut();
-                let planes = visibility::shadow_pyramid(region, point);
+                let planes = arealight::shadow_pyramid(region, point);
                 if planes.is_empty() {
                     return (unshadowed(region), Reach::Unshadowed);
                 }
@@ -444,7 +443,7 @@ impl<'s> Renderer<'s> {
                     return (unshadowed(region), Reach::Unshadowed);
                 }
                 casters.occluders(&scratch.ids, &mut scratch.occluders);
-                match visibility::visible_region(region, point, &scratch.occluders) {
+                match arealight::visible_region(region, point, &scratch.occluders) {
                     Ok(Visibility::Unoccluded) => (unshadowed(region), Reach::Unshadowed),
                     Ok(Visibility::Covered) => (Shading::default(), Reach::Covered),
                     Ok(Visibility::Partial(visible)) => (unshadowed(&visible), Reach::Partial),
@@ -460,7 +459,7 @@ impl<'s> Renderer<'s> {
                 let p = point.position();
                 let d_p = region.signed_distance(p);
                 let n_l = region.normal();
-                let sampled = montecarlo::shade_with_visibility(
+                let sampled = arealight::shade_with_visibility(
                     region,
                     point,
                     material.exponent,

@@ -1,7 +1,7 @@
 //! Shadows: which part of each light a shading point sees.
 //!
 //! * [`ShadowMode::Exact`]: the visible part of the light, by the kernel's
-//!   exact visibility step ([`arealight::visibility`]): candidate occluders
+//!   exact visibility step ([`arealight::visible_region`]): candidate occluders
 //!   from a BVH query against the shadow pyramid, clipped, projected and
 //!   subtracted from the light by an exact boolean; D and S over what is
 //!   left. No noise.
@@ -25,7 +25,7 @@ use std::fmt;
 use std::str::FromStr;
 use std::time::Duration;
 
-use arealight::visibility::{seen_edge_on, HalfSpace, Occluder};
+use arealight::{seen_edge_on, HalfSpace, Occluder};
 use glam::{DVec3, UVec2, Vec3A};
 use obvhs::cwbvh::builder::build_cwbvh_from_tris;
 use obvhs::cwbvh::node::{extract_byte64, CwBvhNode};
