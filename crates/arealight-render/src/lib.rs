@@ -11,6 +11,8 @@
 //! * [`render()`]: primary visibility through an `obvhs` BVH with a watertight
 //!   triangle test, a fixed stratified sub-pixel pattern, and the kernel at
 //!   every hit;
+//! * [`ShadowMode`]: exact soft shadows (the visible part of each light,
+//!   [`shadow`]), none, or the shadow-ray and ratio-estimator baselines;
 //! * [`write_png`] / [`write_exr`]: atomic image output;
 //! * [`paper`]: the paper's figures as built-in scenes.
 //!

@@ -4,10 +4,11 @@
 //! ([`crate::sampling`]); at a surface hit the radiance toward the camera is
 //! `Σ_lights L · (k_d R_d D + k_s R_s S)` (Tanaka–Takahashi 1991, eq. 9–11)
 //! with D and S from [`arealight::Kernel`]; a hit on a light's front face
-//! shows its radiance. The model has no shadows (§4.6 leaves them to
-//! future work), so no other rays are cast. Each pixel is computed on its
-//! own and sums in a fixed order, so the image does not depend on the
-//! number of threads.
+//! shows its radiance. The paper's model has no shadows (§4.6 leaves them
+//! to future work); [`RenderSettings::shadows`] adds them
+//! ([`crate::shadow`]): exact (D and S over the visible part of each light),
+//! or shadow-ray baselines. Each pixel is computed on its own and sums in a
+//! fixed order, so the image does not depend on the number of threads.
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 

@@ -210,7 +210,8 @@ pub struct SampledShading {
     pub shadowed: Shading,
 }
 
-/// The estimator of [`shade`] with a visibility test per sample: `visible`
+/// The Monte Carlo estimator of `mc:N` (stratified solid-angle samples,
+/// Arvo 1995) with a visibility test per sample: `visible`
 /// gets each sampled unit direction from P toward the light and says
 /// whether a shadow ray reaches the light. It is called only where the
 /// integrand is non-zero. The shadowed estimate is the usual shadow-ray
