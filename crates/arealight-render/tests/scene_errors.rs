@@ -133,7 +133,6 @@ fn non_planar_lights_are_rejected() {
 const BOW_TIE: &str = "[[0.0, 2.0, 0.0], [2.0, 2.0, 1.0], [2.0, 2.0, 0.0], [0.0, 2.0, 2.0]]";
 
 #[test]
-#[ignore = "needs PolygonLight's simplicity check, added on the kernel's side of this change"]
 fn self_intersecting_lights_and_polygons_are_rejected() {
     // A light: the scene error names the file, line and field, and the
     // kernel's error the crossing.
