@@ -134,3 +134,29 @@ fn bad_shapes_name_the_field() {
         );
     }
 }
+
+#[test]
+fn occluders_with_a_shape_light_are_refused_by_name() {
+    // Shape lights are not shadowed (the plane of the region a point sees
+    // is only a proxy for the source): occluders are an error there, while
+    // the same line with a polygon light is answered.
+    let occluders = r#""occluders":[[[-0.1,-0.1,1],[0.1,-0.1,1],[0,0.1,1]]]"#;
+    let sphere = format!(
+        r#"{{"point":[0,0,0],"normal":[0,0,1],"view":[0,0,1],"light":{{"type":"sphere","center":[0,0,2],"radius":0.3}},"exponent":10,{occluders}}}"#
+    );
+    let square = format!(
+        r#"{{"point":[0,0,0],"normal":[0,0,1],"view":[0,0,1],"light":[[-1,-1,2],[-1,1,2],[1,1,2],[1,-1,2]],"exponent":10,{occluders}}}"#
+    );
+    let (ok, lines) = run(&format!("{sphere}\n{square}\n"));
+    assert!(!ok);
+    let error = lines[0]["error"].as_str().expect("an error line");
+    assert!(
+        error.starts_with("line 1:") && error.contains("occluders") && error.contains("shape"),
+        "{error}"
+    );
+    assert!(
+        lines[1]["diffuse"].as_f64().is_some_and(|d| d > 0.0),
+        "{}",
+        lines[1]
+    );
+}
