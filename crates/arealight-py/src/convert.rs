@@ -1,0 +1,241 @@
+//! Array-likes to the kernel's f64 vectors: dtype and shape checks that
+//! name the argument, numpy broadcasting of the leading dimensions, and
+//! read access by flat point index.
+
+use arealight::{DVec3, PolygonLight};
+use numpy::ndarray::{ArrayViewD, IxDyn};
+use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyAnyMethods;
+
+/// A float32 or float64 array, borrowed read-only from Python.
+pub enum Readonly<'py> {
+    /// Single precision, widened to f64 exactly on read.
+    F32(PyReadonlyArrayDyn<'py, f32>),
+    /// Double precision, read as is.
+    F64(PyReadonlyArrayDyn<'py, f64>),
+}
+
+impl<'py> Readonly<'py> {
+    /// Borrows `obj` as a float32 or float64 array. Arrays of those dtypes
+    /// are used in place (any strides); anything else goes through
+    /// `numpy.asarray`, and integer values are converted to float64
+    /// (exactly, up to 2^53). Other dtypes are a `ValueError` naming `name`.
+    pub fn new(py: Python<'py>, name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Self> {
+        if let Ok(array) = obj.cast::<PyArrayDyn<f64>>() {
+            return Ok(Self::F64(array.try_readonly()?));
+        }
+        if let Ok(array) = obj.cast::<PyArrayDyn<f32>>() {
+            return Ok(Self::F32(array.try_readonly()?));
+        }
+        let numpy = py.import("numpy")?;
+        let array = numpy
+            .getattr("asarray")?
+            .call1((obj,))
+            .map_err(|e| PyValueError::new_err(format!("{name}: not an array of numbers: {e}")))?;
+        if let Ok(array) = array.cast::<PyArrayDyn<f64>>() {
+            return Ok(Self::F64(array.try_readonly()?));
+        }
+        if let Ok(array) = array.cast::<PyArrayDyn<f32>>() {
+            return Ok(Self::F32(array.try_readonly()?));
+        }
+        let dtype = array.getattr("dtype")?;
+        let kind: String = dtype.getattr("kind")?.extract()?;
+        if kind == "i" || kind == "u" {
+            let converted = array.call_method1("astype", (numpy.getattr("float64")?,))?;
+            let converted = converted.cast_into::<PyArrayDyn<f64>>()?;
+            return Ok(Self::F64(converted.try_readonly()?));
+        }
+        let shape: Vec<usize> = array.getattr("shape")?.extract()?;
+        Err(PyValueError::new_err(format!(
+            "{name}: expected float32 or float64 values, got dtype {} (shape {})",
+            dtype.str()?,
+            shape_text(&shape)
+        )))
+    }
+
+    /// The array's shape.
+    pub fn shape(&self) -> &[usize] {
+        match self {
+            Self::F32(a) => a.shape(),
+            Self::F64(a) => a.shape(),
+        }
+    }
+
+    /// Checks that the last axis has length 3 and returns the leading shape.
+    pub fn leading_shape(&self, name: &str) -> PyResult<&[usize]> {
+        match self.shape().split_last() {
+            Some((3, leading)) => Ok(leading),
+            _ => Err(PyValueError::new_err(format!(
+                "{name}: expected an array of shape (..., 3), got shape {}",
+                shape_text(self.shape())
+            ))),
+        }
+    }
+}
+
+/// One argument's vectors, ready for reading by flat index over the
+/// broadcast shape (C order).
+pub enum Vectors<'a> {
+    /// A C-contiguous float64 array of the full broadcast shape.
+    Flat64(&'a [f64]),
+    /// A C-contiguous float32 array of the full broadcast shape.
+    Flat32(&'a [f32]),
+    /// One vector for every point.
+    Single(DVec3),
+    /// Anything else (strided or broadcast), gathered in C order.
+    Gathered(Vec<DVec3>),
+}
+
+impl<'a> Vectors<'a> {
+    /// Prepares `array` (leading shape `leading`, last axis 3) for reading
+    /// over the broadcast leading shape `shape`.
+    pub fn new(array: &'a Readonly<'_>, leading: &[usize], shape: &[usize]) -> Self {
+        let count: usize = shape.iter().product();
+        let full: Vec<usize> = shape.iter().copied().chain([3]).collect();
+        if leading.iter().product::<usize>() == 1 && count > 0 {
+            let first = |v: &[f64]| DVec3::new(v[0], v[1], v[2]);
+            return match array {
+                Readonly::F64(a) => {
+                    Self::Single(first(&a.as_array().iter().copied().collect::<Vec<_>>()))
+                }
+                Readonly::F32(a) => Self::Single(first(
+                    &a.as_array()
+                        .iter()
+                        .map(|&x| f64::from(x))
+                        .collect::<Vec<_>>(),
+                )),
+            };
+        }
+        if leading == shape {
+            match array {
+                Readonly::F64(a) => {
+                    if let Ok(slice) = a.as_slice() {
+                        return Self::Flat64(slice);
+                    }
+                }
+                Readonly::F32(a) => {
+                    if let Ok(slice) = a.as_slice() {
+                        return Self::Flat32(slice);
+                    }
+                }
+            }
+        }
+        match array {
+            Readonly::F64(a) => Self::Gathered(gather(a.as_array(), &full, |x| x)),
+            Readonly::F32(a) => Self::Gathered(gather(a.as_array(), &full, f64::from)),
+        }
+    }
+
+    /// The vector of point `i` (flat index over the broadcast shape).
+    #[inline]
+    pub fn get(&self, i: usize) -> DVec3 {
+        match self {
+            Self::Flat64(s) => DVec3::new(s[3 * i], s[3 * i + 1], s[3 * i + 2]),
+            Self::Flat32(s) => DVec3::new(
+                f64::from(s[3 * i]),
+                f64::from(s[3 * i + 1]),
+                f64::from(s[3 * i + 2]),
+            ),
+            Self::Single(v) => *v,
+            Self::Gathered(v) => v[i],
+        }
+    }
+}
+
+/// The vectors of `view` broadcast to `full` (leading shape and 3), in C
+/// order. The caller has checked that the shapes broadcast.
+fn gather<T: Copy>(
+    view: ArrayViewD<'_, T>,
+    full: &[usize],
+    widen: impl Fn(T) -> f64,
+) -> Vec<DVec3> {
+    let Some(broadcast) = view.broadcast(IxDyn(full)) else {
+        debug_assert!(false, "shapes were checked to broadcast");
+        return Vec::new();
+    };
+    let values: Vec<f64> = broadcast.iter().map(|&x| widen(x)).collect();
+    values
+        .chunks_exact(3)
+        .map(|c| DVec3::new(c[0], c[1], c[2]))
+        .collect()
+}
+
+/// The numpy broadcast of the leading shapes `shapes` (each named for
+/// the error), or a `ValueError` listing them all.
+pub fn broadcast_shape(shapes: &[(&str, &[usize])]) -> PyResult<Vec<usize>> {
+    let ndim = shapes.iter().map(|(_, s)| s.len()).max().unwrap_or(0);
+    let mut result = vec![1usize; ndim];
+    for (axis, size) in result.iter_mut().enumerate() {
+        // Axis `axis` of the result, aligned from the right.
+        let mut chosen: Option<usize> = None;
+        for (_, shape) in shapes {
+            let Some(offset) = (axis + shape.len()).checked_sub(ndim) else {
+                continue;
+            };
+            let n = shape[offset];
+            if n == 1 {
+                continue;
+            }
+            match chosen {
+                None => chosen = Some(n),
+                Some(m) if m == n => {}
+                Some(_) => {
+                    let listed: Vec<String> = shapes
+                        .iter()
+                        .map(|(name, s)| {
+                            let with3: Vec<usize> = s.iter().copied().chain([3]).collect();
+                            format!("{name} {}", shape_text(&with3))
+                        })
+                        .collect();
+                    return Err(PyValueError::new_err(format!(
+                        "shapes cannot be broadcast together: {}",
+                        listed.join(", ")
+                    )));
+                }
+            }
+        }
+        *size = chosen.unwrap_or(1);
+    }
+    Ok(result)
+}
+
+/// A light outline from a (K, 3) array-like, validated by the kernel.
+pub fn light(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<PolygonLight> {
+    let array = Readonly::new(py, "light", obj)?;
+    let shape = array.shape().to_vec();
+    if shape.len() != 2 || shape[1] != 3 {
+        return Err(PyValueError::new_err(format!(
+            "light: expected an array of shape (K, 3) (one outline, K vertices), got shape {}",
+            shape_text(&shape)
+        )));
+    }
+    let full = [shape[0]];
+    let vectors = Vectors::new(&array, &full, &full);
+    let vertices: Vec<DVec3> = (0..shape[0]).map(|i| vectors.get(i)).collect();
+    PolygonLight::new(vertices).map_err(|e| PyValueError::new_err(format!("light: {e}")))
+}
+
+/// A shape as Python prints it: `(4, 3)`, `(3,)`, `()`.
+pub fn shape_text(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => {
+            let parts: Vec<String> = shape.iter().map(usize::to_string).collect();
+            format!("({})", parts.join(", "))
+        }
+    }
+}
+
+/// The multi-index of flat index `i` in C order over `shape`.
+pub fn unravel(mut i: usize, shape: &[usize]) -> Vec<usize> {
+    let mut index = vec![0; shape.len()];
+    for (slot, &n) in index.iter_mut().zip(shape).rev() {
+        if n > 0 {
+            *slot = i % n;
+            i /= n;
+        }
+    }
+    index
+}
