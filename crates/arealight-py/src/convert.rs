@@ -108,18 +108,21 @@ impl<'a> Vectors<'a> {
                 )),
             };
         }
+        // `as_slice` also accepts Fortran order: only C order reads by
+        // flat index.
         if leading == shape {
             match array {
-                Readonly::F64(a) => {
+                Readonly::F64(a) if a.is_c_contiguous() => {
                     if let Ok(slice) = a.as_slice() {
                         return Self::Flat64(slice);
                     }
                 }
-                Readonly::F32(a) => {
+                Readonly::F32(a) if a.is_c_contiguous() => {
                     if let Ok(slice) = a.as_slice() {
                         return Self::Flat32(slice);
                     }
                 }
+                Readonly::F64(_) | Readonly::F32(_) => {}
             }
         }
         match array {
