@@ -37,9 +37,11 @@ def grid_points():
 
 
 def rust_run(binary: str):
-    """One timed run of the Rust kernel: (seconds, checksum)."""
-    out = subprocess.run([binary, "1"], capture_output=True, text=True, check=True).stdout.split()
-    return float(out[1]), float(out[3])
+    """One timed run of the Rust kernel, after one untimed run in the same
+    process (its thread pool started, its pages touched): (seconds, checksum)."""
+    out = subprocess.run([binary, "2"], capture_output=True, text=True, check=True).stdout
+    last = out.splitlines()[-1].split()
+    return float(last[1]), float(last[3])
 
 
 def python_run(kernel, points, normals, views):

@@ -17,6 +17,10 @@ use rayon::prelude::*;
 /// Points per side of the grid.
 const GRID: usize = 1000;
 
+/// Points per rayon task, as in the module, so that the two differ only in
+/// what the module adds: conversion, batching for progress, the GIL.
+const CHUNK: usize = 256;
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let repeats: usize = match std::env::args().nth(1) {
         Some(text) => text.parse()?,
@@ -41,13 +45,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut d = vec![0.0; positions.len()];
         let mut s = vec![0.0; positions.len()];
         let started = Instant::now();
-        d.par_iter_mut()
-            .zip(s.par_iter_mut())
+        d.par_chunks_mut(CHUNK)
+            .zip(s.par_chunks_mut(CHUNK))
             .enumerate()
-            .try_for_each(|(i, (d, s))| {
-                let point = ShadingPoint::new(positions[i], normals[i], views[i])?;
-                let shading = kernel.shade(&light, &point);
-                (*d, *s) = (shading.diffuse, shading.specular);
+            .try_for_each(|(c, (d, s))| {
+                for (j, (d, s)) in d.iter_mut().zip(s.iter_mut()).enumerate() {
+                    let i = c * CHUNK + j;
+                    let point = ShadingPoint::new(positions[i], normals[i], views[i])?;
+                    let shading = kernel.shade(&light, &point);
+                    (*d, *s) = (shading.diffuse, shading.specular);
+                }
                 Ok::<(), arealight::Error>(())
             })?;
         let seconds = started.elapsed().as_secs_f64();
