@@ -215,9 +215,6 @@ def test_progress_is_reported_and_can_stop_the_work():
 
 def test_gil_is_released_during_shade():
     """A second Python thread keeps running while a long shade call runs."""
-    n = 600_000
-    x = np.linspace(-2, 2, n)
-    points = np.stack([x, np.sin(x), np.zeros(n)], axis=-1)
     kernel = arealight.Kernel(64.0)
     ticks = []
     stop = threading.Event()
@@ -230,15 +227,21 @@ def test_gil_is_released_during_shade():
     thread = threading.Thread(target=ticker)
     thread.start()
     try:
-        time.sleep(0.05)
-        start = time.perf_counter()
-        kernel.shade(QUAD, points, [0, 0, 1], [0.3, 0, 1])
-        end = time.perf_counter()
+        count = 100_000
+        while True:  # a call of at least 0.2 s, whatever the machine's speed
+            x = np.linspace(-2, 2, count)
+            points = np.stack([x, np.sin(x), np.zeros(count)], axis=-1)
+            start = time.perf_counter()
+            kernel.shade(QUAD, points, [0, 0, 1], [0.3, 0, 1])
+            end = time.perf_counter()
+            if end - start >= 0.2 or count >= 50_000_000:
+                break
+            count *= 4
     finally:
         stop.set()
         thread.join()
     during = [t for t in ticks if start < t < end]
-    # The call takes long enough (~0.1 s or more) for many 1 ms ticks;
-    # holding the GIL throughout would allow at most a handful between batches.
-    assert end - start > 0.05, f"the call took only {end - start:.3f} s: make it longer"
+    # Holding the GIL throughout would allow no tick at all (no Python code
+    # runs in the call); released, the 1 ms ticker runs on.
+    assert end - start >= 0.2, f"{count} points took only {end - start:.3f} s"
     assert len(during) >= 20, (len(during), end - start)
