@@ -5,6 +5,7 @@ lines): the module must give its values to the last bit for the same f64
 inputs, since both normalise N and E the same way and run the same kernel.
 """
 
+import _thread
 import json
 import threading
 import time
@@ -245,3 +246,26 @@ def test_gil_is_released_during_shade():
     # runs in the call); released, the 1 ms ticker runs on.
     assert end - start >= 0.2, f"{count} points took only {end - start:.3f} s"
     assert len(during) >= 20, (len(during), end - start)
+
+
+def test_ctrl_c_interrupts_a_long_shade():
+    """The work is batched; between batches the call checks for signals."""
+    count = 2_000_000
+    x = np.linspace(-2, 2, count)
+    points = np.stack([x, np.cos(x), np.zeros(count)], axis=-1)
+    kernel = arealight.Kernel(64.0)
+    timer = threading.Timer(0.05, _thread.interrupt_main)
+    timer.start()
+    started = time.perf_counter()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            kernel.shade(QUAD, points, [0, 0, 1], [0.3, 0, 1])
+    finally:
+        timer.cancel()
+    # Stopped early: well before shading all the points (about 1 s per
+    # million on two cores here) would have finished.
+    full = time.perf_counter() - started
+    probe = time.perf_counter()
+    kernel.shade(QUAD, points[: count // 10], [0, 0, 1], [0.3, 0, 1])
+    tenth = time.perf_counter() - probe
+    assert full < 5 * tenth + 0.1, (full, tenth)
