@@ -226,15 +226,11 @@ fn render_to_dict<'py>(
     settings: &RenderSettings,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let reporter = Reporter {
-        callback: progress,
-        next_step: AtomicUsize::new(1),
-        error: Mutex::new(None),
-    };
+    let reporter = Reporter::new(progress);
     let rendering = py
         .detach(|| render_scene(scene, settings, &|p: Progress| reporter.report(p)))
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
-    if let Some(error) = reporter.error.into_inner().ok().flatten() {
+    if let Some(error) = reporter.into_error() {
         return Err(error);
     }
     image_dict(py, &rendering.image)
@@ -244,36 +240,56 @@ fn render_to_dict<'py>(
 /// from whichever render thread crosses the step, with the GIL taken.
 struct Reporter {
     callback: Option<Py<PyAny>>,
-    /// The next step (of `PROGRESS_STEPS`) to report.
+    /// A copy of `state.next_step`, to skip the lock on most rows.
     next_step: AtomicUsize,
+    state: Mutex<ReporterState>,
+}
+
+/// What the reporter has done, changed under its lock so that the calls
+/// are in increasing order of rows.
+struct ReporterState {
+    /// The next step (of `PROGRESS_STEPS`) to report.
+    next_step: usize,
     /// The first exception the callback raised; later calls are skipped.
-    error: Mutex<Option<PyErr>>,
+    error: Option<PyErr>,
 }
 
 impl Reporter {
+    fn new(callback: Option<Py<PyAny>>) -> Self {
+        Self {
+            callback,
+            next_step: AtomicUsize::new(1),
+            state: Mutex::new(ReporterState {
+                next_step: 1,
+                error: None,
+            }),
+        }
+    }
+
     fn report(&self, p: Progress) {
         let Some(callback) = &self.callback else {
             return;
         };
         let reached = p.rows_done * PROGRESS_STEPS / p.rows_total.max(1);
-        let step = self.next_step.load(Ordering::Relaxed);
-        if reached < step
-            || self
-                .next_step
-                .compare_exchange(step, reached + 1, Ordering::Relaxed, Ordering::Relaxed)
-                .is_err()
-        {
+        if reached < self.next_step.load(Ordering::Relaxed) {
             return;
         }
-        let Ok(mut error) = self.error.lock() else {
+        let Ok(mut state) = self.state.lock() else {
             return;
         };
-        if error.is_some() {
+        if state.error.is_some() || reached < state.next_step {
             return;
         }
+        state.next_step = reached + 1;
+        self.next_step.store(reached + 1, Ordering::Relaxed);
         if let Err(e) = Python::attach(|py| callback.call1(py, (p.rows_done, p.rows_total))) {
-            *error = Some(e);
+            state.error = Some(e);
         }
+    }
+
+    /// The exception the callback raised, if any.
+    fn into_error(self) -> Option<PyErr> {
+        self.state.into_inner().ok().and_then(|state| state.error)
     }
 }
 
