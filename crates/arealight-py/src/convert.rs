@@ -20,8 +20,8 @@ pub enum Readonly<'py> {
 impl<'py> Readonly<'py> {
     /// Borrows `obj` as a float32 or float64 array. Arrays of those dtypes
     /// are used in place (any strides); anything else goes through
-    /// `numpy.asarray`, and integer values are converted to float64
-    /// (exactly, up to 2^53). Other dtypes are a `ValueError` naming `name`.
+    /// `numpy.asarray`, and integers (exactly, up to 2^53), float16 and
+    /// byte-swapped floats are converted to float64. Other dtypes are a `ValueError` naming `name`.
     pub fn new(py: Python<'py>, name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Self> {
         if let Ok(array) = obj.cast::<PyArrayDyn<f64>>() {
             return Ok(Self::F64(array.try_readonly()?));
@@ -42,7 +42,10 @@ impl<'py> Readonly<'py> {
         }
         let dtype = array.getattr("dtype")?;
         let kind: String = dtype.getattr("kind")?.extract()?;
-        if kind == "i" || kind == "u" {
+        let itemsize: usize = dtype.getattr("itemsize")?.extract()?;
+        // Integers, float16 and byte-swapped floats widen to f64 exactly;
+        // long double would round, so it is refused.
+        if kind == "i" || kind == "u" || (kind == "f" && itemsize <= 8) {
             let converted = array.call_method1("astype", (numpy.getattr("float64")?,))?;
             let converted = converted.cast_into::<PyArrayDyn<f64>>()?;
             return Ok(Self::F64(converted.try_readonly()?));

@@ -269,3 +269,20 @@ def test_ctrl_c_interrupts_a_long_shade():
     kernel.shade(QUAD, points[: count // 10], [0, 0, 1], [0.3, 0, 1])
     tenth = time.perf_counter() - probe
     assert full < 5 * tenth + 0.1, (full, tenth)
+
+
+@pytest.mark.parametrize("dtype", [np.float16, ">f8", ">f4", np.int32, np.uint8])
+def test_other_exact_dtypes_are_widened(dtype):
+    points = np.array([[0.25, -0.5, 0.0], [1.0, 0.5, 0.0]])
+    kernel = arealight.Kernel(16.0)
+    expected = kernel.shade(QUAD, points.astype(dtype).astype(np.float64), [0, 0, 1], [0, 1, 1])
+    got = kernel.shade(QUAD, points.astype(dtype), np.array([0, 0, 1], dtype=dtype), [0, 1, 1])
+    np.testing.assert_array_equal(bits(got.diffuse), bits(expected.diffuse))
+    np.testing.assert_array_equal(bits(got.specular), bits(expected.specular))
+
+
+def test_long_double_is_refused():
+    if np.dtype(np.longdouble).itemsize <= 8:
+        pytest.skip("long double is double on this platform")
+    with pytest.raises(ValueError, match=r"^points: expected float32 or float64 values, got dtype float128"):
+        arealight.Kernel(16.0).shade(QUAD, np.zeros((2, 3), dtype=np.longdouble), [0, 0, 1], [0, 0, 1])
