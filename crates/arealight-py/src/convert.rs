@@ -93,23 +93,17 @@ pub enum Vectors<'a> {
 
 impl<'a> Vectors<'a> {
     /// Prepares `array` (leading shape `leading`, last axis 3) for reading
-    /// over the broadcast leading shape `shape`.
-    pub fn new(array: &'a Readonly<'_>, leading: &[usize], shape: &[usize]) -> Self {
-        let count: usize = shape.iter().product();
+    /// over the broadcast leading shape `shape`; a `MemoryError` when a broadcast input cannot be gathered.
+    pub fn new(array: &'a Readonly<'_>, leading: &[usize], shape: &[usize]) -> PyResult<Self> {
+        let count = point_count(shape)?;
         let full: Vec<usize> = shape.iter().copied().chain([3]).collect();
         if leading.iter().product::<usize>() == 1 && count > 0 {
-            let first = |v: &[f64]| DVec3::new(v[0], v[1], v[2]);
-            return match array {
-                Readonly::F64(a) => {
-                    Self::Single(first(&a.as_array().iter().copied().collect::<Vec<_>>()))
-                }
-                Readonly::F32(a) => Self::Single(first(
-                    &a.as_array()
-                        .iter()
-                        .map(|&x| f64::from(x))
-                        .collect::<Vec<_>>(),
-                )),
+            // The array holds exactly one vector.
+            let v: Vec<f64> = match array {
+                Readonly::F64(a) => a.as_array().iter().copied().collect(),
+                Readonly::F32(a) => a.as_array().iter().map(|&x| f64::from(x)).collect(),
             };
+            return Ok(Self::Single(DVec3::new(v[0], v[1], v[2])));
         }
         // `as_slice` also accepts Fortran order: only C order reads by
         // flat index.
@@ -117,21 +111,21 @@ impl<'a> Vectors<'a> {
             match array {
                 Readonly::F64(a) if a.is_c_contiguous() => {
                     if let Ok(slice) = a.as_slice() {
-                        return Self::Flat64(slice);
+                        return Ok(Self::Flat64(slice));
                     }
                 }
                 Readonly::F32(a) if a.is_c_contiguous() => {
                     if let Ok(slice) = a.as_slice() {
-                        return Self::Flat32(slice);
+                        return Ok(Self::Flat32(slice));
                     }
                 }
                 Readonly::F64(_) | Readonly::F32(_) => {}
             }
         }
-        match array {
-            Readonly::F64(a) => Self::Gathered(gather(a.as_array(), &full, |x| x)),
-            Readonly::F32(a) => Self::Gathered(gather(a.as_array(), &full, f64::from)),
-        }
+        Ok(Self::Gathered(match array {
+            Readonly::F64(a) => gather(a.as_array(), &full, count, |x| x)?,
+            Readonly::F32(a) => gather(a.as_array(), &full, count, f64::from)?,
+        }))
     }
 
     /// The vector of point `i` (flat index over the broadcast shape).
@@ -150,22 +144,51 @@ impl<'a> Vectors<'a> {
     }
 }
 
-/// The vectors of `view` broadcast to `full` (leading shape and 3), in C
-/// order. The caller has checked that the shapes broadcast.
+/// The `count` vectors of `view` broadcast to `full` (leading shape and
+/// 3), in C order. The caller has checked that the shapes broadcast.
 fn gather<T: Copy>(
     view: ArrayViewD<'_, T>,
     full: &[usize],
+    count: usize,
     widen: impl Fn(T) -> f64,
-) -> Vec<DVec3> {
+) -> PyResult<Vec<DVec3>> {
+    let mut vectors = allocate(count, "a broadcast input's vectors")?;
     let Some(broadcast) = view.broadcast(IxDyn(full)) else {
         debug_assert!(false, "shapes were checked to broadcast");
-        return Vec::new();
+        return Err(PyValueError::new_err("shapes cannot be broadcast together"));
     };
-    let values: Vec<f64> = broadcast.iter().map(|&x| widen(x)).collect();
-    values
-        .chunks_exact(3)
-        .map(|c| DVec3::new(c[0], c[1], c[2]))
-        .collect()
+    vectors.extend(
+        broadcast
+            .rows()
+            .into_iter()
+            .map(|r| DVec3::new(widen(r[0]), widen(r[1]), widen(r[2]))),
+    );
+    Ok(vectors)
+}
+
+/// Number of points in `shape`, or a `ValueError` if it overflows.
+pub fn point_count(shape: &[usize]) -> PyResult<usize> {
+    shape
+        .iter()
+        .try_fold(1usize, |product, &n| product.checked_mul(n))
+        .ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "the broadcast shape {} has too many points",
+                shape_text(shape)
+            ))
+        })
+}
+
+/// An empty vector with room for `count` items, or a `MemoryError` naming
+/// `what` (numpy's behaviour for an array too large to allocate).
+pub fn allocate<T>(count: usize, what: &str) -> PyResult<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(count).map_err(|_| {
+        pyo3::exceptions::PyMemoryError::new_err(format!(
+            "cannot allocate {what} for {count} points"
+        ))
+    })?;
+    Ok(v)
 }
 
 /// The numpy broadcast of the leading shapes `shapes` (each named for
@@ -218,7 +241,7 @@ pub fn light(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<PolygonLight> {
         )));
     }
     let full = [shape[0]];
-    let vectors = Vectors::new(&array, &full, &full);
+    let vectors = Vectors::new(&array, &full, &full)?;
     let vertices: Vec<DVec3> = (0..shape[0]).map(|i| vectors.get(i)).collect();
     PolygonLight::new(vertices).map_err(|e| PyValueError::new_err(format!("light: {e}")))
 }

@@ -7,7 +7,9 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use rayon::prelude::*;
 
-use crate::convert::{self, broadcast_shape, shape_text, unravel, Readonly, Vectors};
+use crate::convert::{
+    self, allocate, broadcast_shape, point_count, shape_text, unravel, Readonly, Vectors,
+};
 
 /// Points per rayon task: large enough that scheduling costs nothing
 /// next to the kernel (~1 µs a point), small enough to balance two cores.
@@ -113,14 +115,16 @@ impl PyKernel {
             ("normals", leading[1]),
             ("views", leading[2]),
         ])?;
-        let count: usize = shape.iter().product();
+        let count = point_count(&shape)?;
+        let mut diffuse = allocate(count, "D")?;
+        let mut specular = allocate(count, "S")?;
+        diffuse.resize(count, 0.0);
+        specular.resize(count, 0.0);
         let vectors = Points {
-            position: Vectors::new(&inputs[0], leading[0], &shape),
-            normal: Vectors::new(&inputs[1], leading[1], &shape),
-            view: Vectors::new(&inputs[2], leading[2], &shape),
+            position: Vectors::new(&inputs[0], leading[0], &shape)?,
+            normal: Vectors::new(&inputs[1], leading[1], &shape)?,
+            view: Vectors::new(&inputs[2], leading[2], &shape)?,
         };
-        let mut diffuse = vec![0.0; count];
-        let mut specular = vec![0.0; count];
         let batch = count.div_ceil(PROGRESS_STEPS).max(MIN_BATCH);
         let mut start = 0;
         while start < count {

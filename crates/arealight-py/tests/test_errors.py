@@ -136,3 +136,13 @@ def test_wrong_argument_types_are_type_errors():
         arealight.Kernel("sixty-four")
     with pytest.raises(TypeError):
         arealight.Kernel(8.0, method=3)
+
+
+def test_a_broadcast_too_large_to_hold_is_an_error_not_a_crash(kernel):
+    # Views of size-one axes broadcast to 2^40 x 2^40 points: far more than
+    # any machine holds. numpy raises for such arrays; so does shade.
+    huge = np.broadcast_to(np.zeros(3), (2**40, 1, 3))
+    wide = np.broadcast_to(np.array(UP), (2**40, 3))
+    with pytest.raises((MemoryError, ValueError)) as error:
+        kernel.shade(QUAD, huge, wide, UP)
+    assert "points" in str(error.value) or "too many" in str(error.value), str(error.value)
