@@ -93,7 +93,8 @@ pub enum Vectors<'a> {
 
 impl<'a> Vectors<'a> {
     /// Prepares `array` (leading shape `leading`, last axis 3) for reading
-    /// over the broadcast leading shape `shape`; a `MemoryError` when a broadcast input cannot be gathered.
+    /// over the broadcast leading shape `shape`; a `MemoryError` when a
+    /// broadcast input cannot be gathered.
     pub fn new(array: &'a Readonly<'_>, leading: &[usize], shape: &[usize]) -> PyResult<Self> {
         let count = point_count(shape)?;
         let full: Vec<usize> = shape.iter().copied().chain([3]).collect();
