@@ -1,0 +1,314 @@
+//! The visible part of a light against an independent reference: the
+//! fraction of uniformly sampled light points that a ray from P reaches past
+//! every triangle (Möller–Trumbore, written here), times the light's area.
+
+use arealight::visibility::{visible_region, weld_triangles, Occluder, Visibility};
+use arealight::{DVec3, Kernel, Method, PolygonLight, Region, ShadingPoint};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+
+/// Unit square light at height 2, facing down.
+fn light() -> Vec<DVec3> {
+    vec![
+        DVec3::new(-0.5, -0.5, 2.0),
+        DVec3::new(-0.5, 0.5, 2.0),
+        DVec3::new(0.5, 0.5, 2.0),
+        DVec3::new(0.5, -0.5, 2.0),
+    ]
+}
+
+fn visible_area(point: &ShadingPoint, occluders: &[Occluder]) -> f64 {
+    let light = PolygonLight::new(light()).unwrap();
+    match visible_region(&light, point, occluders).unwrap() {
+        Visibility::Unoccluded => 1.0,
+        Visibility::Covered => 0.0,
+        Visibility::Partial(region) => region.area(),
+    }
+}
+
+/// Whether the segment from `origin` to `target` crosses the triangle
+/// (Möller & Trumbore 1997), strictly between its ends.
+fn blocks(origin: DVec3, target: DVec3, [a, b, c]: [DVec3; 3]) -> bool {
+    let d = target - origin;
+    let (e1, e2) = (b - a, c - a);
+    let p = d.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-300 {
+        return false;
+    }
+    let s = origin - a;
+    let u = s.dot(p) / det;
+    let q = s.cross(e1);
+    let v = d.dot(q) / det;
+    let t = e2.dot(q) / det;
+    u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0 && t < 1.0
+}
+
+/// Monte Carlo visible area and its standard error.
+fn reference(origin: DVec3, triangles: &[[DVec3; 3]], n: usize, seed: u64) -> (f64, f64) {
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let mut seen = 0usize;
+    for _ in 0..n {
+        let target = DVec3::new(rng.gen::<f64>() - 0.5, rng.gen::<f64>() - 0.5, 2.0);
+        if !triangles.iter().any(|&t| blocks(origin, target, t)) {
+            seen += 1;
+        }
+    }
+    let p = seen as f64 / n as f64;
+    (p, (p * (1.0 - p) / n as f64).sqrt())
+}
+
+#[test]
+fn random_triangles_either_orientation_match_ray_casting() {
+    let mut rng = Pcg64Mcg::seed_from_u64(9);
+    for case in 0..4 {
+        let triangles: Vec<[DVec3; 3]> = (0..50 * (case + 1))
+            .map(|_| {
+                let centre = DVec3::new(
+                    rng.gen_range(-0.6..0.6),
+                    rng.gen_range(-0.6..0.6),
+                    rng.gen_range(0.3..2.4),
+                );
+                let corner = |rng: &mut Pcg64Mcg| {
+                    centre
+                        + DVec3::new(
+                            rng.gen_range(-0.15..0.15),
+                            rng.gen_range(-0.15..0.15),
+                            rng.gen_range(-0.3..0.3),
+                        )
+                };
+                [corner(&mut rng), corner(&mut rng), corner(&mut rng)]
+            })
+            .collect();
+        let origin = DVec3::new(rng.gen_range(-0.3..0.3), rng.gen_range(-0.3..0.3), 0.0);
+        let point = ShadingPoint::new(origin, DVec3::new(0.1, 0.0, 1.0), DVec3::Z).unwrap();
+        let soup: Vec<Occluder> = triangles.iter().map(|&t| Occluder::triangle(t)).collect();
+        let exact = visible_area(&point, &soup);
+        // The horizon N = (0.1, 0, 1) cuts the light at x = −20: nothing.
+        let (mc, se) = reference(origin, &triangles, 40_000, case as u64);
+        assert!(
+            (exact - mc).abs() < 5.0 * se + 1e-9,
+            "case {case}: exact {exact}, ray casting {mc} ± {se}"
+        );
+    }
+}
+
+/// A closed UV sphere, welded, so that only its silhouette reaches the
+/// boolean.
+fn sphere(centre: DVec3, radius: f64, rings: usize, segments: usize) -> Vec<[DVec3; 3]> {
+    let at = |i: usize, j: usize| {
+        let theta = std::f64::consts::PI * i as f64 / rings as f64;
+        let phi = std::f64::consts::TAU * (j % segments) as f64 / segments as f64;
+        if i == 0 {
+            return centre + DVec3::Z * radius;
+        }
+        if i == rings {
+            return centre - DVec3::Z * radius;
+        }
+        centre
+            + radius
+                * DVec3::new(
+                    theta.sin() * phi.cos(),
+                    theta.sin() * phi.sin(),
+                    theta.cos(),
+                )
+    };
+    let mut triangles = Vec::new();
+    for i in 0..rings {
+        for j in 0..segments {
+            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+            if i > 0 {
+                triangles.push([a, b, d]);
+            }
+            if i + 1 < rings {
+                triangles.push([b, c, d]);
+            }
+        }
+    }
+    triangles
+}
+
+#[test]
+fn welded_sphere_uses_its_silhouette_and_matches_ray_casting() {
+    let triangles = sphere(DVec3::new(0.1, 0.05, 1.0), 0.2, 24, 48);
+    let origin = DVec3::new(0.05, -0.02, 0.0);
+    let point = ShadingPoint::new(origin, DVec3::Z, DVec3::Z).unwrap();
+    let welded = weld_triangles(&triangles).unwrap();
+    assert!(welded
+        .iter()
+        .all(|o| o.neighbours.iter().all(Option::is_some)));
+    let soup: Vec<Occluder> = triangles.iter().map(|&t| Occluder::triangle(t)).collect();
+    let (a, b) = (visible_area(&point, &welded), visible_area(&point, &soup));
+    assert!((a - b).abs() < 1e-12, "welded {a}, soup {b}");
+    let (mc, se) = reference(origin, &triangles, 40_000, 1);
+    assert!(
+        (a - mc).abs() < 5.0 * se,
+        "exact {a}, ray casting {mc} ± {se}"
+    );
+}
+
+/// The visible region of the unit square light at height 2 behind the
+/// square occluder [a, b]² at height 1, seen from P on the floor: the
+/// central projection from P = (p, q, 0) maps (x, y, 1) to (2x − p, 2y − q, 2),
+/// so the shadow is a square, and light minus shadow is built by hand.
+fn occluder_square(a: f64, b: f64) -> Vec<[DVec3; 3]> {
+    let c = |x: f64, y: f64| DVec3::new(x, y, 1.0);
+    vec![[c(a, a), c(b, a), c(b, b)], [c(a, a), c(b, b), c(a, b)]]
+}
+
+fn hand_built(contours: Vec<Vec<[f64; 2]>>) -> Region {
+    Region::new(
+        contours
+            .into_iter()
+            .map(|c| c.into_iter().map(|[x, y]| DVec3::new(x, y, 2.0)).collect())
+            .collect(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn square_over_parallel_square_matches_the_hand_built_region() {
+    // Tanaka–Takahashi 1991, eq. 12 (D) and eq. 18–25 (S), over the visible
+    // region (Tanaka & Takahashi 1997: the same integrals over the uncovered
+    // part of the light).
+    let light = PolygonLight::new(light()).unwrap();
+    let kernels = [
+        Kernel::new(20.0, Method::Exact).unwrap(),
+        Kernel::new(37.5, Method::Chebyshev { tolerance: 1e-9 }).unwrap(),
+    ];
+    // (P, occluder, region): the light seen from below runs (−,−) → (−,+)
+    // → (+,+) → (+,−) counter-clockwise; holes the other way.
+    let (h0, h1) = (-0.1, 0.15);
+    let cases = [
+        // Shadow [2·h0 − p, 2·h1 − p]² strictly inside: a square hole.
+        (
+            [0.05, -0.02],
+            (h0, h1),
+            vec![
+                vec![[-0.5, -0.5], [-0.5, 0.5], [0.5, 0.5], [0.5, -0.5]],
+                vec![[-0.25, -0.18], [0.25, -0.18], [0.25, 0.32], [-0.25, 0.32]],
+            ],
+        ),
+        // Occluder [0.1, 0.4]² from P = (0, 0): shadow [0.2, 0.8]², cut by
+        // the light's corner: an L-shaped region with two new vertices.
+        (
+            [0.0, 0.0],
+            (0.1, 0.4),
+            vec![vec![
+                [-0.5, -0.5],
+                [-0.5, 0.5],
+                [0.2, 0.5],
+                [0.2, 0.2],
+                [0.5, 0.2],
+                [0.5, -0.5],
+            ]],
+        ),
+    ];
+    for (k, (p, (a, b), contours)) in cases.into_iter().enumerate() {
+        let region = hand_built(contours);
+        let occluders = occluder_square(a, b);
+        for view in [
+            DVec3::Z,
+            DVec3::new(0.4, -0.3, 1.0),
+            DVec3::new(-1.0, 0.2, 0.5),
+        ] {
+            for normal in [DVec3::Z, DVec3::new(0.2, 0.1, 1.0)] {
+                let point = ShadingPoint::new(DVec3::new(p[0], p[1], 0.0), normal, view).unwrap();
+                for kernel in &kernels {
+                    let got = kernel.shade_occluded(&light, &point, &occluders).unwrap();
+                    let want = kernel.shade(&region, &point);
+                    assert!(
+                        (got.diffuse - want.diffuse).abs() <= 1e-12
+                            && (got.specular - want.specular).abs() <= 1e-12,
+                        "case {k}: {got:?} against {want:?}"
+                    );
+                    assert!(
+                        got.diffuse > 0.0 && got.diffuse < kernel.shade(&light, &point).diffuse
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn edge_cases_give_finite_shading_in_the_unit_interval() {
+    let light = PolygonLight::new(light()).unwrap();
+    let kernel = Kernel::new(30.0, Method::Exact).unwrap();
+    let p = DVec3::new(0.1, 0.05, 0.0);
+    let point = ShadingPoint::new(p, DVec3::Z, DVec3::new(0.3, 0.1, 1.0)).unwrap();
+    let cases: Vec<(&str, Vec<[DVec3; 3]>)> = vec![
+        (
+            "touching the receiver at P",
+            vec![[
+                p,
+                p + DVec3::new(0.6, 0.1, 1.0),
+                p + DVec3::new(-0.2, 0.5, 1.2),
+            ]],
+        ),
+        (
+            "lying on the receiver around P",
+            vec![[
+                DVec3::new(-1.0, -1.0, 0.0),
+                DVec3::new(1.0, -1.0, 0.0),
+                DVec3::new(0.0, 1.0, 0.0),
+            ]],
+        ),
+        (
+            "crossing the light's plane",
+            vec![[
+                DVec3::new(-1.0, 0.1, 1.0),
+                DVec3::new(1.0, 0.1, 1.0),
+                DVec3::new(0.0, 0.3, 3.0),
+            ]],
+        ),
+        (
+            "behind P",
+            vec![[
+                DVec3::new(-1.0, -1.0, -0.5),
+                DVec3::new(1.0, -1.0, -0.5),
+                DVec3::new(0.0, 1.0, -0.5),
+            ]],
+        ),
+        (
+            "a shadow edge through P's line of sight to a light corner",
+            // The occluder's edge x = 0.3 at height 1 projects from
+            // P = (0.1, ·, 0) to x = 0.5: exactly the light's edge.
+            occluder_square(0.3, 0.45),
+        ),
+    ];
+    for (what, occluders) in cases {
+        let s = kernel.shade_occluded(&light, &point, &occluders).unwrap();
+        for v in [s.diffuse, s.specular] {
+            assert!(v.is_finite() && (0.0..=1.0).contains(&v), "{what}: {s:?}");
+        }
+    }
+    // A point exactly on a shadow boundary: the occluder [0, 0.2]² projects
+    // from the origin to [0, 0.4]², whose edge x = 0 passes over P's own
+    // vertical line; and a point on the penumbra's outer boundary.
+    for p in [DVec3::ZERO, DVec3::new(-0.5, 0.0, 0.0)] {
+        let point = ShadingPoint::new(p, DVec3::Z, DVec3::Z).unwrap();
+        let s = kernel
+            .shade_occluded(&light, &point, &occluder_square(0.0, 0.2))
+            .unwrap();
+        assert!(s.diffuse.is_finite() && (0.0..=1.0).contains(&s.diffuse));
+        assert!(s.specular.is_finite() && (0.0..=1.0).contains(&s.specular));
+    }
+}
+
+#[test]
+fn non_finite_occluders_are_named() {
+    let light = PolygonLight::new(light()).unwrap();
+    let kernel = Kernel::new(10.0, Method::Exact).unwrap();
+    let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::Z).unwrap();
+    let bad = [
+        [DVec3::ZERO, DVec3::X, DVec3::Y],
+        [DVec3::ZERO, DVec3::new(f64::INFINITY, 0.0, 1.0), DVec3::Y],
+    ];
+    match kernel.shade_occluded(&light, &point, &bad) {
+        Err(arealight::Error::NonFinite { what, index, .. }) => {
+            assert_eq!((what, index), ("occluder corner", 4));
+        }
+        other => panic!("expected a non-finite error, got {other:?}"),
+    }
+}
