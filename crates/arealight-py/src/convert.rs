@@ -2,12 +2,13 @@
 //! name the argument, numpy broadcasting of the leading dimensions, and
 //! read access by flat point index.
 
-use arealight::{DVec3, PolygonLight};
+use arealight::visibility::weld_triangles;
+use arealight::{DVec3, Occluder, PolygonLight, Region};
 use numpy::ndarray::{ArrayViewD, IxDyn};
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyAnyMethods;
+use pyo3::types::{PyAnyMethods, PyList, PyTuple};
 
 /// A float32 or float64 array, borrowed read-only from Python.
 pub enum Readonly<'py> {
@@ -231,20 +232,122 @@ pub fn broadcast_shape(shapes: &[(&str, &[usize])]) -> PyResult<Vec<usize>> {
     Ok(result)
 }
 
-/// A light outline from a (K, 3) array-like, validated by the kernel.
-pub fn light(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<PolygonLight> {
+/// The light: one outline, a (K, 3) array-like (validated as a
+/// [`PolygonLight`], as `arealight query` does), or a region with holes, a
+/// list of (K, 3) array-likes or a (C, K, 3) array (validated by
+/// [`Region::new`]: outer boundaries counter-clockwise seen from the front,
+/// holes clockwise).
+pub fn light(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Region> {
+    let light_error = |e: arealight::Error| PyValueError::new_err(format!("light: {e}"));
+    if let Some(items) = contour_list(py, obj)? {
+        let contours = items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| vertices(py, &format!("light[{i}]"), item, CONTOUR_SHAPE))
+            .collect::<PyResult<Vec<_>>>()?;
+        return Region::new(contours).map_err(light_error);
+    }
     let array = Readonly::new(py, "light", obj)?;
+    if let [count, k, 3] = *array.shape() {
+        // A (C, K, 3) array: C contours of K vertices each.
+        let leading = [count, k];
+        let vectors = Vectors::new(&array, &leading, &leading)?;
+        let contours = (0..count)
+            .map(|c| (0..k).map(|j| vectors.get(c * k + j)).collect())
+            .collect();
+        return Region::new(contours).map_err(light_error);
+    }
+    let outline = vertices_of(&array, "light", LIGHT_SHAPE)?;
+    Ok(PolygonLight::new(outline)
+        .map_err(light_error)?
+        .region()
+        .clone())
+}
+
+/// What `light` must look like, for the shape error.
+const LIGHT_SHAPE: &str = "(K, 3) (one outline, K vertices), a list of (K, 3) arrays \
+     or a (C, K, 3) array (a region: outer boundaries counter-clockwise seen from the front, \
+     holes clockwise)";
+
+/// What one contour of a region must look like.
+const CONTOUR_SHAPE: &str = "(K, 3) (one contour, K vertices)";
+
+/// The items of `obj` when it is a list or tuple of contours: empty, or
+/// its first item is itself two-dimensional (a list of vertices).
+fn contour_list<'py>(
+    py: Python<'py>,
+    obj: &Bound<'py, PyAny>,
+) -> PyResult<Option<Vec<Bound<'py, PyAny>>>> {
+    if !(obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>()) {
+        return Ok(None);
+    }
+    let items: Vec<Bound<'py, PyAny>> = obj.try_iter()?.collect::<PyResult<_>>()?;
+    let Some(first) = items.first() else {
+        return Ok(Some(items));
+    };
+    // A ragged first item is not an array; leave it to the outline path's
+    // message unless it is itself a list of sequences.
+    let ndim: usize = match py.import("numpy")?.getattr("ndim")?.call1((first,)) {
+        Ok(n) => n.extract()?,
+        Err(_) => return Ok(Some(items)),
+    };
+    Ok((ndim >= 2).then_some(items))
+}
+
+/// The vertices of one (K, 3) array-like named `name`.
+fn vertices(
+    py: Python<'_>,
+    name: &str,
+    obj: &Bound<'_, PyAny>,
+    expected: &str,
+) -> PyResult<Vec<DVec3>> {
+    vertices_of(&Readonly::new(py, name, obj)?, name, expected)
+}
+
+fn vertices_of(array: &Readonly<'_>, name: &str, expected: &str) -> PyResult<Vec<DVec3>> {
     let shape = array.shape().to_vec();
     if shape.len() != 2 || shape[1] != 3 {
         return Err(PyValueError::new_err(format!(
-            "light: expected an array of shape (K, 3) (one outline, K vertices), got shape {}",
+            "{name}: expected an array of shape {expected}, got shape {}",
             shape_text(&shape)
         )));
     }
     let full = [shape[0]];
-    let vectors = Vectors::new(&array, &full, &full)?;
-    let vertices: Vec<DVec3> = (0..shape[0]).map(|i| vectors.get(i)).collect();
-    PolygonLight::new(vertices).map_err(|e| PyValueError::new_err(format!("light: {e}")))
+    let vectors = Vectors::new(array, &full, &full)?;
+    Ok((0..shape[0]).map(|i| vectors.get(i)).collect())
+}
+
+/// Occluding triangles from an (M, 3, 3) array-like (M triangles, three
+/// corners each, either orientation), welded into a mesh once
+/// ([`weld_triangles`], as [`arealight::Kernel::shade_occluded`] does per
+/// call). A non-finite corner is a `ValueError` naming the triangle and
+/// corner.
+pub fn occluders(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Vec<Occluder>> {
+    let array = Readonly::new(py, "occluders", obj)?;
+    let shape = array.shape().to_vec();
+    if shape.len() != 3 || shape[1] != 3 || shape[2] != 3 {
+        return Err(PyValueError::new_err(format!(
+            "occluders: expected an array of shape (M, 3, 3) (M triangles, 3 corners each), \
+             got shape {}",
+            shape_text(&shape)
+        )));
+    }
+    let corners = [shape[0], 3];
+    let vectors = Vectors::new(&array, &corners, &corners)?;
+    let triangles: Vec<[DVec3; 3]> = (0..shape[0])
+        .map(|t| [0, 1, 2].map(|k| vectors.get(3 * t + k)))
+        .collect();
+    weld_triangles(&triangles).map_err(|e| match e {
+        arealight::Error::NonFinite { index, value, .. } => PyValueError::new_err(format!(
+            "occluders: triangle {}, corner {} has a non-finite coordinate: [{}, {}, {}]",
+            index / 3,
+            index % 3,
+            value[0],
+            value[1],
+            value[2]
+        )),
+        other => PyValueError::new_err(format!("occluders: {other}")),
+    })
 }
 
 /// A shape as Python prints it: `(4, 3)`, `(3,)`, `()`.

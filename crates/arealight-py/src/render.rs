@@ -5,7 +5,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use arealight::Kernel;
-use arealight_render::{render as render_scene, Image, Progress, RenderSettings, Scene};
+use arealight_render::{
+    render as render_scene, Image, Progress, RenderSettings, Scene, ShadowMode,
+};
 use arealight_render::{SceneError, SceneErrorCause};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyValueError};
@@ -66,6 +68,13 @@ impl PyScene {
         self.scene.triangle_count()
     }
 
+    /// The shadow mode the scene asks for (`[render] shadows`; "exact"
+    /// when it does not say), in the form `render(shadows=...)` accepts.
+    #[getter]
+    fn shadows(&self) -> String {
+        self.scene.defaults.shadows.unwrap_or_default().to_string()
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "<arealight.Scene {:?}: {}x{}, {} triangles, {} lights>",
@@ -78,7 +87,7 @@ impl PyScene {
     }
 
     /// Renders this scene: the same as `arealight.render(scene, ...)`.
-    #[pyo3(signature = (width = None, height = None, spp = None, method = None, tolerance = None, threads = 0, *, progress = None))]
+    #[pyo3(signature = (width = None, height = None, spp = None, method = None, shadows = None, tolerance = None, threads = 0, *, progress = None))]
     #[allow(clippy::too_many_arguments)] // The Python signature.
     fn render<'py>(
         &self,
@@ -87,6 +96,7 @@ impl PyScene {
         height: Option<u32>,
         spp: Option<u32>,
         method: Option<&str>,
+        shadows: Option<&str>,
         tolerance: Option<f64>,
         threads: usize,
         progress: Option<Py<PyAny>>,
@@ -96,6 +106,7 @@ impl PyScene {
             height,
             spp,
             method,
+            shadows,
             tolerance,
             threads,
         };
@@ -119,11 +130,16 @@ pub fn load_scene(path: PathBuf) -> PyResult<PyScene> {
 /// and "emission" (lights seen directly). Each setting overrides the
 /// scene's own, as on the command line: `width` alone keeps the scene's
 /// aspect ratio (and `height` alone), `spp` samples per pixel, `method` as
-/// for `Kernel`, `threads` = 0 uses every core (the image does not depend
-/// on it). `progress(rows_done, rows_total)` is called every few percent
+/// for `Kernel`, `shadows` one of "exact" (the visible part of each light,
+/// integrated: noise-free), "none" (every light reaches every point, the
+/// paper's model), "rays:N[:SEED]" (N shadow rays per light and point) or
+/// "ratio:N[:SEED]" (analytic shading times a ray-traced shadow ratio,
+/// Heitz et al. 2018), by default the scene's `[render] shadows`, else
+/// "exact"; `threads` = 0 uses every core (the image does not depend on
+/// it). `progress(rows_done, rows_total)` is called every few percent
 /// with the GIL held. The GIL is released while rendering.
 #[pyfunction]
-#[pyo3(signature = (scene, width = None, height = None, spp = None, method = None, tolerance = None, threads = 0, *, progress = None))]
+#[pyo3(signature = (scene, width = None, height = None, spp = None, method = None, shadows = None, tolerance = None, threads = 0, *, progress = None))]
 #[allow(clippy::too_many_arguments)] // The Python signature.
 pub fn render<'py>(
     py: Python<'py>,
@@ -132,6 +148,7 @@ pub fn render<'py>(
     height: Option<u32>,
     spp: Option<u32>,
     method: Option<&str>,
+    shadows: Option<&str>,
     tolerance: Option<f64>,
     threads: usize,
     progress: Option<Py<PyAny>>,
@@ -141,6 +158,7 @@ pub fn render<'py>(
         height,
         spp,
         method,
+        shadows,
         tolerance,
         threads,
     };
@@ -178,6 +196,7 @@ struct Overrides<'a> {
     height: Option<u32>,
     spp: Option<u32>,
     method: Option<&'a str>,
+    shadows: Option<&'a str>,
     tolerance: Option<f64>,
     threads: usize,
 }
@@ -215,6 +234,11 @@ impl Overrides<'_> {
         };
         // Check the tolerance now, rather than per material.
         Kernel::new(1.0, s.method).map_err(value_error)?;
+        if let Some(text) = self.shadows {
+            s.shadows = text
+                .parse::<ShadowMode>()
+                .map_err(|e| PyValueError::new_err(format!("shadows: {e}")))?;
+        }
         Ok(s)
     }
 }
@@ -228,8 +252,12 @@ fn render_to_dict<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let reporter = Reporter::new(progress);
     let rendering = py
-        .detach(|| render_scene(scene, settings, &|p: Progress| reporter.report(p)))
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        .detach(|| {
+            // The message only: the error itself is large to pass back.
+            render_scene(scene, settings, &|p: Progress| reporter.report(p))
+                .map_err(|e| e.to_string())
+        })
+        .map_err(PyValueError::new_err)?;
     if let Some(error) = reporter.into_error() {
         return Err(error);
     }

@@ -1,6 +1,7 @@
 //! `Kernel` and `shade`: D and S over numpy arrays of shading points.
 
-use arealight::{Error, Kernel, Method, PolygonLight, ShadingPoint, DEFAULT_TOLERANCE};
+use arealight::visibility::visible_region;
+use arealight::{Error, Kernel, Method, Occluder, Region, ShadingPoint, DEFAULT_TOLERANCE};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -65,7 +66,7 @@ impl PyKernel {
     fn tolerance(&self) -> Option<f64> {
         match self.kernel.method() {
             Method::Chebyshev { tolerance } => Some(tolerance),
-            Method::Exact | Method::Points { .. } | Method::MonteCarlo { .. } => None,
+            _ => None,
         }
     }
 
@@ -80,16 +81,24 @@ impl PyKernel {
         }
     }
 
-    /// D and S at every shading point for the polygon `light`, a (K, 3)
-    /// array of vertices counter-clockwise seen from the emitting side.
+    /// D and S at every shading point for `light`: a (K, 3) array of
+    /// vertices counter-clockwise seen from the emitting side (one
+    /// outline), or a region with holes, a list of (K, 3) arrays (or one
+    /// (C, K, 3) array) on one plane: outer boundaries counter-clockwise
+    /// seen from the front, holes clockwise, pieces disjoint.
     /// `points`, `normals` and `views` (from the point toward the viewer)
     /// are array-likes of shape (..., 3), float32 or float64, broadcast
     /// against each other; normals and views need not be unit length.
+    /// `occluders`, an (M, 3, 3) array of triangles (either orientation),
+    /// gives exact shadows: D and S over the part of the light that each
+    /// point sees past them (an exact polygon boolean per point; the cost
+    /// grows with M, as every triangle is tested against every point).
     /// Returns Shading(diffuse, specular): two float64 arrays of the
     /// broadcast shape. `progress(done, total)`, if given, is called every
     /// few percent with the GIL held; an exception it raises stops the work.
     /// The GIL is released while shading, on all cores.
-    #[pyo3(signature = (light, points, normals, views, *, progress = None))]
+    #[pyo3(signature = (light, points, normals, views, *, occluders = None, progress = None))]
+    #[allow(clippy::too_many_arguments)] // The Python signature.
     fn shade<'py>(
         &self,
         py: Python<'py>,
@@ -97,9 +106,11 @@ impl PyKernel {
         points: &Bound<'py, PyAny>,
         normals: &Bound<'py, PyAny>,
         views: &Bound<'py, PyAny>,
+        occluders: Option<&Bound<'py, PyAny>>,
         progress: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let light = convert::light(py, light)?;
+        let occluders = occluders.map(|o| convert::occluders(py, o)).transpose()?;
         let inputs = [
             Readonly::new(py, "points", points)?,
             Readonly::new(py, "normals", normals)?,
@@ -132,6 +143,7 @@ impl PyKernel {
             let work = Batch {
                 kernel: &self.kernel,
                 light: &light,
+                occluders: occluders.as_deref(),
                 points: &vectors,
                 start,
             };
@@ -160,7 +172,9 @@ struct Points<'a> {
 /// Points `start..start + d.len()` to shade.
 struct Batch<'a> {
     kernel: &'a Kernel,
-    light: &'a PolygonLight,
+    light: &'a Region,
+    /// Occluding triangles, welded: exact shadows when given.
+    occluders: Option<&'a [Occluder]>,
     points: &'a Points<'a>,
     start: usize,
 }
@@ -194,7 +208,17 @@ impl Batch<'_> {
                 self.points.view.get(i),
             )
             .map_err(|error| Failure { index: i, error })?;
-            let shading = self.kernel.shade(self.light, &point);
+            let shading = match self.occluders {
+                None => self.kernel.shade(self.light, &point),
+                // What `Kernel::shade_occluded` does, with the triangles
+                // welded once for all points instead of once per point.
+                Some(occluders) => {
+                    let visibility = visible_region(self.light, &point, occluders)
+                        .map_err(|error| Failure { index: i, error })?;
+                    self.kernel
+                        .shade_visibility(self.light, &point, &visibility)
+                }
+            };
             (*d, *s) = (shading.diffuse, shading.specular);
         }
         Ok(())
@@ -247,10 +271,11 @@ impl Failure {
 }
 
 /// One-off form of `Kernel(exponent, method, tolerance).shade(light,
-/// points, normals, views)`. Build a `Kernel` instead when shading with the
-/// same exponent more than once: the Chebyshev table takes milliseconds.
+/// points, normals, views, occluders=occluders)`. Build a `Kernel` instead
+/// when shading with the same exponent more than once: the Chebyshev
+/// table takes milliseconds.
 #[pyfunction]
-#[pyo3(signature = (light, points, normals, views, exponent, method = "chebyshev", tolerance = None, *, progress = None))]
+#[pyo3(signature = (light, points, normals, views, exponent, method = "chebyshev", tolerance = None, *, occluders = None, progress = None))]
 #[allow(clippy::too_many_arguments)] // The Python signature.
 pub fn shade<'py>(
     py: Python<'py>,
@@ -261,9 +286,11 @@ pub fn shade<'py>(
     exponent: f64,
     method: &str,
     tolerance: Option<f64>,
+    occluders: Option<&Bound<'py, PyAny>>,
     progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    PyKernel::new(exponent, method, tolerance)?.shade(py, light, points, normals, views, progress)
+    PyKernel::new(exponent, method, tolerance)?
+        .shade(py, light, points, normals, views, occluders, progress)
 }
 
 /// `method` as the command line reads it, with `tolerance` replacing the
@@ -288,6 +315,8 @@ pub fn method_name(method: Method) -> String {
         Method::Exact => "exact".into(),
         Method::Points { count } => format!("points:{count}"),
         Method::MonteCarlo { samples, seed } => format!("mc:{samples}:{seed}"),
+        // Methods added to the library later: their description.
+        other => other.to_string(),
     }
 }
 
