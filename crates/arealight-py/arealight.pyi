@@ -5,11 +5,13 @@ paper eq. 12) and S = ((n+1)/(2 pi)) * integral of max(0, E_r.u)^n over the
 light (normalised Phong around the mirror direction E_r = 2(N.E)N - E,
 paper eq. 9-11), both in [0, 1] for the analytic methods. A light is a
 planar polygon emitting from the face from which its vertices run
-counter-clockwise.
+counter-clockwise, or a region with holes on one plane (outer boundaries
+counter-clockwise, holes clockwise). Occluding triangles give exact
+shadows: D and S over the part of the light a point sees past them.
 """
 
 import os
-from typing import Callable, Dict, NamedTuple, Optional, Union
+from typing import Callable, Dict, NamedTuple, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -27,6 +29,14 @@ Vectors = npt.ArrayLike
 
 Outline = npt.ArrayLike
 """A (K, 3) array-like of light vertices, counter-clockwise seen from the front."""
+
+Light = Union[Outline, Sequence[Outline]]
+"""One outline, or a region: a list of (K, 3) contours (or one (C, K, 3) array) on one
+plane, outer boundaries counter-clockwise seen from the front and holes clockwise,
+pieces disjoint or sharing only edges and vertices."""
+
+Triangles = npt.ArrayLike
+"""An (M, 3, 3) array-like of occluding triangles (M triangles, 3 corners each, either orientation)."""
 
 ProgressCallback = Callable[[int, int], object]
 """Called as progress(done, total) every few percent, with the GIL held."""
@@ -68,28 +78,33 @@ class Kernel:
         """The Chebyshev method's bound on |S error|; None for other methods."""
     def shade(
         self,
-        light: Outline,
+        light: Light,
         points: Vectors,
         normals: Vectors,
         views: Vectors,
         *,
+        occluders: Optional[Triangles] = None,
         progress: Optional[ProgressCallback] = None,
     ) -> Shading:
-        """D and S at every shading point for the polygon `light`.
+        """D and S at every shading point for `light` (one outline or a region with holes).
 
         `points`, `normals` and `views` (from the point toward the viewer)
         are array-likes of shape (..., 3), float32 or float64, broadcast
         against each other (e.g. one normal for all points); normals and
-        views need not be unit length. Returns Shading(diffuse, specular),
-        two float64 arrays of the broadcast shape, equal to `arealight
-        query`'s values to the last bit. The GIL is released while shading,
-        on all cores. Raises ValueError naming the argument for a wrong
-        shape or dtype, and the argument, index and vector for a non-finite
-        or zero-length one.
+        views need not be unit length. `occluders`, an (M, 3, 3) array of
+        triangles, gives exact shadows: D and S over the part of the light
+        each point sees past them (an exact polygon boolean per point; the
+        cost grows with M). Returns Shading(diffuse, specular), two float64
+        arrays of the broadcast shape, equal to `arealight query`'s values
+        to the last bit. The GIL is released while shading, on all cores.
+        Raises ValueError naming the argument for a wrong shape or dtype,
+        the argument, index and vector for a non-finite or zero-length one,
+        the contour and edges for a self-intersecting or misnested light,
+        and the triangle and corner for a non-finite occluder.
         """
 
 def shade(
-    light: Outline,
+    light: Light,
     points: Vectors,
     normals: Vectors,
     views: Vectors,
@@ -97,9 +112,10 @@ def shade(
     method: str = "chebyshev",
     tolerance: Optional[float] = None,
     *,
+    occluders: Optional[Triangles] = None,
     progress: Optional[ProgressCallback] = None,
 ) -> Shading:
-    """One-off form of Kernel(exponent, method, tolerance).shade(light, points, normals, views)."""
+    """One-off form of Kernel(exponent, method, tolerance).shade(light, points, normals, views, occluders=occluders)."""
 
 class Scene:
     """A loaded, validated scene (TOML; format in scenes/README.md), to render several times."""
@@ -124,12 +140,16 @@ class Scene:
     @property
     def triangle_count(self) -> int:
         """Number of triangles over all meshes."""
+    @property
+    def shadows(self) -> str:
+        """The shadow mode the scene asks for ([render] shadows; "exact" when it does not say)."""
     def render(
         self,
         width: Optional[int] = None,
         height: Optional[int] = None,
         spp: Optional[int] = None,
         method: Optional[str] = None,
+        shadows: Optional[str] = None,
         tolerance: Optional[float] = None,
         threads: int = 0,
         *,
@@ -146,6 +166,7 @@ def render(
     height: Optional[int] = None,
     spp: Optional[int] = None,
     method: Optional[str] = None,
+    shadows: Optional[str] = None,
     tolerance: Optional[float] = None,
     threads: int = 0,
     *,
@@ -157,6 +178,11 @@ def render(
     (the total), "diffuse", "specular" and "emission" (lights seen
     directly), equal to `arealight render --layers`'s OpenEXR channels.
     Settings override the scene's as on the command line: `width` alone
-    keeps the aspect ratio (and `height` alone); threads=0 uses every core
-    (the image does not depend on it). The GIL is released while rendering.
+    keeps the aspect ratio (and `height` alone); `shadows` is "exact" (the
+    visible part of each light, integrated: noise-free), "none" (the
+    paper's unshadowed model), "rays:N[:SEED]" (N shadow rays per light and
+    point) or "ratio:N[:SEED]" (analytic shading times a ray-traced shadow
+    ratio, Heitz et al. 2018), by default the scene's [render] shadows,
+    else "exact"; threads=0 uses every core (the image does not depend on
+    it). The GIL is released while rendering.
     """

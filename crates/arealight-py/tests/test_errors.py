@@ -91,11 +91,19 @@ def test_first_bad_point_is_found_across_batches(kernel):
         kernel.shade(QUAD, points, UP, UP)
 
 
+SHAPE_MESSAGE = (
+    "light: expected an array of shape (K, 3) (one outline, K vertices), a list of (K, 3) "
+    "arrays or a (C, K, 3) array (a region: outer boundaries counter-clockwise seen from the "
+    "front, holes clockwise), got shape "
+)
+
+
 @pytest.mark.parametrize(
     "light,message",
     [
-        (np.zeros((4, 2)), "light: expected an array of shape (K, 3) (one outline, K vertices), got shape (4, 2)"),
-        (np.zeros((2, 4, 3)), "light: expected an array of shape (K, 3) (one outline, K vertices), got shape (2, 4, 3)"),
+        (np.zeros((4, 2)), SHAPE_MESSAGE + "(4, 2)"),
+        (np.zeros((4,)), SHAPE_MESSAGE + "(4,)"),
+        (np.zeros((2, 4, 3, 1)), SHAPE_MESSAGE + "(2, 4, 3, 1)"),
         (QUAD[:2], "light: light polygon needs at least 3 distinct, non-collinear vertices (has 2 distinct)"),
         ([[0, 0, 1], [1, 0, 1], [2, 0, 1]], "light: light polygon has zero area (its vertices are collinear)"),
         ([[0, 0, 1], [1, 0, 1], [1, 1, 1.5], [0, 1, 1]], "light: light polygon is not planar: vertex"),
@@ -146,3 +154,83 @@ def test_a_broadcast_too_large_to_hold_is_an_error_not_a_crash(kernel):
     with pytest.raises((MemoryError, ValueError)) as error:
         kernel.shade(QUAD, huge, wide, UP)
     assert "points" in str(error.value) or "too many" in str(error.value), str(error.value)
+
+
+# Regions: a list of (K, 3) contours, outer boundaries counter-clockwise seen
+# from the front (here from below), holes clockwise.
+def square(cx, cy, half, z=2.0):
+    return [[cx - half, cy - half, z], [cx - half, cy + half, z], [cx + half, cy + half, z], [cx + half, cy - half, z]]
+
+
+# An outline whose edge 0-1 crosses its edge 2-3 (lobes of unequal area, so
+# the net area does not cancel).
+BOWTIE = [[0, 0, 2.0], [3, 1.5, 2.0], [3, 0, 2.0], [0, 1, 2.0]]
+
+
+@pytest.mark.parametrize(
+    "light,message",
+    [
+        ([], "light: a region needs at least one contour, got none"),
+        ([QUAD, np.zeros((4, 2))], "light[1]: expected an array of shape (K, 3) (one contour, K vertices), got shape (4, 2)"),
+        ([QUAD, np.zeros((4, 3, 1))], "light[1]: expected an array of shape (K, 3) (one contour, K vertices), got shape (4, 3, 1)"),
+        ([QUAD, [[0, 0, 2], [1, 0, 2]]], "light: contour 1: light polygon needs at least 3 distinct"),
+        ([QUAD, np.array(square(0, 0, 0.1), dtype=complex)], "light[1]: expected float32 or float64 values, got dtype complex128"),
+        ([QUAD, [[0, 0, 2], [0.1, 0.1]]], "light[1]: not an array of numbers"),
+        (BOWTIE, "light: light polygon is self-intersecting: its edge 0\u20131 crosses its edge 2\u20133"),
+        ([QUAD, BOWTIE[::-1]], "light: contour 1: light polygon is self-intersecting: its edge"),
+        ([QUAD, square(2.0, 0.0, 0.1)[::-1]], "light: contour 1 of 2 is not inside an outer boundary"),
+        ([QUAD, square(0.5, 0.0, 0.2)[::-1]], "light: contours cross: edge 2\u20133 of contour 0 crosses edge 1\u20132 of contour 1"),
+        ([QUAD, square(0.0, 0.0, 0.2, z=2.5)[::-1]], "light: contour 0: light polygon is not planar"),
+        ([QUAD, square(0.0, 0.0, 0.2)], "light: contour 1 of 2 overlaps another contour (winding number 2)"),
+        (np.zeros((2, 4, 3)), "light: contour 0: light polygon needs at least 3 distinct"),
+    ],
+)
+def test_bad_region(kernel, light, message):
+    with pytest.raises(ValueError) as error:
+        kernel.shade(light, POINTS, UP, UP)
+    assert str(error.value).startswith(message), str(error.value)
+
+
+@pytest.mark.parametrize("shape", [(2, 3), (2, 3, 2), (3, 3), (2, 4, 3), (1, 3, 3, 1), ()])
+def test_occluders_of_the_wrong_shape(kernel, shape):
+    with pytest.raises(ValueError) as error:
+        kernel.shade(QUAD, POINTS, UP, UP, occluders=np.zeros(shape))
+    assert str(error.value) == (
+        "occluders: expected an array of shape (M, 3, 3) (M triangles, 3 corners each), "
+        f"got shape {np.zeros(shape).shape}"
+    )
+
+
+def test_occluders_of_the_wrong_dtype(kernel):
+    with pytest.raises(ValueError, match="^occluders: expected float32 or float64 values, got dtype complex128"):
+        kernel.shade(QUAD, POINTS, UP, UP, occluders=np.zeros((2, 3, 3), dtype=complex))
+    with pytest.raises(ValueError, match="^occluders: not an array of numbers"):
+        arealight.shade(QUAD, POINTS, UP, UP, 8.0, occluders=[[[0, 0, 1], [1, 0, 1], [0, 1]]])
+
+
+def test_non_finite_occluder_names_triangle_and_corner(kernel):
+    occluders = np.zeros((3, 3, 3)) + [0.0, 0.0, 1.0]
+    occluders[1, 2] = [0.0, np.inf, 1.0]
+    with pytest.raises(ValueError) as error:
+        kernel.shade(QUAD, POINTS, UP, UP, occluders=occluders)
+    assert str(error.value) == "occluders: triangle 1, corner 2 has a non-finite coordinate: [0, inf, 1]"
+
+
+@pytest.mark.parametrize(
+    "shadows,message",
+    [
+        ("soft", "shadows: unknown shadow mode `soft`"),
+        ("rays:0", "shadows: `rays:0`: the number of shadow rays must be at least 1"),
+        ("ratio:x", "shadows: `ratio:x`: the number of shadow rays N in `ratio:N` must be a positive integer"),
+        ("rays:4:-1", "shadows: `rays:4:-1`: the seed in `rays:N:SEED` must be a non-negative integer"),
+    ],
+)
+def test_bad_shadow_mode(shadows, message):
+    import pathlib
+
+    scene = pathlib.Path(__file__).resolve().parents[3] / "scenes" / "fig5a.toml"
+    with pytest.raises(ValueError) as error:
+        arealight.render(scene, width=8, height=6, shadows=shadows)
+    assert str(error.value).startswith(message), str(error.value)
+    with pytest.raises(ValueError):
+        arealight.load_scene(scene).render(width=8, height=6, shadows=shadows)

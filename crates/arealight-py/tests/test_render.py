@@ -63,6 +63,43 @@ def test_render_equals_cli_exr(cli, tmp_path, scene, options, kwargs):
     assert np.count_nonzero(got["diffuse"]) > 0
 
 
+@pytest.mark.parametrize(
+    "scene,options,kwargs",
+    [
+        # The scene's own `[render] shadows = "exact"`, then each mode given.
+        ("room-shadows.toml", ["--width", "96", "--height", "72"], dict(width=96, height=72)),
+        ("room-shadows.toml", ["--width", "64", "--shadows", "exact", "--method", "exact"], dict(width=64, shadows="exact", method="exact")),
+        ("fig9-shadows.toml", ["--height", "30", "--shadows", "rays:4:7"], dict(height=30, shadows="rays:4:7")),
+        ("room-shadows.toml", ["--width", "48", "--spp", "2", "--shadows", "ratio:3"], dict(width=48, spp=2, shadows="ratio:3")),
+        ("room-shadows.toml", ["--width", "40", "--shadows", "none"], dict(width=40, shadows="none")),
+        # A paper figure (`shadows = "none"` in its file) with shadows turned on.
+        ("fig5a.toml", ["--width", "40", "--height", "30", "--shadows", "exact"], dict(width=40, height=30, shadows="exact")),
+    ],
+)
+def test_render_with_shadows_equals_cli_exr(cli, tmp_path, scene, options, kwargs):
+    expected = cli_render(cli, tmp_path, SCENES / scene, *options)
+    got = arealight.render(SCENES / scene, **kwargs)
+    assert_same_image(got, expected)
+    assert np.count_nonzero(got["diffuse"]) > 0
+    again = arealight.load_scene(SCENES / scene).render(**kwargs)
+    assert_same_image(again, expected)
+
+
+def test_shadows_darken_and_none_restores_the_unshadowed_image():
+    scene = arealight.load_scene(SCENES / "room-shadows.toml")
+    assert scene.shadows == "exact"
+    assert arealight.load_scene(SCENES / "fig5a.toml").shadows == "none"
+    shadowed = scene.render(width=64, height=48)
+    free = scene.render(width=64, height=48, shadows="none")
+    d_shadowed, d_free = shadowed["diffuse"], free["diffuse"]
+    # Light is only taken away, and somewhere (the floor around the box
+    # and teapot) a good deal of it.
+    assert np.all(d_shadowed <= d_free * (1 + 1e-6) + 1e-12)
+    assert np.count_nonzero(d_shadowed < 0.9 * d_free) > 20
+    # The emission of lights seen directly does not depend on shadows.
+    np.testing.assert_array_equal(shadowed["emission"], free["emission"])
+
+
 def test_scene_object_path_and_text_render_alike(tmp_path):
     path = SCENES / "fig5b.toml"
     scene = arealight.load_scene(path)
