@@ -3,10 +3,14 @@
 //! The `arealight` Python module: exact, noise-free diffuse (D) and
 //! normalised-Phong (S) factors from polygonal area lights on numpy
 //! arrays of shading points (Tanaka & Takahashi 1991, eq. 9–12; see
-//! `REFERENCES.md`), and the renderer. The kernel's values are those of
-//! `arealight query` to the last bit: the same f64 inputs (float32 is
-//! widened exactly), the same [`arealight::ShadingPoint`] normalisation,
-//! the same [`arealight::Kernel`].
+//! `REFERENCES.md`), and the renderer. A light is one outline or a region
+//! with holes ([`arealight::Region`]); occluding triangles give exact
+//! shadows, the integral over the part of the light each point sees
+//! (Tanaka & Takahashi 1997, §3; [`arealight::visibility`]). The kernel's
+//! values are those of `arealight query` to the last bit: the same f64
+//! inputs (float32 is widened exactly), the same
+//! [`arealight::ShadingPoint`] normalisation, the same
+//! [`arealight::Kernel`] and visibility.
 //!
 //! The GIL is released while shading and rendering; the work runs on all
 //! cores (rayon). Errors are Python exceptions carrying the library's
