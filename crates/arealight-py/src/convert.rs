@@ -285,8 +285,8 @@ fn contour_list<'py>(
     let Some(first) = items.first() else {
         return Ok(Some(items));
     };
-    // A ragged first item is not an array; leave it to the outline path's
-    // message unless it is itself a list of sequences.
+    // numpy cannot size a ragged first item (a list of vertices of
+    // different lengths): it is a contour, reported by its index.
     let ndim: usize = match py.import("numpy")?.getattr("ndim")?.call1((first,)) {
         Ok(n) => n.extract()?,
         Err(_) => return Ok(Some(items)),
@@ -304,6 +304,8 @@ fn vertices(
     vertices_of(&Readonly::new(py, name, obj)?, name, expected)
 }
 
+/// The vertices of a borrowed array named `name`, which must be (K, 3);
+/// `expected` describes that shape in the error.
 fn vertices_of(array: &Readonly<'_>, name: &str, expected: &str) -> PyResult<Vec<DVec3>> {
     let shape = array.shape().to_vec();
     if shape.len() != 2 || shape[1] != 3 {

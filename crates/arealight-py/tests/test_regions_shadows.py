@@ -274,3 +274,55 @@ def test_occluders_broadcast_and_float32():
     )
     np.testing.assert_array_equal(bits(got.diffuse.reshape(-1)), bits(flat.diffuse))
     np.testing.assert_array_equal(bits(got.specular.reshape(-1)), bits(flat.specular))
+
+
+def occluded(origins, targets, triangles):
+    """Whether each segment origin -> target crosses one of the triangles (Moller-Trumbore)."""
+    d = targets - origins
+    hit = np.zeros(len(d), dtype=bool)
+    for a, b, c in triangles:
+        e1, e2 = b - a, c - a
+        q = np.cross(d, e2)
+        det = q @ e1
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv = 1.0 / det
+            s = origins - a
+            u = np.einsum("ij,ij->i", s, q) * inv
+            r = np.cross(s, e1)
+            v = np.einsum("ij,ij->i", d, r) * inv
+            t = r @ e2 * inv
+        hit |= (np.abs(det) > 1e-14) & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0) & (t < 1)
+    return hit
+
+
+def test_occluded_diffuse_against_monte_carlo_with_shadow_rays():
+    # An independent reference: D = (1/pi) * integral over the light's area
+    # of V(x) cos(theta_P) cos(theta_L) / r^2 (Lambert, the integral that
+    # Tanaka & Takahashi 1991, eq. 12 evaluates in closed form), by uniform
+    # samples over the region's bounding square, with a shadow ray per
+    # sample tested against every occluding triangle.
+    region, occluders = OCCLUDER_CASES["hole-soup"]
+    outer, hole = region
+    lo, hi = outer[:, :2].min(axis=0), outer[:, :2].max(axis=0)
+    hole_lo, hole_hi = hole[:, :2].min(axis=0), hole[:, :2].max(axis=0)
+    rng = np.random.default_rng(12)
+    count = 400_000
+    kernel = arealight.Kernel(8.0)
+    points = np.array([[0.46, 0.22, 0.11], [0.28, 0.11, 0.18], [0.01, 0.45, 0.03]])
+    normals = np.array([[0.1, 0.0, 1.0], [0.0, -0.2, 1.0], [0.3, 0.1, 1.0]])
+    exact = kernel.shade(region, points, normals, [0, 0, 1], occluders=occluders).diffuse
+    free = kernel.shade(region, points, normals, [0, 0, 1]).diffuse
+    # Every point is partly shadowed, by far more than the estimate's error.
+    assert np.all(exact < 0.95 * free), (exact, free)
+    for p, n, want in zip(points, normals, exact):
+        xy = rng.uniform(lo, hi, (count, 2))
+        inside = ~np.all((xy > hole_lo) & (xy < hole_hi), axis=1)
+        x = np.column_stack([xy, np.full(count, Z)])
+        d = x - p
+        r2 = np.einsum("ij,ij->i", d, d)
+        cos_p = np.maximum(d @ (n / np.linalg.norm(n)), 0.0) / np.sqrt(r2)
+        cos_l = d[:, 2] / np.sqrt(r2)  # the light faces -z, toward P
+        visible = inside & ~occluded(np.broadcast_to(p, x.shape), x, occluders)
+        f = np.where(visible, cos_p * cos_l / (np.pi * r2), 0.0) * np.prod(hi - lo)
+        estimate, error = f.mean(), f.std() / np.sqrt(count)
+        assert abs(estimate - want) <= 5 * error, (p, estimate, want, error)
