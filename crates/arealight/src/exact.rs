@@ -130,7 +130,7 @@ fn boundary_sum(region: &SphericalPolygon, w: DVec3, n: u32) -> f64 {
         return 0.0;
     }
     // Even n starts from T_0 = τ_0; odd n from T_{−1} = 0.
-    let base = if n % 2 == 0 {
+    let base = if n.is_multiple_of(2) {
         pole_fan_solid_angle(region, w)
     } else {
         0.0
@@ -158,7 +158,7 @@ fn edge_power_sum(edge: &Edge, w: DVec3, top: u32) -> f64 {
     // R² = t² + t'², constant along the great circle.
     let r2 = t_a * t_a + dt_a * dt_a;
     // Base case: E_0 = Θ or E_1 = t'(0) − t'(Θ).
-    let (first, mut e) = if top % 2 == 0 {
+    let (first, mut e) = if top.is_multiple_of(2) {
         (0, edge.angle)
     } else {
         (1, dt_a - dt_b)

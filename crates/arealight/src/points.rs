@@ -218,7 +218,7 @@ fn grid_rows(count: usize, width: f64, height: f64) -> usize {
     // Cells of `rows` rows are (width rows / count) × (height / rows).
     let log_aspect = |rows: usize| (width * (rows * rows) as f64 / (count as f64 * height)).ln();
     let best_divisor = (1..=count)
-        .filter(|r| count % r == 0)
+        .filter(|r| count.is_multiple_of(*r))
         .min_by(|&a, &b| log_aspect(a).abs().total_cmp(&log_aspect(b).abs()))
         .unwrap_or(1);
     // (The slack keeps an exact 2 : 1 cell, such as 9 × 27 on a 3 : 2 light.)
