@@ -457,7 +457,7 @@ mod tests {
         let inside = regular_polygon(DVec3::new(0.32, -0.2, 0.9).normalize(), 0.2, 5);
         let outside = regular_polygon(DVec3::new(0.9, 0.1, 0.3).normalize(), 0.3, 4);
         let clipped = SphericalPolygon::from_unit_vertices(clip_to_hemisphere(
-            &regular_polygon(DVec3::new(1.0, 0.0, 0.1).normalize(), 1.2, 6).vertices(),
+            regular_polygon(DVec3::new(1.0, 0.0, 0.1).normalize(), 1.2, 6).vertices(),
             w,
         ));
         assert!(!clipped.is_empty());
