@@ -4,15 +4,15 @@
 //! ([`crate::sampling`]); at a surface hit the radiance toward the camera is
 //! `Σ_lights L · (k_d R_d D + k_s R_s S)` (Tanaka–Takahashi 1991, eq. 9–11)
 //! with D and S from [`arealight::Kernel`]; a hit on a light's front face
-//! shows its radiance. The model has no shadows (§4.6 leaves them to
-//! future work), so no other rays are cast. Each pixel is computed on its
-//! own and sums in a fixed order, so the image does not depend on the
-//! number of threads.
+//! shows its radiance. The paper's model has no shadows (§4.6 leaves them
+//! to future work); [`RenderSettings::shadows`] adds them
+//! ([`crate::shadow`]): exact (D and S over the visible part of each light),
+//! or shadow-ray baselines. Each pixel is computed on its own and sums in a
+//! fixed order, so the image does not depend on the number of threads.
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
-use arealight::visibility::{self, Visibility};
-use arealight::{montecarlo, Kernel, Method, Shading, ShadingPoint};
+use arealight::{Kernel, Method, Shading, ShadingPoint, Visibility};
 use glam::{DVec3, Vec3A};
 use rayon::prelude::*;
 
@@ -435,7 +435,7 @@ impl<'s> Renderer<'s> {
             ShadowMode::None => (unshadowed(region), Reach::Unshadowed),
             ShadowMode::Exact => SCRATCH.with(|scratch| {
                 let scratch = &mut *scratch.borrow_mut();
-                let planes = visibility::shadow_pyramid(region, point);
+                let planes = arealight::shadow_pyramid(region, point);
                 if planes.is_empty() {
                     return (unshadowed(region), Reach::Unshadowed);
                 }
@@ -444,7 +444,7 @@ impl<'s> Renderer<'s> {
                     return (unshadowed(region), Reach::Unshadowed);
                 }
                 casters.occluders(&scratch.ids, &mut scratch.occluders);
-                match visibility::visible_region(region, point, &scratch.occluders) {
+                match arealight::visible_region(region, point, &scratch.occluders) {
                     Ok(Visibility::Unoccluded) => (unshadowed(region), Reach::Unshadowed),
                     Ok(Visibility::Covered) => (Shading::default(), Reach::Covered),
                     Ok(Visibility::Partial(visible)) => (unshadowed(&visible), Reach::Partial),
@@ -460,7 +460,7 @@ impl<'s> Renderer<'s> {
                 let p = point.position();
                 let d_p = region.signed_distance(p);
                 let n_l = region.normal();
-                let sampled = montecarlo::shade_with_visibility(
+                let sampled = arealight::shade_with_visibility(
                     region,
                     point,
                     material.exponent,

@@ -15,7 +15,8 @@
 use std::f64::consts::{PI, TAU};
 use std::sync::OnceLock;
 
-use arealight::triangulate::{triangulate, Triangle};
+use arealight::internals::triangulate;
+use arealight::Triangle;
 use arealight::{DVec3, Error, Kernel, Method, PolygonLight, Shading, ShadingPoint};
 
 /// One test configuration.
@@ -260,7 +261,7 @@ fn on_plane(light: &PolygonLight, p: DVec3, dir: DVec3) -> Option<DVec3> {
     (toward > 0.0).then(|| p + dir * (h / toward))
 }
 
-/// D and S by quadrature over the light (method.md, the model):
+/// D and S by quadrature over the light (`docs/model.md`, the model):
 /// `dω = cos ψ dA / r²`, `cos ψ / r² = h / r³`.
 fn quadrature_reference(scene: &Scene) -> Shading {
     let (p, n, w) = (
@@ -293,10 +294,15 @@ fn references() -> &'static [Shading] {
 
 /// The kernel's exact D (Lambert, Tanaka–Takahashi 1991, eq. 12).
 fn lambert(scene: &Scene) -> f64 {
-    Kernel::new(scene.exponent, Method::default())
-        .unwrap()
-        .shade(&scene.light, &scene.point)
-        .diffuse
+    Kernel::new(
+        scene.exponent,
+        Method::Chebyshev {
+            tolerance: arealight::DEFAULT_TOLERANCE,
+        },
+    )
+    .unwrap()
+    .shade(&scene.light, &scene.point)
+    .diffuse
 }
 
 fn shade(scene: &Scene, method: Method) -> Shading {

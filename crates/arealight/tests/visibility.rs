@@ -2,7 +2,7 @@
 //! fraction of uniformly sampled light points that a ray from P reaches past
 //! every triangle (Möller–Trumbore, written here), times the light's area.
 
-use arealight::visibility::{visible_region, weld_triangles, Occluder, Visibility};
+use arealight::{visible_region, weld_triangles, Occluder, Visibility};
 use arealight::{DVec3, Kernel, Method, PolygonLight, Region, ShadingPoint};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
