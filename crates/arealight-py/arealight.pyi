@@ -55,7 +55,7 @@ class Kernel:
     `method` is "chebyshev" (the paper's method, |S error| <= tolerance),
     "chebyshev:TOL", "exact" (integer exponents), "points:K" (K point lights)
     or "mc:N" / "mc:N:SEED" (Monte Carlo, N samples per point), as on the
-    command line. `tolerance` (Chebyshev only) defaults to 1e-6. Building the
+    command line. `tolerance` (Chebyshev and "auto") defaults to 1e-6. Building the
     kernel tabulates the Chebyshev series once (milliseconds): build one per
     exponent and reuse it.
 

@@ -2,7 +2,7 @@
 //! name the argument, numpy broadcasting of the leading dimensions, and
 //! read access by flat point index.
 
-use arealight::visibility::weld_triangles;
+use arealight::weld_triangles;
 use arealight::{DVec3, Occluder, PolygonLight, Region};
 use numpy::ndarray::{ArrayViewD, IxDyn};
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};

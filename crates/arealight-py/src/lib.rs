@@ -6,7 +6,7 @@
 //! `REFERENCES.md`), and the renderer. A light is one outline or a region
 //! with holes ([`arealight::Region`]); occluding triangles give exact
 //! shadows, the integral over the part of the light each point sees
-//! (Tanaka & Takahashi 1997, §3; [`arealight::visibility`]). The kernel's
+//! (Tanaka & Takahashi 1997, §3; [`arealight::visible_region`]). The kernel's
 //! values are those of `arealight query` to the last bit: the same f64
 //! inputs (float32 is widened exactly), the same
 //! [`arealight::ShadingPoint`] normalisation, the same

@@ -230,7 +230,8 @@ impl Overrides<'_> {
         s.threads = self.threads;
         s.method = match self.method {
             Some(method) => parse_method(method, self.tolerance)?,
-            None => parse_method("chebyshev", self.tolerance)?,
+            // The renderer's default, as on the command line.
+            None => parse_method("auto", self.tolerance)?,
         };
         // Check the tolerance now, rather than per material.
         Kernel::new(1.0, s.method).map_err(value_error)?;

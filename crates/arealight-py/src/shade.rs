@@ -1,6 +1,6 @@
 //! `Kernel` and `shade`: D and S over numpy arrays of shading points.
 
-use arealight::visibility::visible_region;
+use arealight::visible_region;
 use arealight::{Error, Kernel, Method, Occluder, Region, ShadingPoint, DEFAULT_TOLERANCE};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
@@ -30,7 +30,7 @@ const MIN_BATCH: usize = 16 * 1024;
 /// `method` is one of "chebyshev" (the paper's method, |S error| <= tolerance),
 /// "chebyshev:TOL", "exact" (integer exponents), "points:K" (K point lights)
 /// or "mc:N" / "mc:N:SEED" (Monte Carlo, N samples per point), as on the
-/// command line. `tolerance` (Chebyshev only) defaults to 1e-6. Building
+/// command line. `tolerance` (Chebyshev and "auto") defaults to 1e-6. Building
 /// the kernel tabulates the Chebyshev series once (milliseconds); build
 /// one per exponent and reuse it.
 #[pyclass(frozen, module = "arealight", name = "Kernel")]
@@ -65,7 +65,7 @@ impl PyKernel {
     #[getter]
     fn tolerance(&self) -> Option<f64> {
         match self.kernel.method() {
-            Method::Chebyshev { tolerance } => Some(tolerance),
+            Method::Chebyshev { tolerance } | Method::Auto { tolerance } => Some(tolerance),
             _ => None,
         }
     }
@@ -300,9 +300,10 @@ pub fn parse_method(method: &str, tolerance: Option<f64>) -> PyResult<Method> {
     let parsed: Method = method.parse().map_err(value_error)?;
     match (parsed, tolerance) {
         (Method::Chebyshev { .. }, Some(tolerance)) => Ok(Method::Chebyshev { tolerance }),
+        (Method::Auto { .. }, Some(tolerance)) => Ok(Method::Auto { tolerance }),
         (parsed, None) => Ok(parsed),
         (other, Some(_)) => Err(PyValueError::new_err(format!(
-            "tolerance applies to the chebyshev method only, not to {other}"
+            "tolerance applies to the chebyshev and auto methods only, not to {other}"
         ))),
     }
 }
@@ -312,6 +313,8 @@ pub fn method_name(method: Method) -> String {
     match method {
         Method::Chebyshev { tolerance } if tolerance == DEFAULT_TOLERANCE => "chebyshev".into(),
         Method::Chebyshev { tolerance } => format!("chebyshev:{tolerance:e}"),
+        Method::Auto { tolerance } if tolerance == DEFAULT_TOLERANCE => "auto".into(),
+        Method::Auto { tolerance } => format!("auto:{tolerance:e}"),
         Method::Exact => "exact".into(),
         Method::Points { count } => format!("points:{count}"),
         Method::MonteCarlo { samples, seed } => format!("mc:{samples}:{seed}"),

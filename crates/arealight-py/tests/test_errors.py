@@ -125,7 +125,7 @@ def test_bad_light(kernel, light, message):
         ((2.5, "exact"), "exact mode needs an integer exponent, got 2.5"),
         ((8.0, "chebyshev", 0.5), "tolerance must be in"),
         ((8.0, "chebyshev:-1"), "tolerance must be in"),
-        ((8.0, "exact", 1e-3), "tolerance applies to the chebyshev method only, not to exact"),
+        ((8.0, "exact", 1e-3), "tolerance applies to the chebyshev and auto methods only, not to exact"),
         ((8.0, "simpson"), 'method: unknown method "simpson"'),
         ((8.0, "points:0"), "points: count: needs at least 1 point light, got 0"),
         ((8.0, "mc:x"), 'method: cannot read sample count "x"'),

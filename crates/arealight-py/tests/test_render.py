@@ -178,7 +178,7 @@ def test_missing_geometry_file_is_an_os_error(tmp_path):
         (dict(spp=0), "invalid setting `spp`: samples per pixel must be in 1..=4096, got 0"),
         (dict(width=0, height=10), "image size 0x10 has no pixels"),
         (dict(method="exact"), "material `floor`: exact mode needs an integer exponent"),
-        (dict(method="exact", tolerance=1e-3), "tolerance applies to the chebyshev method only"),
+        (dict(method="exact", tolerance=1e-3), "tolerance applies to the chebyshev and auto methods only"),
         (dict(tolerance=-1.0), "tolerance must be in"),
         (dict(method="nope"), 'method: unknown method "nope"'),
     ],
