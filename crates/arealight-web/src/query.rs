@@ -1,14 +1,17 @@
 //! One `arealight query` object, answered by the kernel.
 //!
 //! The schema is the command line's (`arealight query --help`): `point`,
-//! `normal`, `view`, `light`, `exponent`, and optional `method` (default
-//! `chebyshev`) and `tolerance` (Chebyshev only). The reply is
+//! `normal`, `view`, `light` (one outline, or a list of contours: outer
+//! boundaries, then holes), `exponent`, and optional `method` (default
+//! `chebyshev`), `tolerance` (Chebyshev and auto only) and `occluders`
+//! (triangles; D and S over the part of the light they leave visible).
+//! Shape lights given as objects are not answered here. The reply is
 //! `{"diffuse":D,"specular":S}` or `{"error":"..."}`, with the same
 //! messages as the command line's minus its `line N: ` prefix.
 
 use std::collections::HashMap;
 
-use arealight::{DVec3, Kernel, Method, PolygonLight, Shading, ShadingPoint};
+use arealight::{DVec3, Kernel, Method, PolygonLight, Region, Shading, ShadingPoint};
 use serde::Deserialize;
 use serde_json::json;
 
@@ -24,12 +27,40 @@ struct Query {
     point: [f64; 3],
     normal: [f64; 3],
     view: [f64; 3],
-    light: Vec<[f64; 3]>,
+    light: Light,
     exponent: f64,
     #[serde(default)]
     method: Option<String>,
     #[serde(default)]
     tolerance: Option<f64>,
+    /// Occluding triangles, either orientation.
+    #[serde(default)]
+    occluders: Option<Vec<[[f64; 3]; 3]>>,
+}
+
+/// The `"light"` field: one outline, or a region of several contours.
+#[derive(Debug, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a list of points [[x,y,z],...] (one outline) or a list of \
+contours [[[x,y,z],...],...] (outer boundaries, then holes)"
+)]
+enum Light {
+    /// One outline, counter-clockwise seen from the front.
+    Outline(Vec<[f64; 3]>),
+    /// Contours: outer boundaries counter-clockwise, holes clockwise.
+    Contours(Vec<Vec<[f64; 3]>>),
+}
+
+impl Light {
+    /// The validated region; a single outline is validated as a light.
+    fn region(&self) -> Result<Region, arealight::Error> {
+        let points = |list: &[[f64; 3]]| list.iter().map(|&v| DVec3::from(v)).collect::<Vec<_>>();
+        match self {
+            Light::Outline(outline) => Ok(PolygonLight::new(points(outline))?.region().clone()),
+            Light::Contours(contours) => Region::new(contours.iter().map(|c| points(c)).collect()),
+        }
+    }
 }
 
 /// Answers queries, keeping the kernels built for them (building a
@@ -51,14 +82,7 @@ impl QueryEngine {
     pub fn shade(&mut self, text: &str) -> Result<Shading, String> {
         let query: Query = serde_json::from_str(text).map_err(|e| format!("invalid query: {e}"))?;
         let method = method_of(&query)?;
-        let light = PolygonLight::new(
-            query
-                .light
-                .iter()
-                .map(|&v| DVec3::from(v))
-                .collect::<Vec<_>>(),
-        )
-        .map_err(|e| format!("light: {e}"))?;
+        let light = query.light.region().map_err(|e| format!("light: {e}"))?;
         let point = ShadingPoint::new(
             DVec3::from(query.point),
             DVec3::from(query.normal),
@@ -66,7 +90,16 @@ impl QueryEngine {
         )
         .map_err(|e| e.to_string())?;
         let kernel = self.kernel(query.exponent, method)?;
-        Ok(kernel.shade(&light, &point))
+        match &query.occluders {
+            None => Ok(kernel.shade(&light, &point)),
+            Some(triangles) => {
+                let triangles: Vec<[DVec3; 3]> =
+                    triangles.iter().map(|t| t.map(DVec3::from)).collect();
+                kernel
+                    .shade_occluded(&light, &point, &triangles)
+                    .map_err(|e| format!("occluders: {e}"))
+            }
+        }
     }
 
     /// The reply to one query as JSON text: `{"diffuse":D,"specular":S}`
@@ -98,9 +131,10 @@ fn method_of(query: &Query) -> Result<Method, String> {
     let method: Method = name.parse().map_err(|e: arealight::Error| e.to_string())?;
     match (method, query.tolerance) {
         (Method::Chebyshev { .. }, Some(tolerance)) => Ok(Method::Chebyshev { tolerance }),
+        (Method::Auto { .. }, Some(tolerance)) => Ok(Method::Auto { tolerance }),
         (_, None) => Ok(method),
         (other, Some(_)) => Err(format!(
-            "\"tolerance\" applies to the chebyshev method only, not to {other}"
+            "\"tolerance\" applies to the chebyshev and auto methods only, not to {other}"
         )),
     }
 }
