@@ -4,13 +4,11 @@
 //! of output, in order: `{"diffuse":D,"specular":S}` or
 //! `{"error":"line N: ..."}`. The exit code is non-zero if any line failed.
 
-use std::collections::HashMap;
 use std::io::{self, BufRead, BufWriter, Write};
 use std::process::ExitCode;
 
 use anyhow::Context;
-use arealight::{DVec3, Kernel, Method, PolygonLight, Region, ShadingPoint};
-use serde::Deserialize;
+use arealight_query::QueryEngine;
 use serde_json::json;
 
 mod shape;
@@ -34,73 +32,11 @@ leave visible (exact shadows). Shape lights take no occluders.\n\
 Output, one line per query: {\"diffuse\":D,\"specular\":S} or {\"error\":\"line N: ...\"}.")]
 pub struct Args {}
 
-/// One query line.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Query {
-    point: [f64; 3],
-    normal: [f64; 3],
-    view: [f64; 3],
-    light: Light,
-    exponent: f64,
-    #[serde(default)]
-    method: Option<String>,
-    #[serde(default)]
-    tolerance: Option<f64>,
-    /// Occluding triangles, either orientation: D and S are then over the
-    /// part of the light they leave visible (exact shadows).
-    #[serde(default)]
-    occluders: Option<Vec<[[f64; 3]; 3]>>,
-}
-
-/// The `"light"` field: one outline, or a region of several contours.
-#[derive(Debug, Deserialize)]
-#[serde(
-    untagged,
-    expecting = "a list of points [[x,y,z],...] (one outline) or a list of \
-contours [[[x,y,z],...],...] (outer boundaries, then holes)"
-)]
-enum Light {
-    /// One outline, counter-clockwise seen from the front.
-    Outline(Vec<[f64; 3]>),
-    /// Contours: outer boundaries counter-clockwise, holes clockwise.
-    Contours(Vec<Vec<[f64; 3]>>),
-}
-
-impl Light {
-    /// The validated region; a single outline is validated as a light.
-    fn region(&self) -> Result<Region, arealight::Error> {
-        let points = |list: &[[f64; 3]]| list.iter().map(|&v| DVec3::from(v)).collect::<Vec<_>>();
-        match self {
-            Light::Outline(outline) => Ok(PolygonLight::new(points(outline))?.region().clone()),
-            Light::Contours(contours) => Region::new(contours.iter().map(|c| points(c)).collect()),
-        }
-    }
-}
-
-/// Kernels already built, by exponent and method (the Chebyshev table
-/// takes milliseconds to build; queries usually share a few exponents).
-#[derive(Default)]
-struct Kernels {
-    built: HashMap<(u64, String), Kernel>,
-}
-
-impl Kernels {
-    fn get(&mut self, exponent: f64, method: Method) -> Result<&Kernel, arealight::Error> {
-        let key = (exponent.to_bits(), format!("{method:?}"));
-        if !self.built.contains_key(&key) {
-            let kernel = Kernel::new(exponent, method)?;
-            self.built.insert(key.clone(), kernel);
-        }
-        Ok(&self.built[&key])
-    }
-}
-
 /// Runs the subcommand.
 pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
     let stdin = io::stdin().lock();
     let mut out = BufWriter::new(io::stdout().lock());
-    let mut kernels = Kernels::default();
+    let mut engine = QueryEngine::new();
     let mut failed = 0usize;
     for (index, line) in stdin.lines().enumerate() {
         let number = index + 1;
@@ -108,7 +44,7 @@ pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
         if line.trim().is_empty() {
             continue;
         }
-        let reply = match answer(&line, &mut kernels) {
+        let reply = match answer(&line, &mut engine) {
             Ok(value) => value,
             Err(message) => {
                 failed += 1;
@@ -127,49 +63,11 @@ pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
 }
 
 /// The reply to one line, or the reason it failed.
-fn answer(line: &str, kernels: &mut Kernels) -> Result<serde_json::Value, String> {
+fn answer(line: &str, engine: &mut QueryEngine) -> Result<serde_json::Value, String> {
     // A light given as an object with a scene file's keys is a shape light.
     if shape::is_shape(line) {
-        return shape::answer(line, kernels);
+        return shape::answer(line, engine.kernels());
     }
-    let query: Query = serde_json::from_str(line).map_err(|e| format!("invalid query: {e}"))?;
-    let method = method_of(&query)?;
-    let light = query.light.region().map_err(|e| format!("light: {e}"))?;
-    let point = ShadingPoint::new(
-        DVec3::from(query.point),
-        DVec3::from(query.normal),
-        DVec3::from(query.view),
-    )
-    .map_err(|e| e.to_string())?;
-    let kernel = kernels
-        .get(query.exponent, method)
-        .map_err(|e| e.to_string())?;
-    let shading = match &query.occluders {
-        None => kernel.shade(&light, &point),
-        Some(triangles) => {
-            let triangles: Vec<[DVec3; 3]> = triangles.iter().map(|t| t.map(DVec3::from)).collect();
-            kernel
-                .shade_occluded(&light, &point, &triangles)
-                .map_err(|e| format!("occluders: {e}"))?
-        }
-    };
+    let shading = engine.shade(line)?;
     Ok(json!({ "diffuse": shading.diffuse, "specular": shading.specular }))
-}
-
-fn method_of(query: &Query) -> Result<Method, String> {
-    method_from(query.method.as_deref(), query.tolerance)
-}
-
-/// The method from a query's `method` and `tolerance` keys.
-fn method_from(name: Option<&str>, tolerance: Option<f64>) -> Result<Method, String> {
-    let name = name.unwrap_or("chebyshev");
-    let method: Method = name.parse().map_err(|e: arealight::Error| e.to_string())?;
-    match (method, tolerance) {
-        (Method::Chebyshev { .. }, Some(tolerance)) => Ok(Method::Chebyshev { tolerance }),
-        (Method::Auto { .. }, Some(tolerance)) => Ok(Method::Auto { tolerance }),
-        (_, None) => Ok(method),
-        (other, Some(_)) => Err(format!(
-            "\"tolerance\" applies to the chebyshev and auto methods only, not to {other}"
-        )),
-    }
 }

@@ -13,9 +13,9 @@
 
 use std::cell::RefCell;
 
-use crate::query::QueryEngine;
 use crate::render::{DragMode, Renderer};
 use crate::settings::Settings;
+use arealight_query::QueryEngine;
 
 /// The module's state: one page, one thread.
 #[derive(Default)]

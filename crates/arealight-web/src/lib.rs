@@ -23,14 +23,13 @@
 mod colour;
 mod error;
 pub mod ffi;
-mod query;
 mod render;
 mod scene;
 mod settings;
 
+pub use arealight_query::QueryEngine;
 pub use colour::{luminance, srgb_decode, srgb_encode, srgb_encode_u8};
 pub use error::SettingsError;
-pub use query::QueryEngine;
 pub use render::{DragMode, Progress, Renderer, COARSE_BLOCK};
 pub use scene::{Camera, Ray};
 pub use settings::{

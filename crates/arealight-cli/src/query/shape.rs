@@ -11,7 +11,7 @@ use arealight::{
 use serde::Deserialize;
 use serde_json::json;
 
-use super::Kernels;
+use arealight_query::Kernels;
 
 /// A query line with a shape light.
 #[derive(Debug, Deserialize)]
@@ -72,7 +72,7 @@ lights only"
     }
     let light = shape(&query.light).map_err(|e| format!("light ({}): {e}", query.light.kind))?;
     // The kernel's tolerance; the shape's is inside `light`.
-    let method = super::method_from(query.method.as_deref(), query.tolerance)?;
+    let method = arealight_query::method_from(query.method.as_deref(), query.tolerance)?;
     let point = ShadingPoint::new(
         DVec3::from(query.point),
         DVec3::from(query.normal),

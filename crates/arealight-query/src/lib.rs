@@ -1,4 +1,6 @@
-//! One `arealight query` object, answered by the kernel.
+//! One `arealight query` object, answered by the kernel: the schema shared
+//! by the command line (`arealight query`, which adds shape lights) and the
+//! browser page (`window.arealight.shade`).
 //!
 //! The schema is the command line's (`arealight query --help`): `point`,
 //! `normal`, `view`, `light` (one outline, or a list of contours: outer
@@ -18,7 +20,7 @@ use serde_json::json;
 /// Kernels kept at most; a page sending queries at ever new exponents
 /// starts over rather than growing without bound (a Chebyshev table is
 /// tens of kilobytes).
-const MAX_CACHED_KERNELS: usize = 32;
+pub const MAX_CACHED_KERNELS: usize = 32;
 
 /// One query.
 #[derive(Debug, Deserialize)]
@@ -63,12 +65,34 @@ impl Light {
     }
 }
 
-/// Answers queries, keeping the kernels built for them (building a
-/// Chebyshev table takes milliseconds; queries usually share a few
-/// exponents).
+/// Kernels already built, by exponent and method (building a Chebyshev
+/// table takes milliseconds; queries usually share a few exponents).
+#[derive(Debug, Default)]
+pub struct Kernels {
+    built: HashMap<(u64, String), Kernel>,
+}
+
+impl Kernels {
+    /// The kernel for `exponent` and `method`, built on first use. At most
+    /// [`MAX_CACHED_KERNELS`] are kept: a caller sending ever new exponents
+    /// starts over rather than growing without bound.
+    pub fn get(&mut self, exponent: f64, method: Method) -> Result<&Kernel, arealight::Error> {
+        let key = (exponent.to_bits(), format!("{method:?}"));
+        if !self.built.contains_key(&key) {
+            let kernel = Kernel::new(exponent, method)?;
+            if self.built.len() >= MAX_CACHED_KERNELS {
+                self.built.clear();
+            }
+            self.built.insert(key.clone(), kernel);
+        }
+        Ok(&self.built[&key])
+    }
+}
+
+/// Answers queries, keeping the kernels built for them.
 #[derive(Debug, Default)]
 pub struct QueryEngine {
-    built: HashMap<(u64, String), Kernel>,
+    kernels: Kernels,
 }
 
 impl QueryEngine {
@@ -77,11 +101,17 @@ impl QueryEngine {
         Self::default()
     }
 
+    /// The kernels built so far, for callers answering other kinds of
+    /// query with the same cache.
+    pub fn kernels(&mut self) -> &mut Kernels {
+        &mut self.kernels
+    }
+
     /// D and S for one query object in JSON, or the reason it was
     /// rejected.
     pub fn shade(&mut self, text: &str) -> Result<Shading, String> {
         let query: Query = serde_json::from_str(text).map_err(|e| format!("invalid query: {e}"))?;
-        let method = method_of(&query)?;
+        let method = method_from(query.method.as_deref(), query.tolerance)?;
         let light = query.light.region().map_err(|e| format!("light: {e}"))?;
         let point = ShadingPoint::new(
             DVec3::from(query.point),
@@ -89,7 +119,10 @@ impl QueryEngine {
             DVec3::from(query.view),
         )
         .map_err(|e| e.to_string())?;
-        let kernel = self.kernel(query.exponent, method)?;
+        let kernel = self
+            .kernels
+            .get(query.exponent, method)
+            .map_err(|e| e.to_string())?;
         match &query.occluders {
             None => Ok(kernel.shade(&light, &point)),
             Some(triangles) => {
@@ -102,8 +135,8 @@ impl QueryEngine {
         }
     }
 
-    /// The reply to one query as JSON text: `{"diffuse":D,"specular":S}`
-    /// or `{"error":"..."}`.
+    /// The reply to one query as JSON: `{"diffuse":D,"specular":S}` or
+    /// `{"error":"..."}`.
     pub fn reply(&mut self, text: &str) -> String {
         match self.shade(text) {
             Ok(s) => json!({ "diffuse": s.diffuse, "specular": s.specular }),
@@ -111,25 +144,14 @@ impl QueryEngine {
         }
         .to_string()
     }
-
-    fn kernel(&mut self, exponent: f64, method: Method) -> Result<&Kernel, String> {
-        let key = (exponent.to_bits(), format!("{method:?}"));
-        if !self.built.contains_key(&key) {
-            let kernel = Kernel::new(exponent, method).map_err(|e| e.to_string())?;
-            if self.built.len() >= MAX_CACHED_KERNELS {
-                self.built.clear();
-            }
-            self.built.insert(key.clone(), kernel);
-        }
-        Ok(&self.built[&key])
-    }
 }
 
-/// The method named in the query, with its tolerance.
-fn method_of(query: &Query) -> Result<Method, String> {
-    let name = query.method.as_deref().unwrap_or("chebyshev");
+/// The method from a query's `method` (default `chebyshev`) and
+/// `tolerance` keys.
+pub fn method_from(name: Option<&str>, tolerance: Option<f64>) -> Result<Method, String> {
+    let name = name.unwrap_or("chebyshev");
     let method: Method = name.parse().map_err(|e: arealight::Error| e.to_string())?;
-    match (method, query.tolerance) {
+    match (method, tolerance) {
         (Method::Chebyshev { .. }, Some(tolerance)) => Ok(Method::Chebyshev { tolerance }),
         (Method::Auto { .. }, Some(tolerance)) => Ok(Method::Auto { tolerance }),
         (_, None) => Ok(method),
