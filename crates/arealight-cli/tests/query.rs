@@ -1,34 +1,12 @@
 //! `arealight query`: JSON lines in, JSON lines out, errors in place.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod common;
+
+use common::run;
 
 use arealight::{DVec3, Kernel, Method, PolygonLight, Region, ShadingPoint};
 
 const LIGHT: &str = "[[-0.5,-0.5,2],[-0.5,0.5,2],[0.5,0.5,2],[0.5,-0.5,2]]";
-
-fn run(input: &str) -> (bool, Vec<serde_json::Value>) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_arealight"))
-        .arg("query")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("binary runs");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    let output = child.wait_with_output().unwrap();
-    let lines = String::from_utf8(output.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).expect("each output line is JSON"))
-        .collect();
-    (output.status.success(), lines)
-}
 
 fn query(view: &str, exponent: f64, method: &str) -> String {
     format!(
