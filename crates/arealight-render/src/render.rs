@@ -15,11 +15,12 @@
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 use arealight::{
-    shade_with_visibility, shadow_pyramid, visible_region, Kernel, Method, Shading, ShadingPoint,
-    Visibility,
+    coplanar_groups, shade_with_visibility, shadow_pyramid_coplanar, shared_shadow_volume,
+    visible_regions_coplanar, Kernel, Method, Region, Shading, ShadingPoint, Visibility,
 };
 use glam::{DVec3, Vec3A};
 use rayon::prelude::*;
+use smallvec::SmallVec;
 
 use crate::accel::{Accel, Hit, Surface};
 use crate::camera::Resolution;
@@ -189,6 +190,17 @@ pub struct RenderStats {
     pub covered: u64,
 }
 
+impl RenderStats {
+    /// Adds `other`'s counts to these.
+    fn add(&mut self, other: &RenderStats) {
+        self.rays += other.rays;
+        self.shading_points += other.shading_points;
+        self.evaluations += other.evaluations;
+        self.booleans += other.booleans;
+        self.covered += other.covered;
+    }
+}
+
 /// An image and the counts that produced it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rendering {
@@ -228,6 +240,35 @@ pub struct Renderer<'s> {
     material_kernel: Vec<Option<usize>>,
     /// Occluders, when the shadow mode needs them.
     casters: Option<ShadowCasters>,
+    /// The polygon lights grouped by plane ([`coplanar_groups`]): exact
+    /// shadows project the occluders once per group and point.
+    light_groups: Vec<Vec<usize>>,
+}
+
+/// Side, in pixels, of the square tiles whose shading points share one
+/// conservative candidate query per light group (exact shadows).
+const TILE: u32 = 8;
+
+/// A tile whose shared volume meets more triangles than this shades its
+/// points with their own queries, without first checking the shared list
+/// (with so many, some point is almost surely shadowed).
+const TILE_LIST_LIMIT: usize = 64;
+
+/// What a tile's shared query found for one light group.
+#[derive(Debug, Clone)]
+enum TileGroup {
+    /// Every triangle that can meet the shadow pyramid of any point of the
+    /// tile: a point for which each is its own triangle or seen edge-on is
+    /// fully lit, with no query of its own.
+    Few(Vec<u32>),
+    /// Too many: every point queries on its own.
+    Many,
+}
+
+/// The shared candidate queries of one tile, per light group.
+#[derive(Debug, Clone)]
+struct TileShadows {
+    groups: Vec<TileGroup>,
 }
 
 /// How one light reached one point, for the counts.
@@ -247,6 +288,9 @@ struct Scratch {
     ids: Vec<u32>,
     occluders: Vec<arealight::Occluder>,
 }
+
+/// Shading of each polygon light at one point.
+type LightShadings = SmallVec<[(Shading, Reach); 8]>;
 
 thread_local! {
     static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::default();
@@ -303,6 +347,13 @@ impl<'s> Renderer<'s> {
                 true => Some(ShadowCasters::build(scene)?),
                 false => None,
             },
+            light_groups: coplanar_groups(
+                &scene
+                    .lights
+                    .iter()
+                    .map(|l| l.polygon.region())
+                    .collect::<Vec<_>>(),
+            ),
         })
     }
 
@@ -380,11 +431,17 @@ impl<'s> Renderer<'s> {
     /// Radiance toward the camera from `point`: Σ over lights of
     /// `L (k_d R_d D + k_s R_s S)` (Tanaka–Takahashi 1991, eq. 9–11).
     pub fn shade(&self, point: &SurfacePoint) -> Radiance {
-        self.shade_counted(point, &mut RenderStats::default())
+        self.shade_counted(point, &mut RenderStats::default(), None)
     }
 
-    /// [`Renderer::shade`], counting the exact-shadow cases in `stats`.
-    fn shade_counted(&self, point: &SurfacePoint, stats: &mut RenderStats) -> Radiance {
+    /// [`Renderer::shade`], counting the exact-shadow cases in `stats`;
+    /// `tile`, the shared queries of the point's tile, when known.
+    fn shade_counted(
+        &self,
+        point: &SurfacePoint,
+        stats: &mut RenderStats,
+        tile: Option<&TileShadows>,
+    ) -> Radiance {
         let material = &self.scene.materials[point.material];
         let kernel = self.material_kernel[point.material].map(|k| &self.kernels[k]);
         let view = self.scene.camera.position() - point.position;
@@ -397,8 +454,8 @@ impl<'s> Renderer<'s> {
             .as_ref()
             .map(|c| c.id(point.mesh, point.triangle));
         let mut radiance = Radiance::default();
-        for light in &self.scene.lights {
-            let (s, reach) = self.light_shading(kernel, material, light, &shading_point, receiver);
+        let shadings = self.polygon_shadings(kernel, material, &shading_point, receiver, tile);
+        for (light, (s, reach)) in self.scene.lights.iter().zip(shadings) {
             match reach {
                 Reach::Unshadowed => {}
                 Reach::Partial => stats.booleans += 1,
@@ -431,8 +488,19 @@ impl<'s> Renderer<'s> {
 
     /// [`Renderer::radiance`], counting the work in `stats`.
     fn sample(&self, x: f64, y: f64, stats: &mut RenderStats) -> Radiance {
+        self.shade_visible(self.trace(x, y), stats, None)
+    }
+
+    /// The radiance toward the camera from what a camera ray saw, counting
+    /// the ray and the work in `stats`.
+    fn shade_visible(
+        &self,
+        seen: Visible,
+        stats: &mut RenderStats,
+        tile: Option<&TileShadows>,
+    ) -> Radiance {
         stats.rays += 1;
-        match self.trace(x, y) {
+        match seen {
             Visible::Background => Radiance::default(),
             Visible::Light { light, front } => Radiance {
                 emission: if front {
@@ -454,7 +522,7 @@ impl<'s> Renderer<'s> {
                 stats.shading_points += 1;
                 stats.evaluations +=
                     (self.scene.lights.len() + self.scene.shape_lights.len()) as u64;
-                self.shade_counted(&point, stats)
+                self.shade_counted(&point, stats, tile)
             }
         }
     }
@@ -471,11 +539,130 @@ impl<'s> Renderer<'s> {
             .casters
             .as_ref()
             .map(|c| c.id(point.mesh, point.triangle));
-        let light = &self.scene.lights[light];
-        Some(
-            self.light_shading(kernel, material, light, &shading_point, receiver)
-                .0,
-        )
+        let shadings = self.polygon_shadings(kernel, material, &shading_point, receiver, None);
+        shadings.get(light).map(|s| s.0)
+    }
+
+    /// D and S of every polygon light at `point` (in [`Scene::lights`]'s
+    /// order), with the scene's shadow mode. Exact shadows go by coplanar
+    /// group: one candidate query, clip and projection for all the lights
+    /// of a plane; `tile` lets a point that its tile's shared query shows
+    /// fully lit skip its own.
+    fn polygon_shadings(
+        &self,
+        kernel: Option<&Kernel>,
+        material: &Material,
+        point: &ShadingPoint,
+        receiver: Option<u32>,
+        tile: Option<&TileShadows>,
+    ) -> LightShadings {
+        let lights = &self.scene.lights;
+        let (ShadowMode::Exact, Some(casters)) = (self.settings.shadows, &self.casters) else {
+            return lights
+                .iter()
+                .map(|light| self.light_shading(kernel, material, light, point, receiver))
+                .collect();
+        };
+        let unshadowed = |region: &Region| match kernel {
+            Some(kernel) => kernel.shade(region, point),
+            None => Shading {
+                diffuse: arealight::diffuse(region, point),
+                specular: 0.0,
+            },
+        };
+        let mut out: LightShadings =
+            SmallVec::from_elem((Shading::default(), Reach::Unshadowed), lights.len());
+        for (g, group) in self.light_groups.iter().enumerate() {
+            let lit = tile.is_some_and(|t| match &t.groups[g] {
+                TileGroup::Few(ids) if ids.is_empty() => true,
+                TileGroup::Few(ids) => casters.hide_nothing(ids, point.position(), receiver),
+                TileGroup::Many => false,
+            });
+            let visibilities = match lit {
+                true => None,
+                false => self.group_visibility(casters, group, point, receiver),
+            };
+            for (k, &l) in group.iter().enumerate() {
+                let region = lights[l].polygon.region();
+                out[l] = match visibilities.as_ref().map(|v| &v[k]) {
+                    None | Some(Visibility::Unoccluded) => (unshadowed(region), Reach::Unshadowed),
+                    Some(Visibility::Covered) => (Shading::default(), Reach::Covered),
+                    Some(Visibility::Partial(visible)) => (unshadowed(visible), Reach::Partial),
+                };
+            }
+        }
+        out
+    }
+
+    /// What `point` sees of each light of the coplanar `group`; `None`
+    /// when no occluder meets the group's shadow pyramid.
+    fn group_visibility(
+        &self,
+        casters: &ShadowCasters,
+        group: &[usize],
+        point: &ShadingPoint,
+        receiver: Option<u32>,
+    ) -> Option<Vec<Visibility>> {
+        let regions: SmallVec<[&Region; 8]> = group
+            .iter()
+            .map(|&l| self.scene.lights[l].polygon.region())
+            .collect();
+        SCRATCH.with(|scratch| {
+            let scratch = &mut *scratch.borrow_mut();
+            let planes = shadow_pyramid_coplanar(&regions, point);
+            if planes.is_empty() {
+                return None;
+            }
+            casters.candidates(&planes, point.position(), receiver, &mut scratch.ids);
+            if scratch.ids.is_empty() {
+                return None;
+            }
+            casters.occluders(&scratch.ids, &mut scratch.occluders);
+            match visible_regions_coplanar(&regions, point, &scratch.occluders) {
+                Ok(report) => Some(report.visibilities),
+                Err(error) => {
+                    // Scene triangles are validated finite and linked
+                    // within the list, and the groups are coplanar: this
+                    // cannot happen.
+                    log::error!("shadow query failed: {error}");
+                    None
+                }
+            }
+        })
+    }
+
+    /// The shared candidate queries of a tile whose camera rays saw `seen`.
+    fn tile_shadows(&self, casters: &ShadowCasters, seen: &[Visible]) -> TileShadows {
+        let points: Vec<DVec3> = seen
+            .iter()
+            .filter_map(|v| match v {
+                Visible::Surface(p) => Some(p.position),
+                _ => None,
+            })
+            .collect();
+        let groups = self
+            .light_groups
+            .iter()
+            .map(|group| {
+                let regions: SmallVec<[&Region; 8]> = group
+                    .iter()
+                    .map(|&l| self.scene.lights[l].polygon.region())
+                    .collect();
+                let Some(volume) = shared_shadow_volume(&regions, &points) else {
+                    return TileGroup::Few(Vec::new());
+                };
+                let mut ids = Vec::new();
+                casters.volume_candidates(&volume, &mut ids);
+                // The tile's own flat surfaces hide nothing from any of its
+                // points (every point drops them as seen edge-on).
+                ids.retain(|&id| !casters.edge_on_from_all(id, &points));
+                match ids.len() <= TILE_LIST_LIMIT {
+                    true => TileGroup::Few(ids),
+                    false => TileGroup::Many,
+                }
+            })
+            .collect();
+        TileShadows { groups }
     }
 
     /// D and S of one light at one point, with the scene's shadow mode.
@@ -500,29 +687,8 @@ impl<'s> Renderer<'s> {
         };
         match self.settings.shadows {
             ShadowMode::None => (unshadowed(region), Reach::Unshadowed),
-            ShadowMode::Exact => SCRATCH.with(|scratch| {
-                let scratch = &mut *scratch.borrow_mut();
-                let planes = shadow_pyramid(region, point);
-                if planes.is_empty() {
-                    return (unshadowed(region), Reach::Unshadowed);
-                }
-                casters.candidates(&planes, point.position(), receiver, &mut scratch.ids);
-                if scratch.ids.is_empty() {
-                    return (unshadowed(region), Reach::Unshadowed);
-                }
-                casters.occluders(&scratch.ids, &mut scratch.occluders);
-                match visible_region(region, point, &scratch.occluders) {
-                    Ok(Visibility::Unoccluded) => (unshadowed(region), Reach::Unshadowed),
-                    Ok(Visibility::Covered) => (Shading::default(), Reach::Covered),
-                    Ok(Visibility::Partial(visible)) => (unshadowed(&visible), Reach::Partial),
-                    Err(error) => {
-                        // Scene triangles are validated finite and linked
-                        // within the list: this cannot happen.
-                        log::error!("shadow query failed: {error}");
-                        (unshadowed(region), Reach::Unshadowed)
-                    }
-                }
-            }),
+            // Exact shadows go by coplanar group (polygon_shadings).
+            ShadowMode::Exact => (unshadowed(region), Reach::Unshadowed),
             ShadowMode::Rays { samples, seed } | ShadowMode::Ratio { samples, seed } => {
                 let p = point.position();
                 let d_p = region.signed_distance(p);
@@ -561,16 +727,32 @@ impl<'s> Renderer<'s> {
 
     /// The mean radiance over the pixel's samples, and the work done.
     pub fn pixel(&self, x: u32, y: u32) -> PixelValue {
+        let pattern = PixelPattern::new(x, y, self.settings.spp);
+        let seen = pattern
+            .offsets()
+            .map(|offset| self.trace(f64::from(x) + offset.x, f64::from(y) + offset.y));
+        self.pixel_from(seen, None)
+    }
+
+    /// The mean radiance over what a pixel's camera rays saw (in its
+    /// pattern's order), and the work done; `tile`, the shared queries of
+    /// the pixel's tile, when known.
+    fn pixel_from(
+        &self,
+        seen: impl Iterator<Item = Visible>,
+        tile: Option<&TileShadows>,
+    ) -> PixelValue {
         let mut sum = Radiance::default();
         let mut stats = RenderStats::default();
-        let pattern = PixelPattern::new(x, y, self.settings.spp);
-        for offset in pattern.offsets() {
-            let sample = self.sample(f64::from(x) + offset.x, f64::from(y) + offset.y, &mut stats);
+        let mut count = 0u32;
+        for visible in seen {
+            let sample = self.shade_visible(visible, &mut stats, tile);
             sum.diffuse += sample.diffuse;
             sum.specular += sample.specular;
             sum.emission += sample.emission;
+            count += 1;
         }
-        let k = 1.0 / f64::from(pattern.len());
+        let k = 1.0 / f64::from(count);
         let mean = Radiance {
             diffuse: sum.diffuse * k,
             specular: sum.specular * k,
@@ -597,12 +779,19 @@ impl<'s> Renderer<'s> {
     }
 
     /// Renders the whole image, in parallel over rows.
+    ///
+    /// With exact shadows the pixels go by square tiles ([`TILE`]): a
+    /// tile's shading points first share one conservative candidate query
+    /// per light group, and the points it shows fully lit skip their own;
+    /// every other point is shaded as [`Renderer::pixel`] shades it, so the
+    /// image is the same either way.
     pub fn render(&self, progress: &(dyn Fn(Progress) + Sync)) -> Result<Rendering, RenderError> {
-        let (rows, stats) = self.in_pool(|| {
-            self.rows(progress, |x, y| {
+        let (rows, stats) = self.in_pool(|| match (self.settings.shadows, &self.casters) {
+            (ShadowMode::Exact, Some(casters)) => self.tiles(progress, casters),
+            _ => self.rows(progress, |x, y| {
                 let PixelValue { radiance, stats } = self.pixel(x, y);
                 (radiance, stats)
-            })
+            }),
         })?;
         let (width, height) = (self.settings.width, self.settings.height);
         let to_f32 = |v: DVec3| [v.x as f32, v.y as f32, v.z as f32];
@@ -642,6 +831,60 @@ impl<'s> Renderer<'s> {
                 Ok(pool.install(job))
             }
         }
+    }
+
+    /// The exact-shadow render loop: bands of [`TILE`] rows in parallel,
+    /// each band's tiles left to right; a tile traces all its camera rays,
+    /// makes its shared queries, then shades its pixels. `progress` after
+    /// every band; the pixels row by row from the top and the summed counts.
+    fn tiles(
+        &self,
+        progress: &(dyn Fn(Progress) + Sync),
+        casters: &ShadowCasters,
+    ) -> (Vec<Vec<Radiance>>, RenderStats) {
+        let (width, height, spp) = (self.settings.width, self.settings.height, self.settings.spp);
+        let done = AtomicUsize::new(0);
+        let bands: Vec<(Vec<Vec<Radiance>>, RenderStats)> = (0..height.div_ceil(TILE))
+            .into_par_iter()
+            .map(|band| {
+                let (y0, y1) = (band * TILE, (band * TILE + TILE).min(height));
+                let mut rows = vec![Vec::with_capacity(width as usize); (y1 - y0) as usize];
+                let mut stats = RenderStats::default();
+                let mut seen = Vec::new();
+                for x0 in (0..width).step_by(TILE as usize) {
+                    let x1 = (x0 + TILE).min(width);
+                    let pixels = || (y0..y1).flat_map(move |y| (x0..x1).map(move |x| (x, y)));
+                    seen.clear();
+                    for (x, y) in pixels() {
+                        let pattern = PixelPattern::new(x, y, spp);
+                        seen.extend(pattern.offsets().map(|offset| {
+                            self.trace(f64::from(x) + offset.x, f64::from(y) + offset.y)
+                        }));
+                    }
+                    let tile = self.tile_shadows(casters, &seen);
+                    let mut samples = seen.iter().copied();
+                    for (x, y) in pixels() {
+                        let count = PixelPattern::new(x, y, spp).len() as usize;
+                        let value = self.pixel_from(samples.by_ref().take(count), Some(&tile));
+                        stats.add(&value.stats);
+                        rows[(y - y0) as usize].push(value.radiance);
+                    }
+                }
+                let rows_done = done.fetch_add(rows.len(), Ordering::Relaxed) + rows.len();
+                progress(Progress {
+                    rows_done,
+                    rows_total: height as usize,
+                });
+                (rows, stats)
+            })
+            .collect();
+        let mut stats = RenderStats::default();
+        let mut rows = Vec::with_capacity(height as usize);
+        for (band, band_stats) in bands {
+            stats.add(&band_stats);
+            rows.extend(band);
+        }
+        (rows, stats)
     }
 
     /// The render loop: `pixel` for every pixel, rows in parallel, each

@@ -256,6 +256,41 @@ impl ShadowCasters {
         out: &mut Vec<u32>,
     ) {
         out.clear();
+        self.query(planes, |id| {
+            if Some(id) != skip && !seen_edge_on(&self.casters[id as usize].corners, apex) {
+                out.push(id);
+            }
+        });
+        out.sort_unstable();
+    }
+
+    /// The ids of every triangle that may meet the convex volume `planes`
+    /// (as [`ShadowCasters::candidates`], with no apex or receiver to
+    /// leave out: for a volume shared by a tile of points); sorted.
+    pub fn volume_candidates(&self, planes: &[HalfSpace], out: &mut Vec<u32>) {
+        out.clear();
+        self.query(planes, |id| out.push(id));
+        out.sort_unstable();
+    }
+
+    /// Whether every triangle of `ids` is `skip` or seen edge-on from
+    /// `apex`: then a point whose shadow pyramid lies in the volume that
+    /// found `ids` has no candidate at all.
+    pub fn hide_nothing(&self, ids: &[u32], apex: DVec3, skip: Option<u32>) -> bool {
+        ids.iter()
+            .all(|&id| Some(id) == skip || seen_edge_on(&self.casters[id as usize].corners, apex))
+    }
+
+    /// Whether caster `id` is seen edge-on from every point of `points`
+    /// (it hides nothing from any of them).
+    pub fn edge_on_from_all(&self, id: u32, points: &[DVec3]) -> bool {
+        let corners = &self.casters[id as usize].corners;
+        points.iter().all(|&p| seen_edge_on(corners, p))
+    }
+
+    /// Calls `found` with the id of every triangle not wholly outside one
+    /// of the padded `planes`, in BVH order.
+    fn query(&self, planes: &[HalfSpace], mut found: impl FnMut(u32)) {
         let Some(bvh) = &self.bvh else {
             return;
         };
@@ -289,16 +324,11 @@ impl ShadowCasters {
                 let all_outside = planes
                     .iter()
                     .any(|&(m, d)| m.dot(a) + d < 0.0 && m.dot(b) + d < 0.0 && m.dot(c) + d < 0.0);
-                let id = self.ids[primitive];
-                if !all_outside
-                    && Some(id) != skip
-                    && !seen_edge_on(&self.casters[id as usize].corners, apex)
-                {
-                    out.push(id);
+                if !all_outside {
+                    found(self.ids[primitive]);
                 }
             }
         );
-        out.sort_unstable();
     }
 
     /// The occluders for the candidate ids (sorted), their neighbours

@@ -161,6 +161,43 @@ fn ratio_estimator_is_exact_where_unshadowed_and_close_in_penumbrae() {
 }
 
 #[test]
+fn tiled_exact_render_equals_shading_each_pixel_alone() {
+    // With exact shadows, render() lets a tile's shared candidate query
+    // stand in for the per-point queries it shows to be empty; pixel()
+    // queries every point on its own. The images must agree bit for bit,
+    // in lit tiles, penumbrae, and tiles cut by the image's edge.
+    for (name, width, height, spp) in [("fig9-shadows", 61, 45, 1), ("room-shadows", 40, 30, 2)] {
+        let scene = paper::find(name).unwrap().load().unwrap();
+        let settings = RenderSettings {
+            width,
+            height,
+            spp,
+            shadows: ShadowMode::Exact,
+            ..RenderSettings::for_scene(&scene)
+        };
+        let renderer = Renderer::new(&scene, &settings).unwrap();
+        let rendering = renderer.render(&|_| {}).unwrap();
+        let image = &rendering.image;
+        let mut shadowed = 0;
+        for y in 0..height {
+            for x in 0..width {
+                let alone = renderer.pixel(x, y);
+                let total = alone.radiance.total();
+                let want = [total.x as f32, total.y as f32, total.z as f32];
+                assert_eq!(
+                    image.radiance[image.index(x, y)],
+                    want,
+                    "{name}: pixel ({x}, {y})"
+                );
+                shadowed += u64::from(alone.stats.booleans + alone.stats.covered > 0);
+            }
+        }
+        assert!(shadowed > 20, "{name}: only {shadowed} shadowed pixels");
+        assert!(rendering.stats.booleans > 0, "{name}: no penumbra");
+    }
+}
+
+#[test]
 fn shadowed_images_do_not_depend_on_the_thread_count() {
     let scene = paper::find("room-shadows").unwrap().load().unwrap();
     for shadows in [

@@ -114,9 +114,11 @@ pub use shape::{
 };
 pub use triangulate::Triangle;
 pub use visibility::{
-    diffuse_visibility, seen_edge_on, shadow_pyramid, visible_region, visible_region_with_stats,
-    weld_triangles, HalfSpace, Occluder, Visibility, VisibilityReport, VisibilityStats,
-    COVER_TOLERANCE, NEAR_APEX, ON_LIGHT_PLANE, PLANE_THROUGH_APEX,
+    coplanar_groups, diffuse_visibility, seen_edge_on, shadow_pyramid, shadow_pyramid_coplanar,
+    shared_shadow_volume, visible_region, visible_region_with_stats, visible_regions_coplanar,
+    weld_triangles, CoplanarReport, HalfSpace, Occluder, Visibility, VisibilityReport,
+    VisibilityStats, COPLANAR_TOLERANCE, COVER_TOLERANCE, NEAR_APEX, ON_LIGHT_PLANE,
+    PLANE_THROUGH_APEX,
 };
 
 pub use glam::DVec3;

@@ -302,11 +302,25 @@ pub fn shadow_pyramid(
     light: &(impl AsRef<Region> + ?Sized),
     point: &ShadingPoint,
 ) -> Vec<HalfSpace> {
-    let light = light.as_ref();
-    let Some(frame) = PlaneFrame::new(light, point) else {
+    pyramid_planes(&[light.as_ref()], point)
+}
+
+/// [`shadow_pyramid`] for a coplanar group of lights (as grouped by
+/// [`coplanar_groups`]): apex P, base the convex hull of every light's part
+/// above P's horizon, the volume [`visible_regions_coplanar`] clips to.
+/// Empty when P sees none of them (or `lights` is empty).
+pub fn shadow_pyramid_coplanar(lights: &[&Region], point: &ShadingPoint) -> Vec<HalfSpace> {
+    pyramid_planes(lights, point)
+}
+
+fn pyramid_planes(lights: &[&Region], point: &ShadingPoint) -> Vec<HalfSpace> {
+    let Some(frame) = lights.first().and_then(|l| PlaneFrame::new(l, point)) else {
         return Vec::new();
     };
-    let cut = frame.horizon_cut(light, point);
+    let cut: Vec<Vec<DVec2>> = lights
+        .iter()
+        .flat_map(|l| frame.horizon_cut(l, point))
+        .collect();
     match Pyramid::new(&frame, &cut) {
         Some(pyramid) => pyramid
             .planes
@@ -318,6 +332,77 @@ pub fn shadow_pyramid(
             .collect(),
         None => Vec::new(),
     }
+}
+
+/// A convex volume containing the shadow pyramid of every point of
+/// `points` for every light of the coplanar group `lights` (as grouped by
+/// [`coplanar_groups`]): for a tile of shading points to query candidate
+/// occluders once. It is bounded by the lights' plane, the plane parallel to
+/// it through the highest point, and for each edge of the lights' convex
+/// hull the plane through that edge that leaves every point on the hull's
+/// side (the hull of the points and the lights lies in every such
+/// half-space). Points on or behind the plane see nothing and are left out;
+/// `None` when no point is in front (or there is no light).
+pub fn shared_shadow_volume(lights: &[&Region], points: &[DVec3]) -> Option<Vec<HalfSpace>> {
+    let first = lights.first()?;
+    let n = first.normal();
+    let o = *first.contours().next()?.first()?;
+    let height = |x: DVec3| (x - o).dot(n);
+    let front: SmallVec<[DVec3; 64]> = points
+        .iter()
+        .copied()
+        .filter(|&p| height(p) > 0.0)
+        .collect();
+    let top = front
+        .iter()
+        .map(|&p| height(p))
+        .fold(f64::NEG_INFINITY, f64::max);
+    if front.is_empty() || !top.is_finite() {
+        return None;
+    }
+    let (u, v) = orthonormal_basis(n);
+    let flat: Vec<DVec2> = lights
+        .iter()
+        .flat_map(|l| l.contours().flatten())
+        .map(|&x| DVec2::new((x - o).dot(u), (x - o).dot(v)))
+        .collect();
+    let hull = convex_hull(flat);
+    let lift = |q: DVec2| o + q.x * u + q.y * v;
+    let mut planes = vec![
+        HalfSpace {
+            normal: n,
+            offset: -n.dot(o),
+        },
+        HalfSpace {
+            normal: -n,
+            offset: n.dot(o) + top,
+        },
+    ];
+    for i in 0..hull.len() {
+        let (a, b) = (lift(hull[i]), lift(hull[(i + 1) % hull.len()]));
+        let e = (b - a).normalize();
+        // In the plane ⟂ e: x outward from the hull, y > 0 the height; the
+        // point of smallest angle atan2(y, x) ∈ (0, π), the largest
+        // cot = x / y, bounds the others.
+        let outward = e.cross(n);
+        let cot = |p: DVec3| (p - a).dot(outward) / height(p);
+        let apex = front
+            .iter()
+            .copied()
+            .max_by(|&p, &q| cot(p).total_cmp(&cot(q)))?;
+        let mut m = e.cross(apex - a).normalize_or_zero();
+        if m == DVec3::ZERO {
+            continue;
+        }
+        if m.dot(-outward) < 0.0 {
+            m = -m;
+        }
+        planes.push(HalfSpace {
+            normal: m,
+            offset: -m.dot(a),
+        });
+    }
+    Some(planes)
 }
 
 /// The part of `light` (a [`crate::PolygonLight`] or any [`Region`]) that
@@ -341,28 +426,169 @@ pub fn visible_region_with_stats(
 ) -> Result<VisibilityReport> {
     let light = light.as_ref();
     check_occluders(occluders)?;
-    let report = |visibility, stats| Ok(VisibilityReport { visibility, stats });
-    let Some(frame) = PlaneFrame::new(light, point) else {
-        return report(Visibility::Unoccluded, VisibilityStats::default());
+    let mut group = visible_in_plane(&[light], point, occluders);
+    Ok(VisibilityReport {
+        visibility: group.visibilities.pop().unwrap_or(Visibility::Unoccluded),
+        stats: group.stats,
+    })
+}
+
+/// Lights whose planes agree to this fraction of their group's size (unit
+/// normals to this absolute difference, every vertex to this fraction of
+/// the group's extent from the first light's plane) are coplanar: one
+/// union of projected occluders serves them all. Tight, so that the
+/// visible regions, lifted onto the first light's plane, lie on each
+/// light's own plane to rounding.
+pub const COPLANAR_TOLERANCE: f64 = 1e-12;
+
+/// What a point sees of each light of a coplanar group, and the work done
+/// once for the whole group.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoplanarReport {
+    /// One per light, in the order given.
+    pub visibilities: Vec<Visibility>,
+    /// Candidates met by the group's shared pyramid; boolean edges summed
+    /// over the lights that needed a boolean.
+    pub stats: VisibilityStats,
+}
+
+/// Groups lights that lie in one plane and face the same way (within
+/// [`COPLANAR_TOLERANCE`]): indices into `lights`, each group in
+/// increasing order, groups ordered by their first light. For
+/// [`visible_regions_coplanar`], which computes the shadows cast on a
+/// group's plane once for all its lights.
+pub fn coplanar_groups(lights: &[&Region]) -> Vec<Vec<usize>> {
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for (i, light) in lights.iter().enumerate() {
+        let home = groups.iter_mut().find(|g| coplanar(lights[g[0]], light));
+        match home {
+            Some(group) => group.push(i),
+            None => groups.push(vec![i]),
+        }
+    }
+    groups
+}
+
+/// Whether `b` lies in `a`'s plane and faces the same way (see
+/// [`COPLANAR_TOLERANCE`]).
+fn coplanar(a: &Region, b: &Region) -> bool {
+    let n = a.normal();
+    let Some(&o) = a.contours().next().and_then(|c| c.first()) else {
+        return false;
     };
-    let cut = frame.horizon_cut(light, point);
-    let Some(pyramid) = Pyramid::new(&frame, &cut) else {
-        return report(Visibility::Unoccluded, VisibilityStats::default());
+    if (b.normal() - n).length() > COPLANAR_TOLERANCE {
+        return false;
+    }
+    let vertices = || a.contours().chain(b.contours()).flatten();
+    let extent = vertices().map(|&x| (x - o).length()).fold(0.0, f64::max);
+    b.contours()
+        .flatten()
+        .all(|&x| (x - o).dot(n).abs() <= COPLANAR_TOLERANCE * extent)
+}
+
+/// [`visible_region`] for several coplanar lights at once (as grouped by
+/// [`coplanar_groups`]): the candidates are clipped and projected onto the
+/// common plane once, and only the lights that a shadow reaches run a
+/// boolean, each against the same shadow edges. Regions are put on the
+/// first light's plane. Errors: as [`visible_region`], and
+/// [`Error::InvalidParameter`] naming a light that is not coplanar with
+/// the first.
+pub fn visible_regions_coplanar(
+    lights: &[&Region],
+    point: &ShadingPoint,
+    occluders: &[Occluder],
+) -> Result<CoplanarReport> {
+    check_occluders(occluders)?;
+    if let Some(i) = lights.iter().position(|l| !coplanar(lights[0], l)) {
+        return Err(Error::InvalidParameter {
+            what: "coplanar lights",
+            reason: format!(
+                "light {i} is not in light 0's plane facing the same way (tolerance {COPLANAR_TOLERANCE:e})"
+            ),
+        });
+    }
+    Ok(visible_in_plane(lights, point, occluders))
+}
+
+/// The shared steps for a coplanar group (validated by the callers).
+fn visible_in_plane(
+    lights: &[&Region],
+    point: &ShadingPoint,
+    occluders: &[Occluder],
+) -> CoplanarReport {
+    let unoccluded = |stats| CoplanarReport {
+        visibilities: vec![Visibility::Unoccluded; lights.len()],
+        stats,
     };
+    let Some(frame) = lights.first().and_then(|l| PlaneFrame::new(l, point)) else {
+        return unoccluded(VisibilityStats::default());
+    };
+    // Step 1 per light; the pyramid over all of them (step 2).
+    let cuts: Vec<Vec<Vec<DVec2>>> = lights.iter().map(|l| frame.horizon_cut(l, point)).collect();
+    let all: Vec<Vec<DVec2>> = cuts.iter().flatten().cloned().collect();
+    let Some(pyramid) = Pyramid::new(&frame, &all) else {
+        return unoccluded(VisibilityStats::default());
+    };
+    // Step 3, once.
     let shadows = pyramid.shadows(&frame, occluders);
     let mut stats = VisibilityStats {
         candidates: shadows.candidates,
         boolean_edges: 0,
     };
-    if shadows.covers {
-        return report(Visibility::Covered, stats);
+    if !shadows.covers && shadows.pieces.is_empty() {
+        return unoccluded(stats);
     }
-    if shadows.pieces.is_empty() {
-        return report(Visibility::Unoccluded, stats);
+    let mut edges: Option<Vec<Segment2>> = None;
+    let visibilities = cuts
+        .iter()
+        .map(|cut| {
+            let hull = match lights.len() {
+                1 => pyramid.hull.clone(),
+                _ => convex_hull(cut.iter().flatten().copied().collect()),
+            };
+            if hull.len() < 3 {
+                return Visibility::Unoccluded;
+            }
+            if shadows.covers {
+                return Visibility::Covered;
+            }
+            let reaching: SmallVec<[&Piece; 16]> = shadows
+                .pieces
+                .iter()
+                .filter(|piece| !separated(&piece.outline, &hull))
+                .collect();
+            if reaching.is_empty() {
+                return Visibility::Unoccluded;
+            }
+            let size = box_size(&hull);
+            if lights.len() > 1
+                && reaching
+                    .iter()
+                    .any(|piece| contains_all(&piece.outline, &hull, COVER_TOLERANCE * size))
+            {
+                return Visibility::Covered;
+            }
+            // Step 4 for this light, against every shadow edge.
+            let edges = edges.get_or_insert_with(|| shadow_edges(&shadows, occluders));
+            stats.boolean_edges += edges.len() as u32;
+            boolean_visibility(&frame, &pyramid, cut, edges)
+        })
+        .collect();
+    CoplanarReport {
+        visibilities,
+        stats,
     }
-    let edges = shadow_edges(&shadows, occluders);
-    stats.boolean_edges = edges.len() as u32;
-    let contours: Vec<Vec<DVec3>> = subtract(&pyramid, &cut, &edges)
+}
+
+/// Step 4 and the lift back to 3D: cut L − ∪ shadows, `Covered` when
+/// nothing with positive area is left.
+fn boolean_visibility(
+    frame: &PlaneFrame,
+    pyramid: &Pyramid,
+    cut: &[Vec<DVec2>],
+    edges: &[Segment2],
+) -> Visibility {
+    let contours: Vec<Vec<DVec3>> = subtract(pyramid, cut, edges)
         .into_iter()
         .map(|c| c.into_iter().map(|q| frame.lift(q)).collect())
         .collect();
@@ -372,12 +598,16 @@ pub fn visible_region_with_stats(
         .sum();
     // Nothing left, or only slivers whose rounding leaves no positive area.
     if contours.is_empty() || area.is_nan() || area <= 0.0 {
-        return report(Visibility::Covered, stats);
+        return Visibility::Covered;
     }
-    report(
-        Visibility::Partial(Box::new(Region::from_trusted(frame.n, contours))),
-        stats,
-    )
+    Visibility::Partial(Box::new(Region::from_trusted(frame.n, contours)))
+}
+
+/// The largest side of the points' bounding box.
+fn box_size(points: &[DVec2]) -> f64 {
+    let hi = points.iter().fold(DVec2::NEG_INFINITY, |m, &q| m.max(q));
+    let lo = points.iter().fold(DVec2::INFINITY, |m, &q| m.min(q));
+    (hi - lo).max_element()
 }
 
 fn check_occluders(occluders: &[Occluder]) -> Result<()> {
