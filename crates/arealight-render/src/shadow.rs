@@ -157,6 +157,15 @@ pub struct ShadowCasters {
     ray_start: f32,
 }
 
+/// Marks a caster that is not in the list being renumbered.
+const NOT_LISTED: u32 = u32::MAX;
+
+thread_local! {
+    /// Per-thread map from caster id to its position in a candidate list
+    /// (all [`NOT_LISTED`] between calls).
+    static LOCAL_INDEX: std::cell::RefCell<Vec<u32>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// Padding of the BVH's plane tests, relative to the scene's extent: f32
 /// boxes and plane products carry ~1e-7 relative error; the exact clip
 /// follows, so padding only costs a few extra candidates.
@@ -331,19 +340,32 @@ impl ShadowCasters {
         );
     }
 
-    /// The occluders for the candidate ids (sorted), their neighbours
-    /// renumbered into the list.
+    /// The occluders for the candidate ids (sorted, distinct), their
+    /// neighbours renumbered into the list.
     pub fn occluders(&self, ids: &[u32], out: &mut Vec<Occluder>) {
         out.clear();
-        out.extend(ids.iter().map(|&id| {
-            let caster = &self.casters[id as usize];
-            let local =
-                |n: Option<u32>| n.and_then(|n| ids.binary_search(&n).ok().map(|i| i as u32));
-            Occluder {
-                vertices: caster.corners,
-                neighbours: caster.neighbours.map(local),
+        LOCAL_INDEX.with(|local| {
+            let local = &mut *local.borrow_mut();
+            // Position in `ids` of each caster, NOT_LISTED for the others.
+            if local.len() < self.casters.len() {
+                local.resize(self.casters.len(), NOT_LISTED);
             }
-        }));
+            for (i, &id) in ids.iter().enumerate() {
+                local[id as usize] = i as u32;
+            }
+            out.extend(ids.iter().map(|&id| {
+                let caster = &self.casters[id as usize];
+                let renumber =
+                    |n: Option<u32>| n.map(|n| local[n as usize]).filter(|&i| i != NOT_LISTED);
+                Occluder {
+                    vertices: caster.corners,
+                    neighbours: caster.neighbours.map(renumber),
+                }
+            }));
+            for &id in ids {
+                local[id as usize] = NOT_LISTED;
+            }
+        });
     }
 
     /// Whether any caster other than `skip` blocks the segment from

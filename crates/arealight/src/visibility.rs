@@ -271,10 +271,25 @@ pub struct VisibilityStats {
 pub fn seen_edge_on(triangle: &[DVec3; 3], p: DVec3) -> bool {
     let [a, b, c] = *triangle;
     let normal = (b - a).cross(c - a);
-    let facing = normal.dot(p - a);
-    let reach = (a - p).length().max((b - p).length()).max((c - p).length());
-    let edge_on = facing.abs() <= PLANE_THROUGH_APEX * reach * normal.length();
-    edge_on || facing.is_nan()
+    edge_on(normal, normal.dot(p - a), triangle, p)
+}
+
+/// [`seen_edge_on`] given the triangle's (unnormalised) `normal` and
+/// `facing = normal·(p − a)`: |facing| ≤ tolerance · reach · |normal|,
+/// compared squared (no roots).
+fn edge_on(normal: DVec3, facing: f64, triangle: &[DVec3; 3], p: DVec3) -> bool {
+    let [a, b, c] = *triangle;
+    let reach2 = (a - p)
+        .length_squared()
+        .max((b - p).length_squared())
+        .max((c - p).length_squared());
+    let bound = PLANE_THROUGH_APEX * PLANE_THROUGH_APEX * reach2 * normal.length_squared();
+    if !bound.is_normal() {
+        // Squares out of range (extreme scales): compare lengths instead.
+        let reach = reach2.sqrt();
+        return facing.abs() <= PLANE_THROUGH_APEX * reach * normal.length() || facing.is_nan();
+    }
+    facing * facing <= bound || facing.is_nan()
 }
 
 /// A half-space `normal·x + offset ≥ 0` (unit normal).
@@ -538,40 +553,40 @@ fn visible_in_plane(
     if !shadows.covers && shadows.pieces.is_empty() {
         return unoccluded(stats);
     }
-    let mut edges: Option<Vec<Segment2>> = None;
-    let visibilities = cuts
+    // Which lights a shadow reaches: `None` for those that need a boolean.
+    let decided: Vec<Option<Visibility>> = cuts
         .iter()
         .map(|cut| {
             let hull = match lights.len() {
                 1 => pyramid.hull.clone(),
                 _ => convex_hull(cut.iter().flatten().copied().collect()),
             };
-            if hull.len() < 3 {
-                return Visibility::Unoccluded;
-            }
-            if shadows.covers {
-                return Visibility::Covered;
-            }
-            let reaching: SmallVec<[&Piece; 16]> = shadows
-                .pieces
-                .iter()
-                .filter(|piece| !separated(&piece.outline, &hull))
-                .collect();
-            if reaching.is_empty() {
-                return Visibility::Unoccluded;
-            }
-            let size = box_size(&hull);
-            if lights.len() > 1
-                && reaching
-                    .iter()
-                    .any(|piece| contains_all(&piece.outline, &hull, COVER_TOLERANCE * size))
-            {
-                return Visibility::Covered;
-            }
-            // Step 4 for this light, against every shadow edge.
-            let edges = edges.get_or_insert_with(|| shadow_edges(&shadows, occluders));
-            stats.boolean_edges += edges.len() as u32;
-            boolean_visibility(&frame, &pyramid, cut, edges)
+            reach(&shadows, &hull, lights.len() > 1)
+        })
+        .collect();
+    let needing = decided.iter().filter(|d| d.is_none()).count();
+    if needing == 0 {
+        return CoplanarReport {
+            visibilities: decided.into_iter().flatten().collect(),
+            stats,
+        };
+    }
+    // Step 4: for one light, cut L − ∪ shadows; for several, the visible
+    // part V of all of them once, then V ∩ cut L per light (V has far
+    // fewer edges than the shadows).
+    let edges = shadow_edges(&shadows, occluders);
+    stats.boolean_edges = edges.len() as u32;
+    let visible_all = (needing > 1).then(|| contour_edges(&subtract(&pyramid, &all, &edges)));
+    let visibilities = decided
+        .into_iter()
+        .zip(&cuts)
+        .map(|(decided, cut)| match (decided, &visible_all) {
+            (Some(visibility), _) => visibility,
+            (None, None) => boolean_visibility(&frame, subtract(&pyramid, cut, &edges)),
+            (None, Some(visible)) => boolean_visibility(
+                &frame,
+                overlay(&pyramid, cut, visible, OverlayRule::Intersect),
+            ),
         })
         .collect();
     CoplanarReport {
@@ -580,15 +595,47 @@ fn visible_in_plane(
     }
 }
 
-/// Step 4 and the lift back to 3D: cut L − ∪ shadows, `Covered` when
-/// nothing with positive area is left.
-fn boolean_visibility(
-    frame: &PlaneFrame,
-    pyramid: &Pyramid,
-    cut: &[Vec<DVec2>],
-    edges: &[Segment2],
-) -> Visibility {
-    let contours: Vec<Vec<DVec3>> = subtract(pyramid, cut, edges)
+/// Whether the shadows leave the light of (cut) hull `hull` unoccluded or
+/// covered without a boolean; `None` when one is needed. `check_cover`:
+/// whether to look for a piece that covers this hull (the pieces were
+/// only checked against the group's hull).
+fn reach(shadows: &Shadows, hull: &[DVec2], check_cover: bool) -> Option<Visibility> {
+    if hull.len() < 3 {
+        return Some(Visibility::Unoccluded);
+    }
+    if shadows.covers {
+        return Some(Visibility::Covered);
+    }
+    let (lo, hi) = bounding_box(hull);
+    let tolerance = COVER_TOLERANCE * (hi - lo).max_element();
+    let mut reached = false;
+    for piece in &shadows.pieces {
+        // Boxes apart: the convex piece and hull are apart.
+        if piece.hi.cmplt(lo).any() || piece.lo.cmpgt(hi).any() {
+            continue;
+        }
+        let spans = piece.lo.cmple(lo + 2.0 * tolerance).all()
+            && piece.hi.cmpge(hi - 2.0 * tolerance).all();
+        if check_cover && spans && contains_all(&piece.outline, hull, tolerance) {
+            return Some(Visibility::Covered);
+        }
+        if !reached && !separated(&piece.outline, hull) {
+            reached = true;
+            if !check_cover {
+                return None;
+            }
+        }
+    }
+    match reached {
+        true => None,
+        false => Some(Visibility::Unoccluded),
+    }
+}
+
+/// The boolean's contours lifted back to 3D, `Covered` when nothing with
+/// positive area is left.
+fn boolean_visibility(frame: &PlaneFrame, visible: Vec<Vec<DVec2>>) -> Visibility {
+    let contours: Vec<Vec<DVec3>> = visible
         .into_iter()
         .map(|c| c.into_iter().map(|q| frame.lift(q)).collect())
         .collect();
@@ -603,11 +650,11 @@ fn boolean_visibility(
     Visibility::Partial(Box::new(Region::from_trusted(frame.n, contours)))
 }
 
-/// The largest side of the points' bounding box.
-fn box_size(points: &[DVec2]) -> f64 {
+/// The points' bounding box (lowest, highest corner).
+fn bounding_box(points: &[DVec2]) -> (DVec2, DVec2) {
     let hi = points.iter().fold(DVec2::NEG_INFINITY, |m, &q| m.max(q));
     let lo = points.iter().fold(DVec2::INFINITY, |m, &q| m.min(q));
-    (hi - lo).max_element()
+    (lo, hi)
 }
 
 fn check_occluders(occluders: &[Occluder]) -> Result<()> {
@@ -810,6 +857,9 @@ struct Piece {
     /// clockwise), for unclipped triangles; empty for clipped ones.
     corners: SmallVec<[DVec3; 3]>,
     outline: SmallVec<[DVec2; 8]>,
+    /// The outline's bounding box.
+    lo: DVec2,
+    hi: DVec2,
 }
 
 impl Pyramid {
@@ -862,12 +912,13 @@ impl Pyramid {
         let margin = (self.hi - self.lo).max_element() * BOX_MARGIN;
         let (lo, hi) = (self.lo - margin, self.hi + margin);
         for (t, occluder) in occluders.iter().enumerate() {
-            let [a, b, c] = occluder.vertices;
+            let vertices = occluder.vertices;
+            let [a, b, c] = vertices;
             // Seen from P, the triangle runs counter-clockwise iff
             // n_t·(P − a) > 0; so does its projection about the light's n.
             let normal = (b - a).cross(c - a);
             let facing = normal.dot(frame.p - a);
-            if seen_edge_on(&occluder.vertices, frame.p) {
+            if edge_on(normal, facing, &vertices, frame.p) {
                 continue;
             }
             let front = frame
@@ -877,15 +928,24 @@ impl Pyramid {
             if front <= ON_LIGHT_PLANE * frame.height {
                 continue;
             }
-            let misses = self
-                .planes
+            let Some(inside) = self.classify(&vertices) else {
+                continue;
+            };
+            // The common case needs no clip: every corner inside the wider
+            // pyramid (what `clip` would find, without its copies).
+            let whole = self
+                .clip_planes
                 .iter()
-                .any(|plane| occluder.vertices.iter().all(|&x| plane.distance(x) < 0.0));
-            if misses {
-                continue;
-            }
-            let Some(clip) = self.clip(&occluder.vertices) else {
-                continue;
+                .all(|plane| vertices.iter().all(|&x| plane.distance(x) >= 0.0));
+            let clip = match whole {
+                true => Clipped {
+                    polygon: SmallVec::from_slice(&vertices),
+                    clipped: false,
+                },
+                false => match self.clip(&vertices) {
+                    Some(clip) => clip,
+                    None => continue,
+                },
             };
             shadows.candidates += 1;
             let mut corners: SmallVec<[DVec3; 3]> = SmallVec::new();
@@ -897,26 +957,50 @@ impl Pyramid {
                 .iter()
                 .map(|&x| frame.project(x).clamp(lo, hi))
                 .collect();
-            // A piece beside the hull changes nothing inside it: leave it
-            // out (its neighbours then give their shared edges themselves).
-            if separated(&outline, &self.hull) {
-                continue;
-            }
-            if contains_all(&outline, &self.hull, COVER_TOLERANCE * size) {
-                shadows.covers = true;
-                return shadows;
+            // A corner strictly inside the pyramid projects inside the hull:
+            // the piece meets the hull and, convex, cannot contain it.
+            if !inside {
+                // A piece beside the hull changes nothing inside it: leave
+                // it out (its neighbours then give their shared edges).
+                if separated(&outline, &self.hull) {
+                    continue;
+                }
+                if contains_all(&outline, &self.hull, COVER_TOLERANCE * size) {
+                    shadows.covers = true;
+                    return shadows;
+                }
             }
             if !clip.clipped {
                 corners.extend(polygon.iter().copied());
                 shadows.unclipped[t] = Some(shadows.pieces.len() as u32);
             }
+            let (lo, hi) = bounding_box(&outline);
             shadows.pieces.push(Piece {
                 occluder: t as u32,
                 corners,
                 outline,
+                lo,
+                hi,
             });
         }
         shadows
+    }
+
+    /// `None` when the triangle misses the pyramid (all its corners
+    /// outside one plane); else whether some corner is strictly inside
+    /// every plane.
+    fn classify(&self, vertices: &[DVec3; 3]) -> Option<bool> {
+        let mut inside = [true; 3];
+        for plane in &self.planes {
+            let d = vertices.map(|x| plane.distance(x));
+            if d.iter().all(|&d| d < 0.0) {
+                return None;
+            }
+            for k in 0..3 {
+                inside[k] &= d[k] > 0.0;
+            }
+        }
+        Some(inside.iter().any(|&i| i))
     }
 
     /// The triangle clipped to every plane of the pyramid (Sutherland–
@@ -1104,6 +1188,31 @@ impl Grid {
 
 /// cut L − ∪ shadows (step 4), as contours in plane coordinates.
 fn subtract(pyramid: &Pyramid, cut: &[Vec<DVec2>], shadow_edges: &[Segment2]) -> Vec<Vec<DVec2>> {
+    overlay(pyramid, cut, shadow_edges, OverlayRule::Difference)
+}
+
+/// The directed edges of closed contours.
+fn contour_edges(contours: &[Vec<DVec2>]) -> Vec<Segment2> {
+    contours
+        .iter()
+        .flat_map(|c| {
+            (0..c.len()).map(move |i| Segment2 {
+                a: c[i],
+                b: c[(i + 1) % c.len()],
+            })
+        })
+        .collect()
+}
+
+/// `rule` applied to the region of the contours `cut` (subject) and the
+/// region `{w ≥ 1}` of the edges `shadow_edges` (clip), non-zero fill, on
+/// the pyramid's grid; output vertices back in f64.
+fn overlay(
+    pyramid: &Pyramid,
+    cut: &[Vec<DVec2>],
+    shadow_edges: &[Segment2],
+    rule: OverlayRule,
+) -> Vec<Vec<DVec2>> {
     let grid = Grid::new(pyramid);
     let mut sources: Vec<Segment2> = Vec::with_capacity(shadow_edges.len() + 16);
     let light_edges = cut.iter().flat_map(|c| {
@@ -1132,7 +1241,7 @@ fn subtract(pyramid: &Pyramid, cut: &[Vec<DVec2>], shadow_edges: &[Segment2]) ->
     for &segment in shadow_edges {
         add(segment, ShapeType::Clip);
     }
-    let shapes = overlay.build_vector_shapes(OverlayRule::Difference, FillRule::NonZero);
+    let shapes = overlay.build_vector_shapes(rule, FillRule::NonZero);
     shapes
         .iter()
         .flatten()
