@@ -256,7 +256,8 @@ impl ShadowCasters {
     /// Appends to `out` the ids of every triangle that may meet the convex
     /// volume `planes` (conservative: f32 boxes, padded planes), except
     /// `skip` and the triangles seen edge-on from `apex` (the receiver's
-    /// flat neighbours, which hide nothing); sorted.
+    /// flat neighbours, which hide nothing), in the BVH's order (the same
+    /// for every call).
     pub fn candidates(
         &self,
         planes: &[HalfSpace],
@@ -270,16 +271,15 @@ impl ShadowCasters {
                 out.push(id);
             }
         });
-        out.sort_unstable();
     }
 
     /// The ids of every triangle that may meet the convex volume `planes`
     /// (as [`ShadowCasters::candidates`], with no apex or receiver to
-    /// leave out: for a volume shared by a tile of points); sorted.
+    /// leave out: for a volume shared by a tile of points), in the BVH's
+    /// order.
     pub fn volume_candidates(&self, planes: &[HalfSpace], out: &mut Vec<u32>) {
         out.clear();
         self.query(planes, |id| out.push(id));
-        out.sort_unstable();
     }
 
     /// Whether every triangle of `ids` is `skip` or seen edge-on from
@@ -340,7 +340,7 @@ impl ShadowCasters {
         );
     }
 
-    /// The occluders for the candidate ids (sorted, distinct), their
+    /// The occluders for the candidate ids (distinct), their
     /// neighbours renumbered into the list.
     pub fn occluders(&self, ids: &[u32], out: &mut Vec<Occluder>) {
         out.clear();

@@ -693,6 +693,8 @@ struct PlaneFrame {
     p: DVec3,
     /// d_P: P's height above the light's plane (positive).
     height: f64,
+    /// P's foot on the plane, in plane coordinates.
+    p_flat: DVec2,
 }
 
 impl PlaneFrame {
@@ -706,6 +708,7 @@ impl PlaneFrame {
             return None;
         }
         let (u, v) = orthonormal_basis(n);
+        let d = p - o;
         Some(Self {
             o,
             u,
@@ -713,6 +716,7 @@ impl PlaneFrame {
             n,
             p,
             height,
+            p_flat: DVec2::new(d.dot(u), d.dot(v)),
         })
     }
 
@@ -735,7 +739,7 @@ impl PlaneFrame {
     fn project(&self, x: DVec3) -> DVec2 {
         let t = self.height / (self.height - self.height_of(x));
         let w = x - self.p;
-        self.flatten(self.p) + t * DVec2::new(w.dot(self.u), w.dot(self.v))
+        self.p_flat + t * DVec2::new(w.dot(self.u), w.dot(self.v))
     }
 
     /// Each contour cut to the half-plane above P's tangent plane (step 1):
@@ -856,6 +860,8 @@ struct Piece {
     /// The 3D corners in the order used (reversed when the projection was
     /// clockwise), for unclipped triangles; empty for clipped ones.
     corners: SmallVec<[DVec3; 3]>,
+    /// Whether `corners` are the triangle's in reverse order.
+    reversed: bool,
     outline: SmallVec<[DVec2; 8]>,
     /// The outline's bounding box.
     lo: DVec2,
@@ -903,7 +909,7 @@ impl Pyramid {
     /// Clips every occluder to the pyramid and projects what is left.
     fn shadows(&self, frame: &PlaneFrame, occluders: &[Occluder]) -> Shadows {
         let mut shadows = Shadows {
-            pieces: Vec::new(),
+            pieces: Vec::with_capacity(occluders.len()),
             unclipped: vec![None; occluders.len()],
             candidates: 0,
             covers: false,
@@ -978,6 +984,7 @@ impl Pyramid {
             shadows.pieces.push(Piece {
                 occluder: t as u32,
                 corners,
+                reversed: facing < 0.0,
                 outline,
                 lo,
                 hi,
@@ -1131,12 +1138,11 @@ fn shadow_edges(shadows: &Shadows, occluders: &[Occluder]) -> Vec<Segment2> {
 /// unclipped neighbour across it.
 fn cancels(piece: &Piece, i: usize, occluder: &Occluder, shadows: &Shadows) -> bool {
     let (p, q) = (piece.corners[i], piece.corners[(i + 1) % 3]);
-    // Which edge of the original triangle this is (corners may be reversed).
-    let Some(k) = (0..3).find(|&k| {
-        let (a, b) = (occluder.vertices[k], occluder.vertices[(k + 1) % 3]);
-        (a == p && b == q) || (a == q && b == p)
-    }) else {
-        return false;
+    // Which edge of the original triangle this is: reversed corners
+    // [c, b, a] run its edges 1, 0, 2.
+    let k = match piece.reversed {
+        false => i,
+        true => [1, 0, 2][i],
     };
     let Some(j) = occluder.neighbours[k] else {
         return false;
