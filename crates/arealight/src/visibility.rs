@@ -959,10 +959,18 @@ impl Pyramid {
             if facing < 0.0 {
                 polygon.reverse();
             }
-            let outline: SmallVec<[DVec2; 8]> = polygon
-                .iter()
-                .map(|&x| frame.project(x).clamp(lo, hi))
-                .collect();
+            let shadow = |x: DVec3| frame.project(x).clamp(lo, hi);
+            let outline: SmallVec<[DVec2; 8]> = match polygon.len() {
+                // Most pieces: filled in place, not pushed one by one.
+                m if m <= 8 => {
+                    let mut buffer = [DVec2::ZERO; 8];
+                    for (slot, &x) in buffer.iter_mut().zip(&polygon) {
+                        *slot = shadow(x);
+                    }
+                    SmallVec::from_buf_and_len(buffer, m)
+                }
+                _ => polygon.iter().map(|&x| shadow(x)).collect(),
+            };
             // A corner strictly inside the pyramid projects inside the hull:
             // the piece meets the hull and, convex, cannot contain it.
             if !inside {
@@ -977,7 +985,7 @@ impl Pyramid {
                 }
             }
             if !clip.clipped {
-                corners.extend(polygon.iter().copied());
+                corners = SmallVec::from_buf([polygon[0], polygon[1], polygon[2]]);
                 shadows.unclipped[t] = Some(shadows.pieces.len() as u32);
             }
             let (lo, hi) = bounding_box(&outline);
