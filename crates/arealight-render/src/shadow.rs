@@ -15,7 +15,11 @@
 //! polygons, OBJ meshes, tessellated Bézier patches). Lights do not
 //! occlude: they are not in the shadow BVH. A shading point never shadows
 //! itself through its own triangle, and triangles whose plane passes
-//! through it (its flat neighbours) are seen edge-on and dropped. Smooth
+//! through it (its flat neighbours) are seen edge-on and dropped. A closed,
+//! consistently oriented part of a welded mesh bounds a solid: for a point
+//! outside its box only the triangles whose outward side faces the point
+//! are candidates (a segment entering the solid crosses one of them); open
+//! meshes (Newell's teapot) keep both sides. Smooth
 //! (interpolated-normal) surfaces are shadowed as their flat triangles
 //! are: near the terminator of a coarse tessellation, neighbouring
 //! triangles can hide light that the shading normal still sees, which
@@ -137,7 +141,33 @@ struct Caster {
     corners: [DVec3; 3],
     /// Casters across each edge (global ids).
     neighbours: [Option<u32>; 3],
+    /// The solid it bounds, an index into `ShadowCasters::solids`.
+    solid: Option<u32>,
 }
+
+/// A connected part of a welded mesh that is closed (every edge shared by
+/// exactly two of its triangles, running it opposite ways) and so bounds a
+/// solid. Seen from a point outside it, a segment that meets the solid
+/// first crosses a triangle whose outward side faces the point: only those
+/// can hide light, and the others are culled.
+#[derive(Debug, Clone, Copy)]
+struct Solid {
+    /// Its box, enlarged by [`SOLID_BOX_MARGIN`]: a point outside it is
+    /// outside the solid.
+    lo: DVec3,
+    hi: DVec3,
+    /// +1 when the triangles' corner order (right-handed) points out of
+    /// the solid (positive enclosed volume), −1 when it points in.
+    outward: f64,
+}
+
+/// Boxes of solids are enlarged by this fraction of their diagonal, so that
+/// a point on a face (a floor under a box) does not count as outside.
+const SOLID_BOX_MARGIN: f64 = 1e-9;
+
+/// A closed part whose enclosed volume is below this fraction of its box's
+/// diagonal cubed is flat or inside out in places: no culling.
+const MIN_SOLID_VOLUME: f64 = 1e-9;
 
 /// Every mesh triangle that casts shadows, with adjacency, and a BVH over
 /// them for pyramid and shadow-ray queries.
@@ -155,6 +185,8 @@ pub struct ShadowCasters {
     pad: f32,
     /// Shadow rays start this far along their direction (scene-relative).
     ray_start: f32,
+    /// The closed parts of the meshes.
+    solids: Vec<Solid>,
 }
 
 /// Marks a caster that is not in the list being renumbered.
@@ -195,6 +227,7 @@ impl ShadowCasters {
                 casters.push(Caster {
                     corners: triangle.map(|i| adjacency.welded[i as usize]),
                     neighbours: adjacency.neighbours[t].map(|n| n.map(|n| n + base)),
+                    solid: None,
                 });
             }
         }
@@ -237,7 +270,9 @@ impl ShadowCasters {
                 .collect();
             (Some(bvh), primitives, ids)
         };
+        let solids = find_solids(&mut casters);
         Ok(Self {
+            solids,
             casters,
             first,
             bvh,
@@ -267,7 +302,7 @@ impl ShadowCasters {
     ) {
         out.clear();
         self.query(planes, |id| {
-            if Some(id) != skip && !seen_edge_on(&self.casters[id as usize].corners, apex) {
+            if Some(id) != skip && !self.hides_nothing_from(id, apex) {
                 out.push(id);
             }
         });
@@ -283,11 +318,26 @@ impl ShadowCasters {
     }
 
     /// Whether every triangle of `ids` is `skip` or seen edge-on from
-    /// `apex`: then a point whose shadow pyramid lies in the volume that
-    /// found `ids` has no candidate at all.
+    /// `apex` or a back face culled for it: then a point whose shadow
+    /// pyramid lies in the volume that found `ids` has no candidate at all.
     pub fn hide_nothing(&self, ids: &[u32], apex: DVec3, skip: Option<u32>) -> bool {
         ids.iter()
-            .all(|&id| Some(id) == skip || seen_edge_on(&self.casters[id as usize].corners, apex))
+            .all(|&id| Some(id) == skip || self.hides_nothing_from(id, apex))
+    }
+
+    /// Whether caster `id` is seen edge-on from `apex`, or is a back face
+    /// of a solid that `apex` is outside of (see [`Solid`]).
+    fn hides_nothing_from(&self, id: u32, apex: DVec3) -> bool {
+        let caster = &self.casters[id as usize];
+        if seen_edge_on(&caster.corners, apex) {
+            return true;
+        }
+        let Some(solid) = caster.solid.map(|s| &self.solids[s as usize]) else {
+            return false;
+        };
+        let inside_box = apex.cmpge(solid.lo).all() && apex.cmple(solid.hi).all();
+        let [a, b, c] = caster.corners;
+        !inside_box && solid.outward * (b - a).cross(c - a).dot(apex - a) < 0.0
     }
 
     /// Whether caster `id` is seen edge-on from every point of `points`
@@ -410,6 +460,81 @@ impl ShadowCasters {
     }
 }
 
+/// Marks the casters that bound solids (closed, consistently oriented
+/// connected parts, see [`Solid`]) and returns the solids.
+fn find_solids(casters: &mut [Caster]) -> Vec<Solid> {
+    let mut solids = Vec::new();
+    let mut seen = vec![false; casters.len()];
+    for start in 0..casters.len() {
+        if seen[start] {
+            continue;
+        }
+        // The connected part of `start`, by its links.
+        let mut part = vec![start as u32];
+        seen[start] = true;
+        let mut next = 0;
+        while next < part.len() {
+            let t = part[next] as usize;
+            next += 1;
+            for j in casters[t].neighbours.into_iter().flatten() {
+                if !std::mem::replace(&mut seen[j as usize], true) {
+                    part.push(j);
+                }
+            }
+        }
+        if let Some(solid) = solid_of(casters, &part) {
+            let index = solids.len() as u32;
+            solids.push(solid);
+            for &t in &part {
+                casters[t as usize].solid = Some(index);
+            }
+        }
+    }
+    solids
+}
+
+/// The solid that the connected `part` bounds, `None` when it is open, not
+/// consistently oriented or encloses (almost) no volume.
+fn solid_of(casters: &[Caster], part: &[u32]) -> Option<Solid> {
+    let runs_back = |t: &Caster, k: usize, j: u32| {
+        let (a, b) = (t.corners[k], t.corners[(k + 1) % 3]);
+        let other = &casters[j as usize].corners;
+        (0..3).any(|e| other[e] == b && other[(e + 1) % 3] == a)
+    };
+    for &t in part {
+        let caster = &casters[t as usize];
+        for k in 0..3 {
+            match caster.neighbours[k] {
+                Some(j) if runs_back(caster, k, j) => {}
+                _ => return None,
+            }
+        }
+    }
+    let corners = || part.iter().flat_map(|&t| casters[t as usize].corners);
+    let lo = corners().fold(DVec3::INFINITY, DVec3::min);
+    let hi = corners().fold(DVec3::NEG_INFINITY, DVec3::max);
+    // Enclosed volume (divergence theorem), about the box's centre.
+    let o = 0.5 * (lo + hi);
+    let volume: f64 = part
+        .iter()
+        .map(|&t| {
+            let [a, b, c] = casters[t as usize].corners.map(|x| x - o);
+            a.dot(b.cross(c)) / 6.0
+        })
+        .sum();
+    let diagonal = (hi - lo).length();
+    let enough = volume.abs() > MIN_SOLID_VOLUME * diagonal.powi(3);
+    if !enough || !volume.is_finite() {
+        return None;
+    }
+    let margin = DVec3::splat(SOLID_BOX_MARGIN * diagonal);
+    Some(Solid {
+        lo: lo - margin,
+        hi: hi + margin,
+        outward: volume.signum(),
+    })
+}
+
 /// The node's child mask for the children whose boxes are not wholly
 /// outside (modelled on obvhs's `CwBvhNode::intersect_aabb`).
 #[inline]
@@ -432,6 +557,64 @@ fn child_mask(node: &CwBvhNode, oct_inv4: u32, outside: &impl Fn(Vec3A, Vec3A) -
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn casters(triangles: &[[DVec3; 3]]) -> Vec<Caster> {
+        arealight::weld_triangles(triangles)
+            .unwrap()
+            .into_iter()
+            .map(|o| Caster {
+                corners: o.vertices,
+                neighbours: o.neighbours,
+                solid: None,
+            })
+            .collect()
+    }
+
+    /// The unit cube's 12 triangles, counter-clockwise seen from outside
+    /// (`inward` reverses them), and an open lid-less copy.
+    fn cube(inward: bool) -> Vec<[DVec3; 3]> {
+        let v = |i: u32| DVec3::new(f64::from(i & 1), f64::from((i >> 1) & 1), f64::from(i >> 2));
+        let quads = [
+            [0, 2, 3, 1],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+        ];
+        quads
+            .iter()
+            .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+            .map(|t| {
+                let t = t.map(v);
+                if inward {
+                    [t[0], t[2], t[1]]
+                } else {
+                    t
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn closed_meshes_are_solids_and_open_ones_are_not() {
+        for inward in [false, true] {
+            let mut closed = casters(&cube(inward));
+            let solids = find_solids(&mut closed);
+            assert_eq!(solids.len(), 1);
+            assert_eq!(solids[0].outward, if inward { -1.0 } else { 1.0 });
+            assert!(closed.iter().all(|c| c.solid == Some(0)));
+        }
+        // Without its top (z = 1, triangles 2 and 3): open.
+        let mut open = cube(false);
+        open.drain(2..4);
+        let mut open = casters(&open);
+        assert!(find_solids(&mut open).is_empty());
+        // One triangle turned the other way: not consistently oriented.
+        let mut flipped = cube(false);
+        flipped[5].swap(1, 2);
+        assert!(find_solids(&mut casters(&flipped)).is_empty());
+    }
 
     #[test]
     fn modes_parse_and_print() {

@@ -198,6 +198,82 @@ fn tiled_exact_render_equals_shading_each_pixel_alone() {
 }
 
 #[test]
+fn culling_the_back_faces_of_closed_meshes_changes_no_shading() {
+    // The renderer culls back faces of solids (the room's box) for points
+    // outside them; the library's shade_occluded gets every triangle of
+    // the scene, both sides, and culls nothing. Tanaka & Takahashi 1997:
+    // D and S over the uncovered part of the light.
+    let scene = paper::find("room-shadows").unwrap().load().unwrap();
+    let settings = RenderSettings {
+        method: Method::Exact,
+        ..RenderSettings::for_scene(&scene)
+    };
+    let renderer = Renderer::new(&scene, &settings).unwrap();
+    let unshadowed = Renderer::new(
+        &scene,
+        &RenderSettings {
+            shadows: ShadowMode::None,
+            ..settings
+        },
+    )
+    .unwrap();
+    // Points of the penumbrae and umbrae first (half), then others.
+    let dark = |p: &SurfacePoint| {
+        (0..scene.lights.len()).any(|l| {
+            renderer.light_factors(p, l).unwrap().diffuse
+                < unshadowed.light_factors(p, l).unwrap().diffuse - 1e-9
+        })
+    };
+    let (shade, light): (Vec<_>, Vec<_>) = random_points(&renderer, &scene, 3000, 5)
+        .into_iter()
+        .partition(dark);
+    let points: Vec<_> = shade
+        .into_iter()
+        .take(60)
+        .chain(light.into_iter().take(40))
+        .collect();
+    let mut shadowed = 0;
+    for point in points {
+        // Every triangle but the receiver's own (which never shadows it).
+        let triangles: Vec<[arealight::DVec3; 3]> = scene
+            .meshes
+            .iter()
+            .enumerate()
+            .flat_map(|(mesh, m)| {
+                m.triangles
+                    .iter()
+                    .enumerate()
+                    .filter(move |&(t, _)| (mesh, t) != (point.mesh, point.triangle))
+                    .map(|(_, t)| t.map(|i| m.positions[i as usize]))
+            })
+            .collect();
+        let material = &scene.materials[point.material];
+        let kernel = arealight::Kernel::new(material.exponent, Method::Exact).unwrap();
+        let view = scene.camera.position() - point.position;
+        let p = arealight::ShadingPoint::new(point.position, point.normal, view).unwrap();
+        for (l, light) in scene.lights.iter().enumerate() {
+            let culled = renderer.light_factors(&point, l).unwrap();
+            let all = kernel
+                .shade_occluded(&light.polygon, &p, &triangles)
+                .unwrap();
+            let free = kernel.shade(&light.polygon, &p);
+            shadowed += usize::from(all.diffuse < free.diffuse - 1e-9);
+            for (what, x, y) in [
+                ("D", culled.diffuse, all.diffuse),
+                ("S", culled.specular, all.specular),
+            ] {
+                assert!(
+                    (x - y).abs() <= 1e-9 * (1.0 + y.abs()),
+                    "light {l}, P = {:?}: {what} culled {x}, every triangle {y}",
+                    point.position
+                );
+            }
+        }
+    }
+    assert!(shadowed >= 50, "only {shadowed} shadowed pairs");
+}
+
+#[test]
 fn shadowed_images_do_not_depend_on_the_thread_count() {
     let scene = paper::find("room-shadows").unwrap().load().unwrap();
     for shadows in [
