@@ -11,6 +11,10 @@
 //! mode (the plane of the region they show a point is only a proxy for the
 //! source). Each pixel is computed on its own and sums in a
 //! fixed order, so the image does not depend on the number of threads.
+//! With exact shadows the pixels go by 8 × 8 tiles whose points first share
+//! a conservative candidate query; it only spares points the queries that
+//! would find nothing, so every pixel is still what [`Renderer::pixel`]
+//! gives. Coplanar polygon lights share one shadow projection per point.
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
