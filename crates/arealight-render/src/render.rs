@@ -784,7 +784,7 @@ impl<'s> Renderer<'s> {
 
     /// Renders the whole image, in parallel over rows.
     ///
-    /// With exact shadows the pixels go by square tiles ([`TILE`]): a
+    /// With exact shadows the pixels go by square tiles (8 × 8): a
     /// tile's shading points first share one conservative candidate query
     /// per light group, and the points it shows fully lit skip their own;
     /// every other point is shaded as [`Renderer::pixel`] shades it, so the
