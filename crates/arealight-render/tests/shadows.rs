@@ -161,6 +161,119 @@ fn ratio_estimator_is_exact_where_unshadowed_and_close_in_penumbrae() {
 }
 
 #[test]
+fn tiled_exact_render_equals_shading_each_pixel_alone() {
+    // With exact shadows, render() lets a tile's shared candidate query
+    // stand in for the per-point queries it shows to be empty; pixel()
+    // queries every point on its own. The images must agree bit for bit,
+    // in lit tiles, penumbrae, and tiles cut by the image's edge.
+    for (name, width, height, spp) in [("fig9-shadows", 61, 45, 1), ("room-shadows", 40, 30, 2)] {
+        let scene = paper::find(name).unwrap().load().unwrap();
+        let settings = RenderSettings {
+            width,
+            height,
+            spp,
+            shadows: ShadowMode::Exact,
+            ..RenderSettings::for_scene(&scene)
+        };
+        let renderer = Renderer::new(&scene, &settings).unwrap();
+        let rendering = renderer.render(&|_| {}).unwrap();
+        let image = &rendering.image;
+        let mut shadowed = 0;
+        for y in 0..height {
+            for x in 0..width {
+                let alone = renderer.pixel(x, y);
+                let total = alone.radiance.total();
+                let want = [total.x as f32, total.y as f32, total.z as f32];
+                assert_eq!(
+                    image.radiance[image.index(x, y)],
+                    want,
+                    "{name}: pixel ({x}, {y})"
+                );
+                shadowed += u64::from(alone.stats.booleans + alone.stats.covered > 0);
+            }
+        }
+        assert!(shadowed > 20, "{name}: only {shadowed} shadowed pixels");
+        assert!(rendering.stats.booleans > 0, "{name}: no penumbra");
+    }
+}
+
+#[test]
+fn culling_the_back_faces_of_closed_meshes_changes_no_shading() {
+    // The renderer culls back faces of solids (the room's box) for points
+    // outside them; the library's shade_occluded gets every triangle of
+    // the scene, both sides, and culls nothing. Tanaka & Takahashi 1997:
+    // D and S over the uncovered part of the light.
+    let scene = paper::find("room-shadows").unwrap().load().unwrap();
+    let settings = RenderSettings {
+        method: Method::Exact,
+        ..RenderSettings::for_scene(&scene)
+    };
+    let renderer = Renderer::new(&scene, &settings).unwrap();
+    let unshadowed = Renderer::new(
+        &scene,
+        &RenderSettings {
+            shadows: ShadowMode::None,
+            ..settings
+        },
+    )
+    .unwrap();
+    // Points of the penumbrae and umbrae first (half), then others.
+    let dark = |p: &SurfacePoint| {
+        (0..scene.lights.len()).any(|l| {
+            renderer.light_factors(p, l).unwrap().diffuse
+                < unshadowed.light_factors(p, l).unwrap().diffuse - 1e-9
+        })
+    };
+    let (shade, light): (Vec<_>, Vec<_>) = random_points(&renderer, &scene, 3000, 5)
+        .into_iter()
+        .partition(dark);
+    let points: Vec<_> = shade
+        .into_iter()
+        .take(60)
+        .chain(light.into_iter().take(40))
+        .collect();
+    let mut shadowed = 0;
+    for point in points {
+        // Every triangle but the receiver's own (which never shadows it).
+        let triangles: Vec<[arealight::DVec3; 3]> = scene
+            .meshes
+            .iter()
+            .enumerate()
+            .flat_map(|(mesh, m)| {
+                m.triangles
+                    .iter()
+                    .enumerate()
+                    .filter(move |&(t, _)| (mesh, t) != (point.mesh, point.triangle))
+                    .map(|(_, t)| t.map(|i| m.positions[i as usize]))
+            })
+            .collect();
+        let material = &scene.materials[point.material];
+        let kernel = arealight::Kernel::new(material.exponent, Method::Exact).unwrap();
+        let view = scene.camera.position() - point.position;
+        let p = arealight::ShadingPoint::new(point.position, point.normal, view).unwrap();
+        for (l, light) in scene.lights.iter().enumerate() {
+            let culled = renderer.light_factors(&point, l).unwrap();
+            let all = kernel
+                .shade_occluded(&light.polygon, &p, &triangles)
+                .unwrap();
+            let free = kernel.shade(&light.polygon, &p);
+            shadowed += usize::from(all.diffuse < free.diffuse - 1e-9);
+            for (what, x, y) in [
+                ("D", culled.diffuse, all.diffuse),
+                ("S", culled.specular, all.specular),
+            ] {
+                assert!(
+                    (x - y).abs() <= 1e-9 * (1.0 + y.abs()),
+                    "light {l}, P = {:?}: {what} culled {x}, every triangle {y}",
+                    point.position
+                );
+            }
+        }
+    }
+    assert!(shadowed >= 50, "only {shadowed} shadowed pairs");
+}
+
+#[test]
 fn shadowed_images_do_not_depend_on_the_thread_count() {
     let scene = paper::find("room-shadows").unwrap().load().unwrap();
     for shadows in [

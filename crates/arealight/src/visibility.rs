@@ -271,10 +271,25 @@ pub struct VisibilityStats {
 pub fn seen_edge_on(triangle: &[DVec3; 3], p: DVec3) -> bool {
     let [a, b, c] = *triangle;
     let normal = (b - a).cross(c - a);
-    let facing = normal.dot(p - a);
-    let reach = (a - p).length().max((b - p).length()).max((c - p).length());
-    let edge_on = facing.abs() <= PLANE_THROUGH_APEX * reach * normal.length();
-    edge_on || facing.is_nan()
+    edge_on(normal, normal.dot(p - a), triangle, p)
+}
+
+/// [`seen_edge_on`] given the triangle's (unnormalised) `normal` and
+/// `facing = normal·(p − a)`: |facing| ≤ tolerance · reach · |normal|,
+/// compared squared (no roots).
+fn edge_on(normal: DVec3, facing: f64, triangle: &[DVec3; 3], p: DVec3) -> bool {
+    let [a, b, c] = *triangle;
+    let reach2 = (a - p)
+        .length_squared()
+        .max((b - p).length_squared())
+        .max((c - p).length_squared());
+    let bound = PLANE_THROUGH_APEX * PLANE_THROUGH_APEX * reach2 * normal.length_squared();
+    if !bound.is_normal() {
+        // Squares out of range (extreme scales): compare lengths instead.
+        let reach = reach2.sqrt();
+        return facing.abs() <= PLANE_THROUGH_APEX * reach * normal.length() || facing.is_nan();
+    }
+    facing * facing <= bound || facing.is_nan()
 }
 
 /// A half-space `normal·x + offset ≥ 0` (unit normal).
@@ -302,11 +317,25 @@ pub fn shadow_pyramid(
     light: &(impl AsRef<Region> + ?Sized),
     point: &ShadingPoint,
 ) -> Vec<HalfSpace> {
-    let light = light.as_ref();
-    let Some(frame) = PlaneFrame::new(light, point) else {
+    pyramid_planes(&[light.as_ref()], point)
+}
+
+/// [`shadow_pyramid`] for a coplanar group of lights (as grouped by
+/// [`coplanar_groups`]): apex P, base the convex hull of every light's part
+/// above P's horizon, the volume [`visible_regions_coplanar`] clips to.
+/// Empty when P sees none of them (or `lights` is empty).
+pub fn shadow_pyramid_coplanar(lights: &[&Region], point: &ShadingPoint) -> Vec<HalfSpace> {
+    pyramid_planes(lights, point)
+}
+
+fn pyramid_planes(lights: &[&Region], point: &ShadingPoint) -> Vec<HalfSpace> {
+    let Some(frame) = lights.first().and_then(|l| PlaneFrame::new(l, point)) else {
         return Vec::new();
     };
-    let cut = frame.horizon_cut(light, point);
+    let cut: Vec<Vec<DVec2>> = lights
+        .iter()
+        .flat_map(|l| frame.horizon_cut(l, point))
+        .collect();
     match Pyramid::new(&frame, &cut) {
         Some(pyramid) => pyramid
             .planes
@@ -318,6 +347,77 @@ pub fn shadow_pyramid(
             .collect(),
         None => Vec::new(),
     }
+}
+
+/// A convex volume containing the shadow pyramid of every point of
+/// `points` for every light of the coplanar group `lights` (as grouped by
+/// [`coplanar_groups`]): for a tile of shading points to query candidate
+/// occluders once. It is bounded by the lights' plane, the plane parallel to
+/// it through the highest point, and for each edge of the lights' convex
+/// hull the plane through that edge that leaves every point on the hull's
+/// side (the hull of the points and the lights lies in every such
+/// half-space). Points on or behind the plane see nothing and are left out;
+/// `None` when no point is in front (or there is no light).
+pub fn shared_shadow_volume(lights: &[&Region], points: &[DVec3]) -> Option<Vec<HalfSpace>> {
+    let first = lights.first()?;
+    let n = first.normal();
+    let o = *first.contours().next()?.first()?;
+    let height = |x: DVec3| (x - o).dot(n);
+    let front: SmallVec<[DVec3; 64]> = points
+        .iter()
+        .copied()
+        .filter(|&p| height(p) > 0.0)
+        .collect();
+    let top = front
+        .iter()
+        .map(|&p| height(p))
+        .fold(f64::NEG_INFINITY, f64::max);
+    if front.is_empty() || !top.is_finite() {
+        return None;
+    }
+    let (u, v) = orthonormal_basis(n);
+    let flat: Vec<DVec2> = lights
+        .iter()
+        .flat_map(|l| l.contours().flatten())
+        .map(|&x| DVec2::new((x - o).dot(u), (x - o).dot(v)))
+        .collect();
+    let hull = convex_hull(flat);
+    let lift = |q: DVec2| o + q.x * u + q.y * v;
+    let mut planes = vec![
+        HalfSpace {
+            normal: n,
+            offset: -n.dot(o),
+        },
+        HalfSpace {
+            normal: -n,
+            offset: n.dot(o) + top,
+        },
+    ];
+    for i in 0..hull.len() {
+        let (a, b) = (lift(hull[i]), lift(hull[(i + 1) % hull.len()]));
+        let e = (b - a).normalize();
+        // In the plane ⟂ e: x outward from the hull, y > 0 the height; the
+        // point of smallest angle atan2(y, x) ∈ (0, π), the largest
+        // cot = x / y, bounds the others.
+        let outward = e.cross(n);
+        let cot = |p: DVec3| (p - a).dot(outward) / height(p);
+        let apex = front
+            .iter()
+            .copied()
+            .max_by(|&p, &q| cot(p).total_cmp(&cot(q)))?;
+        let mut m = e.cross(apex - a).normalize_or_zero();
+        if m == DVec3::ZERO {
+            continue;
+        }
+        if m.dot(-outward) < 0.0 {
+            m = -m;
+        }
+        planes.push(HalfSpace {
+            normal: m,
+            offset: -m.dot(a),
+        });
+    }
+    Some(planes)
 }
 
 /// The part of `light` (a [`crate::PolygonLight`] or any [`Region`]) that
@@ -341,28 +441,201 @@ pub fn visible_region_with_stats(
 ) -> Result<VisibilityReport> {
     let light = light.as_ref();
     check_occluders(occluders)?;
-    let report = |visibility, stats| Ok(VisibilityReport { visibility, stats });
-    let Some(frame) = PlaneFrame::new(light, point) else {
-        return report(Visibility::Unoccluded, VisibilityStats::default());
+    let mut group = visible_in_plane(&[light], point, occluders);
+    Ok(VisibilityReport {
+        visibility: group.visibilities.pop().unwrap_or(Visibility::Unoccluded),
+        stats: group.stats,
+    })
+}
+
+/// Lights whose planes agree to this fraction of their group's size (unit
+/// normals to this absolute difference, every vertex to this fraction of
+/// the group's extent from the first light's plane) are coplanar: one
+/// union of projected occluders serves them all. Tight, so that the
+/// visible regions, lifted onto the first light's plane, lie on each
+/// light's own plane to rounding.
+pub const COPLANAR_TOLERANCE: f64 = 1e-12;
+
+/// What a point sees of each light of a coplanar group, and the work done
+/// once for the whole group.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoplanarReport {
+    /// One per light, in the order given.
+    pub visibilities: Vec<Visibility>,
+    /// Candidates met by the group's shared pyramid; boolean edges summed
+    /// over the lights that needed a boolean.
+    pub stats: VisibilityStats,
+}
+
+/// Groups lights that lie in one plane and face the same way (within
+/// [`COPLANAR_TOLERANCE`]): indices into `lights`, each group in
+/// increasing order, groups ordered by their first light. For
+/// [`visible_regions_coplanar`], which computes the shadows cast on a
+/// group's plane once for all its lights.
+pub fn coplanar_groups(lights: &[&Region]) -> Vec<Vec<usize>> {
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for (i, light) in lights.iter().enumerate() {
+        let home = groups.iter_mut().find(|g| coplanar(lights[g[0]], light));
+        match home {
+            Some(group) => group.push(i),
+            None => groups.push(vec![i]),
+        }
+    }
+    groups
+}
+
+/// Whether `b` lies in `a`'s plane and faces the same way (see
+/// [`COPLANAR_TOLERANCE`]).
+fn coplanar(a: &Region, b: &Region) -> bool {
+    let n = a.normal();
+    let Some(&o) = a.contours().next().and_then(|c| c.first()) else {
+        return false;
     };
-    let cut = frame.horizon_cut(light, point);
-    let Some(pyramid) = Pyramid::new(&frame, &cut) else {
-        return report(Visibility::Unoccluded, VisibilityStats::default());
+    if (b.normal() - n).length() > COPLANAR_TOLERANCE {
+        return false;
+    }
+    let vertices = || a.contours().chain(b.contours()).flatten();
+    let extent = vertices().map(|&x| (x - o).length()).fold(0.0, f64::max);
+    b.contours()
+        .flatten()
+        .all(|&x| (x - o).dot(n).abs() <= COPLANAR_TOLERANCE * extent)
+}
+
+/// [`visible_region`] for several coplanar lights at once (as grouped by
+/// [`coplanar_groups`]): the candidates are clipped and projected onto the
+/// common plane once, and only the lights that a shadow reaches run a
+/// boolean, each against the same shadow edges. Regions are put on the
+/// first light's plane. Errors: as [`visible_region`], and
+/// [`Error::InvalidParameter`] naming a light that is not coplanar with
+/// the first.
+pub fn visible_regions_coplanar(
+    lights: &[&Region],
+    point: &ShadingPoint,
+    occluders: &[Occluder],
+) -> Result<CoplanarReport> {
+    check_occluders(occluders)?;
+    if let Some(i) = lights.iter().position(|l| !coplanar(lights[0], l)) {
+        return Err(Error::InvalidParameter {
+            what: "coplanar lights",
+            reason: format!(
+                "light {i} is not in light 0's plane facing the same way (tolerance {COPLANAR_TOLERANCE:e})"
+            ),
+        });
+    }
+    Ok(visible_in_plane(lights, point, occluders))
+}
+
+/// The shared steps for a coplanar group (validated by the callers).
+fn visible_in_plane(
+    lights: &[&Region],
+    point: &ShadingPoint,
+    occluders: &[Occluder],
+) -> CoplanarReport {
+    let unoccluded = |stats| CoplanarReport {
+        visibilities: vec![Visibility::Unoccluded; lights.len()],
+        stats,
     };
+    let Some(frame) = lights.first().and_then(|l| PlaneFrame::new(l, point)) else {
+        return unoccluded(VisibilityStats::default());
+    };
+    // Step 1 per light; the pyramid over all of them (step 2).
+    let cuts: Vec<Vec<Vec<DVec2>>> = lights.iter().map(|l| frame.horizon_cut(l, point)).collect();
+    let all: Vec<Vec<DVec2>> = cuts.iter().flatten().cloned().collect();
+    let Some(pyramid) = Pyramid::new(&frame, &all) else {
+        return unoccluded(VisibilityStats::default());
+    };
+    // Step 3, once.
     let shadows = pyramid.shadows(&frame, occluders);
     let mut stats = VisibilityStats {
         candidates: shadows.candidates,
         boolean_edges: 0,
     };
-    if shadows.covers {
-        return report(Visibility::Covered, stats);
+    if !shadows.covers && shadows.pieces.is_empty() {
+        return unoccluded(stats);
     }
-    if shadows.pieces.is_empty() {
-        return report(Visibility::Unoccluded, stats);
+    // Which lights a shadow reaches: `None` for those that need a boolean.
+    let decided: Vec<Option<Visibility>> = cuts
+        .iter()
+        .map(|cut| {
+            let hull = match lights.len() {
+                1 => pyramid.hull.clone(),
+                _ => convex_hull(cut.iter().flatten().copied().collect()),
+            };
+            reach(&shadows, &hull, lights.len() > 1)
+        })
+        .collect();
+    let needing = decided.iter().filter(|d| d.is_none()).count();
+    if needing == 0 {
+        return CoplanarReport {
+            visibilities: decided.into_iter().flatten().collect(),
+            stats,
+        };
     }
+    // Step 4: for one light, cut L − ∪ shadows; for several, the visible
+    // part V of all of them once, then V ∩ cut L per light (V has far
+    // fewer edges than the shadows).
     let edges = shadow_edges(&shadows, occluders);
     stats.boolean_edges = edges.len() as u32;
-    let contours: Vec<Vec<DVec3>> = subtract(&pyramid, &cut, &edges)
+    let visible_all = (needing > 1).then(|| contour_edges(&subtract(&pyramid, &all, &edges)));
+    let visibilities = decided
+        .into_iter()
+        .zip(&cuts)
+        .map(|(decided, cut)| match (decided, &visible_all) {
+            (Some(visibility), _) => visibility,
+            (None, None) => boolean_visibility(&frame, subtract(&pyramid, cut, &edges)),
+            (None, Some(visible)) => boolean_visibility(
+                &frame,
+                overlay(&pyramid, cut, visible, OverlayRule::Intersect),
+            ),
+        })
+        .collect();
+    CoplanarReport {
+        visibilities,
+        stats,
+    }
+}
+
+/// Whether the shadows leave the light of (cut) hull `hull` unoccluded or
+/// covered without a boolean; `None` when one is needed. `check_cover`:
+/// whether to look for a piece that covers this hull (the pieces were
+/// only checked against the group's hull).
+fn reach(shadows: &Shadows, hull: &[DVec2], check_cover: bool) -> Option<Visibility> {
+    if hull.len() < 3 {
+        return Some(Visibility::Unoccluded);
+    }
+    if shadows.covers {
+        return Some(Visibility::Covered);
+    }
+    let (lo, hi) = bounding_box(hull);
+    let tolerance = COVER_TOLERANCE * (hi - lo).max_element();
+    let mut reached = false;
+    for piece in &shadows.pieces {
+        // Boxes apart: the convex piece and hull are apart.
+        if piece.hi.cmplt(lo).any() || piece.lo.cmpgt(hi).any() {
+            continue;
+        }
+        let spans = piece.lo.cmple(lo + 2.0 * tolerance).all()
+            && piece.hi.cmpge(hi - 2.0 * tolerance).all();
+        if check_cover && spans && contains_all(&piece.outline, hull, tolerance) {
+            return Some(Visibility::Covered);
+        }
+        if !reached && !separated(&piece.outline, hull) {
+            reached = true;
+            if !check_cover {
+                return None;
+            }
+        }
+    }
+    match reached {
+        true => None,
+        false => Some(Visibility::Unoccluded),
+    }
+}
+
+/// The boolean's contours lifted back to 3D, `Covered` when nothing with
+/// positive area is left.
+fn boolean_visibility(frame: &PlaneFrame, visible: Vec<Vec<DVec2>>) -> Visibility {
+    let contours: Vec<Vec<DVec3>> = visible
         .into_iter()
         .map(|c| c.into_iter().map(|q| frame.lift(q)).collect())
         .collect();
@@ -372,12 +645,16 @@ pub fn visible_region_with_stats(
         .sum();
     // Nothing left, or only slivers whose rounding leaves no positive area.
     if contours.is_empty() || area.is_nan() || area <= 0.0 {
-        return report(Visibility::Covered, stats);
+        return Visibility::Covered;
     }
-    report(
-        Visibility::Partial(Box::new(Region::from_trusted(frame.n, contours))),
-        stats,
-    )
+    Visibility::Partial(Box::new(Region::from_trusted(frame.n, contours)))
+}
+
+/// The points' bounding box (lowest, highest corner).
+fn bounding_box(points: &[DVec2]) -> (DVec2, DVec2) {
+    let hi = points.iter().fold(DVec2::NEG_INFINITY, |m, &q| m.max(q));
+    let lo = points.iter().fold(DVec2::INFINITY, |m, &q| m.min(q));
+    (lo, hi)
 }
 
 fn check_occluders(occluders: &[Occluder]) -> Result<()> {
@@ -416,6 +693,8 @@ struct PlaneFrame {
     p: DVec3,
     /// d_P: P's height above the light's plane (positive).
     height: f64,
+    /// P's foot on the plane, in plane coordinates.
+    p_flat: DVec2,
 }
 
 impl PlaneFrame {
@@ -429,6 +708,7 @@ impl PlaneFrame {
             return None;
         }
         let (u, v) = orthonormal_basis(n);
+        let d = p - o;
         Some(Self {
             o,
             u,
@@ -436,6 +716,7 @@ impl PlaneFrame {
             n,
             p,
             height,
+            p_flat: DVec2::new(d.dot(u), d.dot(v)),
         })
     }
 
@@ -458,7 +739,7 @@ impl PlaneFrame {
     fn project(&self, x: DVec3) -> DVec2 {
         let t = self.height / (self.height - self.height_of(x));
         let w = x - self.p;
-        self.flatten(self.p) + t * DVec2::new(w.dot(self.u), w.dot(self.v))
+        self.p_flat + t * DVec2::new(w.dot(self.u), w.dot(self.v))
     }
 
     /// Each contour cut to the half-plane above P's tangent plane (step 1):
@@ -579,7 +860,12 @@ struct Piece {
     /// The 3D corners in the order used (reversed when the projection was
     /// clockwise), for unclipped triangles; empty for clipped ones.
     corners: SmallVec<[DVec3; 3]>,
+    /// Whether `corners` are the triangle's in reverse order.
+    reversed: bool,
     outline: SmallVec<[DVec2; 8]>,
+    /// The outline's bounding box.
+    lo: DVec2,
+    hi: DVec2,
 }
 
 impl Pyramid {
@@ -623,7 +909,7 @@ impl Pyramid {
     /// Clips every occluder to the pyramid and projects what is left.
     fn shadows(&self, frame: &PlaneFrame, occluders: &[Occluder]) -> Shadows {
         let mut shadows = Shadows {
-            pieces: Vec::new(),
+            pieces: Vec::with_capacity(occluders.len()),
             unclipped: vec![None; occluders.len()],
             candidates: 0,
             covers: false,
@@ -632,12 +918,13 @@ impl Pyramid {
         let margin = (self.hi - self.lo).max_element() * BOX_MARGIN;
         let (lo, hi) = (self.lo - margin, self.hi + margin);
         for (t, occluder) in occluders.iter().enumerate() {
-            let [a, b, c] = occluder.vertices;
+            let vertices = occluder.vertices;
+            let [a, b, c] = vertices;
             // Seen from P, the triangle runs counter-clockwise iff
             // n_t·(P − a) > 0; so does its projection about the light's n.
             let normal = (b - a).cross(c - a);
             let facing = normal.dot(frame.p - a);
-            if seen_edge_on(&occluder.vertices, frame.p) {
+            if edge_on(normal, facing, &vertices, frame.p) {
                 continue;
             }
             let front = frame
@@ -647,15 +934,24 @@ impl Pyramid {
             if front <= ON_LIGHT_PLANE * frame.height {
                 continue;
             }
-            let misses = self
-                .planes
+            let Some(inside) = self.classify(&vertices) else {
+                continue;
+            };
+            // The common case needs no clip: every corner inside the wider
+            // pyramid (what `clip` would find, without its copies).
+            let whole = self
+                .clip_planes
                 .iter()
-                .any(|plane| occluder.vertices.iter().all(|&x| plane.distance(x) < 0.0));
-            if misses {
-                continue;
-            }
-            let Some(clip) = self.clip(&occluder.vertices) else {
-                continue;
+                .all(|plane| vertices.iter().all(|&x| plane.distance(x) >= 0.0));
+            let clip = match whole {
+                true => Clipped {
+                    polygon: SmallVec::from_slice(&vertices),
+                    clipped: false,
+                },
+                false => match self.clip(&vertices) {
+                    Some(clip) => clip,
+                    None => continue,
+                },
             };
             shadows.candidates += 1;
             let mut corners: SmallVec<[DVec3; 3]> = SmallVec::new();
@@ -663,30 +959,63 @@ impl Pyramid {
             if facing < 0.0 {
                 polygon.reverse();
             }
-            let outline: SmallVec<[DVec2; 8]> = polygon
-                .iter()
-                .map(|&x| frame.project(x).clamp(lo, hi))
-                .collect();
-            // A piece beside the hull changes nothing inside it: leave it
-            // out (its neighbours then give their shared edges themselves).
-            if separated(&outline, &self.hull) {
-                continue;
-            }
-            if contains_all(&outline, &self.hull, COVER_TOLERANCE * size) {
-                shadows.covers = true;
-                return shadows;
+            let shadow = |x: DVec3| frame.project(x).clamp(lo, hi);
+            let outline: SmallVec<[DVec2; 8]> = match polygon.len() {
+                // Most pieces: filled in place, not pushed one by one.
+                m if m <= 8 => {
+                    let mut buffer = [DVec2::ZERO; 8];
+                    for (slot, &x) in buffer.iter_mut().zip(&polygon) {
+                        *slot = shadow(x);
+                    }
+                    SmallVec::from_buf_and_len(buffer, m)
+                }
+                _ => polygon.iter().map(|&x| shadow(x)).collect(),
+            };
+            // A corner strictly inside the pyramid projects inside the hull:
+            // the piece meets the hull and, convex, cannot contain it.
+            if !inside {
+                // A piece beside the hull changes nothing inside it: leave
+                // it out (its neighbours then give their shared edges).
+                if separated(&outline, &self.hull) {
+                    continue;
+                }
+                if contains_all(&outline, &self.hull, COVER_TOLERANCE * size) {
+                    shadows.covers = true;
+                    return shadows;
+                }
             }
             if !clip.clipped {
-                corners.extend(polygon.iter().copied());
+                corners = SmallVec::from_buf([polygon[0], polygon[1], polygon[2]]);
                 shadows.unclipped[t] = Some(shadows.pieces.len() as u32);
             }
+            let (lo, hi) = bounding_box(&outline);
             shadows.pieces.push(Piece {
                 occluder: t as u32,
                 corners,
+                reversed: facing < 0.0,
                 outline,
+                lo,
+                hi,
             });
         }
         shadows
+    }
+
+    /// `None` when the triangle misses the pyramid (all its corners
+    /// outside one plane); else whether some corner is strictly inside
+    /// every plane.
+    fn classify(&self, vertices: &[DVec3; 3]) -> Option<bool> {
+        let mut inside = [true; 3];
+        for plane in &self.planes {
+            let d = vertices.map(|x| plane.distance(x));
+            if d.iter().all(|&d| d < 0.0) {
+                return None;
+            }
+            for k in 0..3 {
+                inside[k] &= d[k] > 0.0;
+            }
+        }
+        Some(inside.iter().any(|&i| i))
     }
 
     /// The triangle clipped to every plane of the pyramid (Sutherland–
@@ -817,12 +1146,11 @@ fn shadow_edges(shadows: &Shadows, occluders: &[Occluder]) -> Vec<Segment2> {
 /// unclipped neighbour across it.
 fn cancels(piece: &Piece, i: usize, occluder: &Occluder, shadows: &Shadows) -> bool {
     let (p, q) = (piece.corners[i], piece.corners[(i + 1) % 3]);
-    // Which edge of the original triangle this is (corners may be reversed).
-    let Some(k) = (0..3).find(|&k| {
-        let (a, b) = (occluder.vertices[k], occluder.vertices[(k + 1) % 3]);
-        (a == p && b == q) || (a == q && b == p)
-    }) else {
-        return false;
+    // Which edge of the original triangle this is: reversed corners
+    // [c, b, a] run its edges 1, 0, 2.
+    let k = match piece.reversed {
+        false => i,
+        true => [1, 0, 2][i],
     };
     let Some(j) = occluder.neighbours[k] else {
         return false;
@@ -874,6 +1202,31 @@ impl Grid {
 
 /// cut L − ∪ shadows (step 4), as contours in plane coordinates.
 fn subtract(pyramid: &Pyramid, cut: &[Vec<DVec2>], shadow_edges: &[Segment2]) -> Vec<Vec<DVec2>> {
+    overlay(pyramid, cut, shadow_edges, OverlayRule::Difference)
+}
+
+/// The directed edges of closed contours.
+fn contour_edges(contours: &[Vec<DVec2>]) -> Vec<Segment2> {
+    contours
+        .iter()
+        .flat_map(|c| {
+            (0..c.len()).map(move |i| Segment2 {
+                a: c[i],
+                b: c[(i + 1) % c.len()],
+            })
+        })
+        .collect()
+}
+
+/// `rule` applied to the region of the contours `cut` (subject) and the
+/// region `{w ≥ 1}` of the edges `shadow_edges` (clip), non-zero fill, on
+/// the pyramid's grid; output vertices back in f64.
+fn overlay(
+    pyramid: &Pyramid,
+    cut: &[Vec<DVec2>],
+    shadow_edges: &[Segment2],
+    rule: OverlayRule,
+) -> Vec<Vec<DVec2>> {
     let grid = Grid::new(pyramid);
     let mut sources: Vec<Segment2> = Vec::with_capacity(shadow_edges.len() + 16);
     let light_edges = cut.iter().flat_map(|c| {
@@ -902,7 +1255,7 @@ fn subtract(pyramid: &Pyramid, cut: &[Vec<DVec2>], shadow_edges: &[Segment2]) ->
     for &segment in shadow_edges {
         add(segment, ShapeType::Clip);
     }
-    let shapes = overlay.build_vector_shapes(OverlayRule::Difference, FillRule::NonZero);
+    let shapes = overlay.build_vector_shapes(rule, FillRule::NonZero);
     shapes
         .iter()
         .flatten()
