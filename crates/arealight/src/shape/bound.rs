@@ -27,6 +27,10 @@ pub(crate) struct Demand {
     pub exponent: f64,
     /// False when only D is wanted (no bound on S).
     pub specular: bool,
+    /// True when the polygon is integrated whole, so errors that cancel by
+    /// its symmetry need no bound; false when occluders may clip it
+    /// (`occluded.rs`), where only the strip bound holds.
+    pub whole: bool,
 }
 
 /// `L_n`: an upper bound on the line integral, along any convex curve of

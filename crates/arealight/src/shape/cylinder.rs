@@ -186,7 +186,7 @@ impl CylinderLight {
     /// so the error is at most that width times G (`bound.rs`), the lobes'
     /// distances taken to the ball of radius R around the end's centre.
     /// Start from the width's leading term `(5/24) r Δ²` and refine.
-    fn arc_segments(
+    pub(super) fn arc_segments(
         &self,
         point: &ShadingPoint,
         rim: &Rim,
@@ -273,16 +273,16 @@ fn nan_or_above(x: f64, limit: f64) -> bool {
 }
 
 /// One end circle as the loop passes it.
-struct Rim {
-    center: DVec3,
+pub(super) struct Rim {
+    pub center: DVec3,
     /// Axial distance of P beyond this end's plane (signed).
-    height: f64,
+    pub height: f64,
     /// True when the far arc is on the outline (this end's cap is seen).
-    far: bool,
+    pub far: bool,
 }
 
 /// The fixed segment count for an arc: `k` per full circle, at least 2.
-fn arc_segments_fixed(k: u32, span: f64) -> u32 {
+pub(super) fn arc_segments_fixed(k: u32, span: f64) -> u32 {
     ((k as f64 * span / TAU).ceil() as u32).max(2)
 }
 
@@ -290,7 +290,7 @@ fn arc_segments_fixed(k: u32, span: f64) -> u32 {
 /// arc (step Δ) whose end points lie on the circle of radius r, such that
 /// the fan from the centre has the sector's area: two end triangles
 /// `r R sin Δ / 2` and m − 2 interior ones `R² sin Δ / 2` sum to `r² m Δ / 2`.
-fn fan_radius(r: f64, step: f64, m: u32) -> f64 {
+pub(super) fn fan_radius(r: f64, step: f64, m: u32) -> f64 {
     let s = step.sin();
     if m <= 2 {
         return r * step / s;

@@ -25,6 +25,7 @@
 mod bound;
 mod cylinder;
 mod disk;
+mod occluded;
 mod polyhedron;
 mod resolution;
 mod sphere;
@@ -41,6 +42,7 @@ use bound::Demand;
 
 pub use cylinder::CylinderLight;
 pub use disk::DiskLight;
+pub use occluded::{OccludedShading, ShapePiece};
 pub use polyhedron::{ConvexPolyhedron, CONVEXITY_TOLERANCE};
 pub use resolution::{
     Resolution, DEFAULT_SHAPE_TOLERANCE, MAX_SEGMENTS, MAX_SHAPE_TOLERANCE, MIN_ADAPTIVE_SEGMENTS,
@@ -94,6 +96,7 @@ impl ShapeLight {
         let demand = Demand {
             exponent: kernel.exponent(),
             specular: true,
+            whole: true,
         };
         match self.outline(point, demand) {
             Some(outline) => shade_outline(kernel, outline, point),
@@ -107,6 +110,7 @@ impl ShapeLight {
         let demand = Demand {
             exponent: 1.0,
             specular: false,
+            whole: true,
         };
         self.outline(point, demand).map_or(0.0, |outline| {
             crate::kernel::diffuse(&outline.region(), point)
@@ -123,6 +127,7 @@ impl ShapeLight {
         let demand = Demand {
             exponent,
             specular: true,
+            whole: true,
         };
         self.outline(point, demand).map(Outline::region)
     }
@@ -134,6 +139,7 @@ impl ShapeLight {
         let demand = Demand {
             exponent,
             specular: true,
+            whole: true,
         };
         self.outline(point, demand)
             .map_or(0, |o| o.contours.iter().map(Vec::len).sum())

@@ -147,6 +147,11 @@ impl ConvexPolyhedron {
         face.normal.dot(p) - face.offset
     }
 
+    /// The outward unit normal of face `f`.
+    pub(crate) fn face_normal(&self, f: usize) -> DVec3 {
+        self.faces[f].normal
+    }
+
     fn face_corners(&self, f: &Face) -> &[u32] {
         &self.corners[f.start as usize..(f.start + f.len) as usize]
     }

@@ -143,10 +143,11 @@ impl Cap {
         let theta_n = angle_between(point.normal(), self.axis);
         let theta_e = angle_between(point.mirror(), self.axis);
         let distance_to_strip = |theta: f64| (theta - outer).max(inner - theta).max(0.0);
-        let diffuse_exact = theta_n + outer <= PI / 2.0;
+        let diffuse_exact = demand.whole && theta_n + outer <= PI / 2.0;
         // S at n = 1 is D's integral about E_r: exact by the same symmetry.
         let demand = Demand {
-            specular: demand.specular && !(demand.exponent == 1.0 && theta_e + outer <= PI / 2.0),
+            specular: demand.specular
+                && !(demand.whole && demand.exponent == 1.0 && theta_e + outer <= PI / 2.0),
             ..demand
         };
         let g = strip_coefficient(

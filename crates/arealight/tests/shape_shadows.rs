@@ -1,0 +1,699 @@
+//! Shape lights with occluders (Tanaka & Takahashi 1997, §3–4, for the
+//! §4.5 shapes of Tanaka–Takahashi 1991): the exact visible part against
+//! Monte Carlo over the light's own surface with a segment–triangle test
+//! written here, the disk against a hand-built region, and the pieces
+//! against the unshadowed outline.
+
+use arealight::{
+    ConvexPolyhedron, CylinderLight, DVec3, DiskLight, Kernel, Method, Occluder, Region,
+    Resolution, Shading, ShadingPoint, ShapeLight, SphereLight,
+};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+use std::f64::consts::{PI, TAU};
+
+/// Tolerance of the curved shapes' polygons in these tests.
+const SHAPE_TOLERANCE: f64 = 1e-6;
+
+/// A sample point on the light's emitting surface, its outward normal,
+/// and the total emitting area (the uniform area pdf is 1/area).
+struct SurfaceSample {
+    x: DVec3,
+    normal: DVec3,
+}
+
+/// Uniform area sampling of each shape's emitting surface, written from
+/// the shapes' definitions (not from the library's outlines).
+enum Surface {
+    Sphere {
+        c: DVec3,
+        r: f64,
+    },
+    Disk {
+        c: DVec3,
+        n: DVec3,
+        r: f64,
+    },
+    Tube {
+        p0: DVec3,
+        p1: DVec3,
+        r: f64,
+        caps: bool,
+    },
+    Cuboid {
+        min: DVec3,
+        max: DVec3,
+    },
+}
+
+fn frame(n: DVec3) -> (DVec3, DVec3) {
+    n.any_orthonormal_pair()
+}
+
+impl Surface {
+    fn area(&self) -> f64 {
+        match *self {
+            Surface::Sphere { r, .. } => 4.0 * PI * r * r,
+            Surface::Disk { r, .. } => PI * r * r,
+            Surface::Tube { p0, p1, r, caps } => {
+                TAU * r * (p1 - p0).length() + if caps { TAU * r * r } else { 0.0 }
+            }
+            Surface::Cuboid { min, max } => {
+                let e = max - min;
+                2.0 * (e.x * e.y + e.y * e.z + e.z * e.x)
+            }
+        }
+    }
+
+    fn sample(&self, rng: &mut Pcg64Mcg) -> SurfaceSample {
+        let (u, v): (f64, f64) = (rng.gen(), rng.gen());
+        match *self {
+            Surface::Sphere { c, r } => {
+                let z = 1.0 - 2.0 * u;
+                let s = (1.0 - z * z).max(0.0).sqrt();
+                let n = DVec3::new(s * (TAU * v).cos(), s * (TAU * v).sin(), z);
+                SurfaceSample {
+                    x: c + r * n,
+                    normal: n,
+                }
+            }
+            Surface::Disk { c, n, r } => {
+                let (a, b) = frame(n);
+                let rho = r * u.sqrt();
+                let x = c + rho * ((TAU * v).cos() * a + (TAU * v).sin() * b);
+                SurfaceSample { x, normal: n }
+            }
+            Surface::Tube { p0, p1, r, caps } => {
+                let axis = (p1 - p0).normalize();
+                let (a, b) = frame(axis);
+                let lateral = TAU * r * (p1 - p0).length();
+                let pick: f64 = rng.gen::<f64>() * self.area();
+                if pick < lateral || !caps {
+                    let radial = (TAU * v).cos() * a + (TAU * v).sin() * b;
+                    SurfaceSample {
+                        x: p0 + u * (p1 - p0) + r * radial,
+                        normal: radial,
+                    }
+                } else {
+                    let (end, n) = if pick < lateral + PI * r * r {
+                        (p1, axis)
+                    } else {
+                        (p0, -axis)
+                    };
+                    let rho = r * u.sqrt();
+                    let x = end + rho * ((TAU * v).cos() * a + (TAU * v).sin() * b);
+                    SurfaceSample { x, normal: n }
+                }
+            }
+            Surface::Cuboid { min, max } => {
+                let e = max - min;
+                let areas = [
+                    e.y * e.z,
+                    e.y * e.z,
+                    e.x * e.z,
+                    e.x * e.z,
+                    e.x * e.y,
+                    e.x * e.y,
+                ];
+                let mut pick = rng.gen::<f64>() * areas.iter().sum::<f64>();
+                let mut face = 0;
+                while pick > areas[face] && face < 5 {
+                    pick -= areas[face];
+                    face += 1;
+                }
+                let axis = face / 2;
+                let high = face % 2 == 1;
+                let mut x = min + DVec3::new(e.x, e.y, e.z) * DVec3::new(u, v, rng.gen());
+                let mut normal = DVec3::ZERO;
+                x[axis] = if high { max[axis] } else { min[axis] };
+                normal[axis] = if high { 1.0 } else { -1.0 };
+                SurfaceSample { x, normal }
+            }
+        }
+    }
+}
+
+/// Whether the open segment from `p` to `x` crosses the triangle
+/// (Möller–Trumbore), written here independently of the library.
+fn segment_hits(p: DVec3, x: DVec3, [a, b, c]: [DVec3; 3]) -> bool {
+    let d = x - p;
+    let (e1, e2) = (b - a, c - a);
+    let h = d.cross(e2);
+    let det = e1.dot(h);
+    if det.abs() < 1e-300 {
+        return false;
+    }
+    let s = p - a;
+    let u = s.dot(h) / det;
+    if !(0.0..=1.0).contains(&u) {
+        return false;
+    }
+    let q = s.cross(e1);
+    let v = d.dot(q) / det;
+    if v < 0.0 || u + v > 1.0 {
+        return false;
+    }
+    let t = e2.dot(q) / det;
+    t > 0.0 && t < 1.0
+}
+
+/// Mean and standard error of D and S by Monte Carlo over the light's
+/// surface: `∫ f(u) V cos θ_L / |X − P|² dA` with the integrands of
+/// D (Tanaka–Takahashi 1991, eq. 12) and S (eq. 21, normalised Phong),
+/// the emitting side only (front-facing points of a convex light see P
+/// past the light itself).
+fn monte_carlo(
+    surface: &Surface,
+    point: &ShadingPoint,
+    exponent: f64,
+    occluders: &[[DVec3; 3]],
+    samples: u32,
+    seed: u64,
+) -> (Shading, Shading) {
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let p = point.position();
+    let area = surface.area();
+    let (mut sum, mut sq) = ([0.0f64; 2], [0.0f64; 2]);
+    for _ in 0..samples {
+        let s = surface.sample(&mut rng);
+        let w = s.x - p;
+        let dist2 = w.length_squared();
+        let u = w / dist2.sqrt();
+        let cos_l = -s.normal.dot(u);
+        let cos_n = point.normal().dot(u);
+        let mut f = [0.0; 2];
+        if cos_l > 0.0 && cos_n > 0.0 && !occluders.iter().any(|&t| segment_hits(p, s.x, t)) {
+            let g = area * cos_l / dist2;
+            f[0] = g * cos_n / PI;
+            let cos_r = point.mirror().dot(u).max(0.0);
+            f[1] = g * (exponent + 1.0) / TAU * cos_r.powf(exponent);
+        }
+        for k in 0..2 {
+            sum[k] += f[k];
+            sq[k] += f[k] * f[k];
+        }
+    }
+    let n = f64::from(samples);
+    let mean = sum.map(|s| s / n);
+    let sigma = [0, 1].map(|k| ((sq[k] / n - mean[k] * mean[k]).max(0.0) / n).sqrt());
+    (
+        Shading {
+            diffuse: mean[0],
+            specular: mean[1],
+        },
+        Shading {
+            diffuse: sigma[0],
+            specular: sigma[1],
+        },
+    )
+}
+
+fn quad(corners: [DVec3; 4]) -> Vec<[DVec3; 3]> {
+    vec![
+        [corners[0], corners[1], corners[2]],
+        [corners[0], corners[2], corners[3]],
+    ]
+}
+
+struct Case {
+    name: &'static str,
+    light: ShapeLight,
+    surface: Surface,
+    point: ShadingPoint,
+    occluders: Vec<[DVec3; 3]>,
+}
+
+fn cases() -> Vec<Case> {
+    cases_at(Resolution::Tolerance(SHAPE_TOLERANCE))
+}
+
+fn cases_at(resolution: Resolution) -> Vec<Case> {
+    let resolution = || resolution;
+    let point = |p: DVec3, n: DVec3, e: DVec3| ShadingPoint::new(p, n, e).unwrap();
+    let floor = |x: f64, y: f64| point(DVec3::new(x, y, 0.0), DVec3::Z, DVec3::new(0.4, -0.2, 1.0));
+    let sphere_c = DVec3::new(0.2, 0.1, 2.0);
+    let disk_c = DVec3::new(0.0, 0.0, 1.5);
+    let disk_n = DVec3::new(0.2, 0.1, -1.0).normalize();
+    let (tube0, tube1) = (DVec3::new(-0.8, 0.0, 1.2), DVec3::new(0.8, 0.0, 1.2));
+    let (box_min, box_max) = (DVec3::new(0.6, -0.3, 0.0), DVec3::new(1.2, 0.3, 0.5));
+    vec![
+        Case {
+            name: "sphere, half hidden by a quad",
+            light: ShapeLight::Sphere(SphereLight::new(sphere_c, 0.4, resolution()).unwrap()),
+            surface: Surface::Sphere {
+                c: sphere_c,
+                r: 0.4,
+            },
+            point: floor(0.0, 0.0),
+            occluders: quad([
+                DVec3::new(0.1, -1.0, 1.0),
+                DVec3::new(1.0, -1.0, 1.0),
+                DVec3::new(1.0, 1.0, 1.0),
+                DVec3::new(0.1, 1.0, 1.0),
+            ]),
+        },
+        Case {
+            name: "sphere, a triangle close to its surface",
+            light: ShapeLight::Sphere(SphereLight::new(sphere_c, 0.4, resolution()).unwrap()),
+            surface: Surface::Sphere {
+                c: sphere_c,
+                r: 0.4,
+            },
+            point: floor(0.5, 0.3),
+            occluders: vec![[
+                DVec3::new(0.0, -0.2, 1.5),
+                DVec3::new(0.6, 0.0, 1.45),
+                DVec3::new(0.1, 0.5, 1.55),
+            ]],
+        },
+        Case {
+            name: "tilted disk, a triangle",
+            light: ShapeLight::Disk(DiskLight::new(disk_c, disk_n, 0.6, resolution()).unwrap()),
+            surface: Surface::Disk {
+                c: disk_c,
+                n: disk_n,
+                r: 0.6,
+            },
+            point: floor(0.3, -0.1),
+            occluders: vec![[
+                DVec3::new(-0.3, -0.4, 0.8),
+                DVec3::new(0.5, -0.2, 0.7),
+                DVec3::new(0.0, 0.4, 0.75),
+            ]],
+        },
+        Case {
+            name: "open tube, P between the end planes, a quad above one end",
+            light: ShapeLight::Cylinder(
+                CylinderLight::new(tube0, tube1, 0.15, false, resolution()).unwrap(),
+            ),
+            surface: Surface::Tube {
+                p0: tube0,
+                p1: tube1,
+                r: 0.15,
+                caps: false,
+            },
+            point: floor(0.4, -0.6),
+            // Beyond the tube's end x = 0.8 but in front of the plane of
+            // its tangent lines: it hides only what the end does not.
+            occluders: quad([
+                DVec3::new(0.85, -0.3, 1.05),
+                DVec3::new(1.3, -0.3, 1.05),
+                DVec3::new(1.3, 0.3, 1.4),
+                DVec3::new(0.85, 0.3, 1.4),
+            ])
+            .into_iter()
+            .chain([[
+                DVec3::new(-0.2, -0.5, 0.7),
+                DVec3::new(0.2, -0.5, 0.7),
+                DVec3::new(0.0, 0.1, 0.8),
+            ]])
+            .collect(),
+        },
+        Case {
+            name: "capped tube seen past its end, a triangle over cap and strip",
+            light: ShapeLight::Cylinder(
+                CylinderLight::new(tube0, tube1, 0.2, true, resolution()).unwrap(),
+            ),
+            surface: Surface::Tube {
+                p0: tube0,
+                p1: tube1,
+                r: 0.2,
+                caps: true,
+            },
+            point: point(
+                DVec3::new(1.6, -0.3, 0.0),
+                DVec3::new(-0.3, 0.0, 1.0),
+                DVec3::new(0.0, 0.3, 1.0),
+            ),
+            occluders: vec![[
+                DVec3::new(1.0, -0.4, 0.6),
+                DVec3::new(1.2, 0.2, 0.6),
+                DVec3::new(0.8, 0.1, 0.9),
+            ]],
+        },
+        Case {
+            name: "box on the floor, a quad in front of two faces",
+            light: ShapeLight::Polyhedron(ConvexPolyhedron::cuboid(box_min, box_max).unwrap()),
+            surface: Surface::Cuboid {
+                min: box_min,
+                max: box_max,
+            },
+            point: point(
+                DVec3::new(-0.2, -0.9, 0.0),
+                DVec3::new(0.3, 0.2, 1.0),
+                DVec3::new(0.0, -1.0, 1.0),
+            ),
+            occluders: quad([
+                DVec3::new(0.2, -0.7, 0.0),
+                DVec3::new(0.5, -0.4, 0.0),
+                DVec3::new(0.5, -0.4, 0.35),
+                DVec3::new(0.2, -0.7, 0.35),
+            ]),
+        },
+    ]
+}
+
+// Tanaka & Takahashi 1997, §3–4: D and S over the visible part of the
+// light, here of each §4.5 shape, against the surface Monte Carlo.
+#[test]
+fn shape_shadows_match_monte_carlo_over_the_surface() {
+    for exponent in [1.0, 20.0] {
+        let kernel = Kernel::new(exponent, Method::Exact).unwrap();
+        for (i, case) in cases().iter().enumerate() {
+            let occluders: Vec<Occluder> = case
+                .occluders
+                .iter()
+                .map(|&t| Occluder::triangle(t))
+                .collect();
+            let exact = case
+                .light
+                .shade_occluded(&kernel, &case.point, &occluders)
+                .unwrap();
+            let lit = case.light.shade(&kernel, &case.point);
+            let (mc, sigma) = monte_carlo(
+                &case.surface,
+                &case.point,
+                exponent,
+                &case.occluders,
+                400_000,
+                17 + i as u64,
+            );
+            eprintln!(
+                "{} (n = {exponent}): D {:.6} (MC {:.6} ± {:.1e}, unshadowed {:.6}), \
+                 S {:.6} (MC {:.6} ± {:.1e}, unshadowed {:.6})",
+                case.name,
+                exact.shading.diffuse,
+                mc.diffuse,
+                sigma.diffuse,
+                lit.diffuse,
+                exact.shading.specular,
+                mc.specular,
+                sigma.specular,
+                lit.specular
+            );
+            // The test must be about shadows: something is hidden.
+            assert!(exact.is_shadowed(), "{}: not shadowed", case.name);
+            assert!(
+                exact.shading.diffuse < lit.diffuse - 1e-3,
+                "{}: D {} not below the unshadowed {}",
+                case.name,
+                exact.shading.diffuse,
+                lit.diffuse
+            );
+            for (what, e, m, s) in [
+                ("D", exact.shading.diffuse, mc.diffuse, sigma.diffuse),
+                ("S", exact.shading.specular, mc.specular, sigma.specular),
+            ] {
+                let limit = 5.0 * s + 2.0 * SHAPE_TOLERANCE;
+                assert!(
+                    (e - m).abs() <= limit,
+                    "{} (n = {exponent}): {what} exact {e:.6} against Monte Carlo {m:.6} ± {s:.1e}",
+                    case.name
+                );
+            }
+        }
+    }
+}
+
+// An occluder inside the shadow volume that hides nothing (behind the
+// light) sends the query down the per-piece path: the pieces must tile the
+// outline that the unshadowed shading integrates (the same polygons: a
+// fixed segment count).
+#[test]
+fn pieces_tile_the_outline() {
+    let kernel = Kernel::new(32.0, Method::Exact).unwrap();
+    for case in cases_at(Resolution::Segments(200)) {
+        let p = case.point.position();
+        let pieces = case.light.pieces(&case.point, 32.0);
+        assert!(!pieces.is_empty(), "{}", case.name);
+        let sum = pieces.iter().fold(Shading::default(), |s, piece| {
+            let t = kernel.shade(&piece.region, &case.point);
+            Shading {
+                diffuse: s.diffuse + t.diffuse,
+                specular: s.specular + t.specular,
+            }
+        });
+        let whole = case.light.shade(&kernel, &case.point);
+        assert!(
+            (sum.diffuse - whole.diffuse).abs() < 1e-12
+                && (sum.specular - whole.specular).abs() < 1e-12,
+            "{}: pieces {sum:?}, outline {whole:?}",
+            case.name
+        );
+        // Every piece's region lies in front of P.
+        for piece in &pieces {
+            assert!(piece.region.signed_distance(p) > 0.0, "{}", case.name);
+        }
+        // A triangle just behind the light's far side, across the view.
+        let centre = match &case.surface {
+            Surface::Sphere { c, .. } | Surface::Disk { c, .. } => *c,
+            Surface::Tube { p0, p1, .. } => 0.5 * (*p0 + *p1),
+            Surface::Cuboid { min, max } => 0.5 * (*min + *max),
+        };
+        let axis = (centre - p).normalize();
+        let (a, b) = axis.any_orthonormal_pair();
+        let behind = centre + 0.05 * axis;
+        let hidden = Occluder::triangle([behind + 0.02 * a, behind - 0.02 * a, behind + 0.02 * b]);
+        let report = case
+            .light
+            .shade_occluded(&kernel, &case.point, &[hidden])
+            .unwrap();
+        assert!(
+            report.pieces > 0 && !report.is_shadowed(),
+            "{}: {report:?}",
+            case.name
+        );
+        assert!(
+            (report.shading.diffuse - whole.diffuse).abs() < 1e-12
+                && (report.shading.specular - whole.specular).abs() < 1e-12,
+            "{}: behind-the-light occluder changed {:?} to {:?}",
+            case.name,
+            whole,
+            report.shading
+        );
+        // And no occluder at all: the outline's fast path, bit for bit.
+        let free = case
+            .light
+            .shade_occluded(&kernel, &case.point, &[])
+            .unwrap();
+        assert_eq!(free.shading, whole, "{}", case.name);
+        assert_eq!(free.pieces, 0);
+    }
+}
+
+// A disk with a parallel square occluder wholly inside its shadow: the
+// visible region is the disk's polygon with the square's central
+// projection as a hole, and the kernel's closed forms over that hand-built
+// region (Tanaka–Takahashi 1991, eq. 12 and the exact recurrence) must
+// match the shadowed result.
+#[test]
+fn disk_with_parallel_square_matches_the_hand_built_region() {
+    let (h, k, a) = (2.0, 1.2, 0.15);
+    let disk = ShapeLight::Disk(
+        DiskLight::new(
+            DVec3::new(0.0, 0.0, h),
+            -DVec3::Z,
+            0.7,
+            Resolution::Segments(48),
+        )
+        .unwrap(),
+    );
+    let square = [
+        DVec3::new(-a, -a, k),
+        DVec3::new(a, -a, k),
+        DVec3::new(a, a, k),
+        DVec3::new(-a, a, k),
+    ];
+    let occluders: Vec<Occluder> = quad(square).into_iter().map(Occluder::triangle).collect();
+    for (exponent, p, n) in [
+        (1.0, DVec3::ZERO, DVec3::Z),
+        (16.0, DVec3::new(0.2, -0.1, 0.0), DVec3::new(0.1, 0.2, 1.0)),
+        (
+            256.0,
+            DVec3::new(-0.1, 0.05, 0.3),
+            DVec3::new(-0.2, 0.0, 1.0),
+        ),
+    ] {
+        let point = ShadingPoint::new(p, n, DVec3::new(0.1, 0.3, 1.0)).unwrap();
+        let kernel = Kernel::new(exponent, Method::Exact).unwrap();
+        let polygon: Vec<DVec3> = disk
+            .region(&point, exponent)
+            .unwrap()
+            .contours()
+            .next()
+            .unwrap()
+            .to_vec();
+        // The square projected from P onto the disk's plane z = h, turned
+        // clockwise about the disk's normal −z (a hole).
+        let hole: Vec<DVec3> = square
+            .iter()
+            .map(|&q| p + (q - p) * ((h - p.z) / (q.z - p.z)))
+            .collect();
+        let region = Region::new(vec![polygon, hole]).unwrap();
+        let expected = kernel.shade(&region, &point);
+        let got = disk.shade_occluded(&kernel, &point, &occluders).unwrap();
+        assert_eq!(got.partial, 1);
+        assert!(
+            (got.shading.diffuse - expected.diffuse).abs() < 1e-12
+                && (got.shading.specular - expected.specular).abs() < 1e-12,
+            "n = {exponent}: {:?} against {:?}",
+            got.shading,
+            expected
+        );
+        assert!(expected.diffuse < disk.shade(&kernel, &point).diffuse);
+    }
+}
+
+#[test]
+fn occluders_that_cover_the_light_leave_nothing() {
+    let kernel = Kernel::new(8.0, Method::Exact).unwrap();
+    let sphere = ShapeLight::Sphere(
+        SphereLight::new(DVec3::new(0.0, 0.0, 3.0), 0.3, Resolution::default()).unwrap(),
+    );
+    let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::Z).unwrap();
+    let big = quad([
+        DVec3::new(-2.0, -2.0, 1.0),
+        DVec3::new(2.0, -2.0, 1.0),
+        DVec3::new(2.0, 2.0, 1.0),
+        DVec3::new(-2.0, 2.0, 1.0),
+    ]);
+    let occluders: Vec<Occluder> = big.into_iter().map(Occluder::triangle).collect();
+    let got = sphere.shade_occluded(&kernel, &point, &occluders).unwrap();
+    assert_eq!(got.shading, Shading::default());
+    assert_eq!(got.covered, 1);
+}
+
+#[test]
+fn bad_occluders_are_named() {
+    let kernel = Kernel::new(8.0, Method::Exact).unwrap();
+    let sphere = ShapeLight::Sphere(
+        SphereLight::new(DVec3::new(0.0, 0.0, 3.0), 0.3, Resolution::default()).unwrap(),
+    );
+    let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::Z).unwrap();
+    // Far from the light (the fast path) and still refused.
+    let bad = Occluder::triangle([
+        DVec3::new(50.0, 0.0, 0.0),
+        DVec3::new(f64::INFINITY, 1.0, 0.0),
+        DVec3::new(50.0, 1.0, 1.0),
+    ]);
+    let err = sphere.shade_occluded(&kernel, &point, &[bad]).unwrap_err();
+    assert!(err.to_string().contains("occluder corner"), "{err}");
+}
+
+// Shadow rays need the distance to the emitting surface: it must agree
+// with the surface samples' own distances.
+#[test]
+fn hit_distance_reaches_the_emitting_surface() {
+    let mut rng = Pcg64Mcg::seed_from_u64(5);
+    for case in cases() {
+        let p = case.point.position();
+        let mut hits = 0;
+        for _ in 0..2000 {
+            let s = case.surface.sample(&mut rng);
+            let w = s.x - p;
+            if s.normal.dot(w) >= 0.0 {
+                continue;
+            }
+            let u = w.normalize();
+            let t = case
+                .light
+                .hit_distance(p, u)
+                .unwrap_or_else(|| panic!("{}: ray to {:?} missed", case.name, s.x));
+            assert!(
+                (t - w.length()).abs() < 1e-9 * w.length(),
+                "{}: {t} against {}",
+                case.name,
+                w.length()
+            );
+            hits += 1;
+        }
+        assert!(hits > 100, "{}", case.name);
+        assert!(
+            case.light.hit_distance(p, -DVec3::Z).is_none(),
+            "{}",
+            case.name
+        );
+    }
+}
+
+// A holder just past a tube's open end, inside the end's continuation
+// and in front of the plane of the tangent lines: from a point between the
+// end planes every ray through the tube's strip meets the strip before it
+// (rays that would reach the holder leave the tube through its end), so it
+// hides nothing. Projecting it onto the tangent plane without the end
+// planes' bounds would cast a false shadow.
+#[test]
+fn holder_past_a_tube_end_hides_nothing() {
+    let (p0, p1, r) = (DVec3::new(-0.8, 0.0, 1.2), DVec3::new(0.8, 0.0, 1.2), 0.15);
+    let point = ShadingPoint::new(DVec3::new(0.4, -0.6, 0.0), DVec3::Z, DVec3::Z).unwrap();
+    let holder = [
+        DVec3::new(0.82, -0.12, 1.1),
+        DVec3::new(0.82, 0.12, 1.1),
+        DVec3::new(0.82, 0.0, 1.34),
+    ];
+    let kernel = Kernel::new(8.0, Method::Exact).unwrap();
+    for caps in [false, true] {
+        let tube = ShapeLight::Cylinder(
+            CylinderLight::new(p0, p1, r, caps, Resolution::Segments(256)).unwrap(),
+        );
+        let got = tube
+            .shade_occluded(&kernel, &point, &[Occluder::triangle(holder)])
+            .unwrap();
+        let lit = tube.shade(&kernel, &point);
+        assert!(
+            got.pieces > 0,
+            "caps {caps}: the holder is in the shadow volume"
+        );
+        assert!(
+            (got.shading.diffuse - lit.diffuse).abs() < 1e-12
+                && (got.shading.specular - lit.specular).abs() < 1e-12,
+            "caps {caps}: {:?} against unshadowed {lit:?}",
+            got.shading
+        );
+        let surface = Surface::Tube { p0, p1, r, caps };
+        let (mc, sigma) = monte_carlo(&surface, &point, 8.0, &[holder], 200_000, 3);
+        let (free, _) = monte_carlo(&surface, &point, 8.0, &[], 200_000, 3);
+        assert_eq!(mc, free, "caps {caps}: the holder hides surface samples");
+        assert!((lit.diffuse - mc.diffuse).abs() < 5.0 * sigma.diffuse + 1e-6);
+    }
+}
+
+// The curved shapes' tolerance must hold for the clipped polygon too:
+// errors that cancel by symmetry over the whole polygon do not cancel
+// once an occluder cuts it. Reference: the same shapes with a fixed,
+// much finer polygon (errors ~K⁻² far below the tolerance).
+#[test]
+fn shadowed_curved_shapes_meet_their_tolerance() {
+    let tolerance = 1e-5;
+    let coarse = cases_at(Resolution::Tolerance(tolerance));
+    let fine = cases_at(Resolution::Segments(arealight::MAX_SEGMENTS));
+    for exponent in [1.0, 64.0] {
+        let kernel = Kernel::new(exponent, Method::Exact).unwrap();
+        for (c, f) in coarse.iter().zip(&fine) {
+            if matches!(c.light, ShapeLight::Polyhedron(_)) {
+                continue;
+            }
+            let occluders: Vec<Occluder> =
+                c.occluders.iter().map(|&t| Occluder::triangle(t)).collect();
+            let got = c
+                .light
+                .shade_occluded(&kernel, &c.point, &occluders)
+                .unwrap();
+            let reference = f
+                .light
+                .shade_occluded(&kernel, &f.point, &occluders)
+                .unwrap();
+            assert!(got.is_shadowed());
+            for (what, a, b) in [
+                ("D", got.shading.diffuse, reference.shading.diffuse),
+                ("S", got.shading.specular, reference.shading.specular),
+            ] {
+                assert!(
+                    (a - b).abs() <= tolerance,
+                    "{} (n = {exponent}): {what} {a} against {b}",
+                    c.name
+                );
+            }
+        }
+    }
+}
