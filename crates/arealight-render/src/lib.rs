@@ -70,6 +70,7 @@ pub mod sampling;
 pub mod scene;
 pub mod shadow;
 pub mod shape_light;
+mod shape_shadow;
 pub mod source;
 pub mod watertight;
 

@@ -7,9 +7,8 @@
 //! shows its radiance. The paper's model has no shadows (§4.6 leaves them
 //! to future work); [`RenderSettings::shadows`] adds them
 //! ([`crate::shadow`]): exact (D and S over the visible part of each light),
-//! or shadow-ray baselines. Shape lights are shaded unshadowed in every
-//! mode (the plane of the region they show a point is only a proxy for the
-//! source). Each pixel is computed on its own and sums in a
+//! or shadow-ray baselines, for polygon and shape lights alike
+//! (the `shape_shadow` module for the shapes). Each pixel is computed on its own and sums in a
 //! fixed order, so the image does not depend on the number of threads.
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
@@ -183,9 +182,11 @@ pub struct RenderStats {
     /// Kernel evaluations (shading points × lights).
     pub evaluations: u64,
     /// Exact shadows: point–light pairs whose visible part needed the
-    /// boolean (the light partly hidden).
+    /// boolean (the light partly hidden); for a shape light, each piece
+    /// partly hidden.
     pub booleans: u64,
-    /// Exact shadows: point–light pairs with the light wholly hidden.
+    /// Exact shadows: point–light pairs with the light wholly hidden; for
+    /// a shape light, each piece wholly hidden.
     pub covered: u64,
 }
 
@@ -407,15 +408,19 @@ impl<'s> Renderer<'s> {
             radiance.diffuse += light.radiance * (material.kd * s.diffuse) * material.diffuse;
             radiance.specular += light.radiance * (material.ks * s.specular) * material.specular;
         }
-        // Shape lights (Tanaka–Takahashi 1991, §4.5): the outline P sees.
+        // Shape lights (Tanaka–Takahashi 1991, §4.5): the outline P sees,
+        // or its visible pieces (crate::shape_shadow).
+        let query = crate::shape_shadow::ShapeShadowQuery {
+            kernel,
+            exponent: material.exponent,
+            casters: self.casters.as_ref(),
+            mode: self.settings.shadows,
+            receiver,
+        };
         for lamp in &self.scene.shape_lights {
-            let s = match kernel {
-                Some(kernel) => lamp.shape.shade(kernel, &shading_point),
-                None => Shading {
-                    diffuse: lamp.shape.diffuse(&shading_point),
-                    specular: 0.0,
-                },
-            };
+            let (s, reach) = query.shade(lamp, &shading_point);
+            stats.booleans += u64::from(reach.partial);
+            stats.covered += u64::from(reach.covered);
             radiance.diffuse += lamp.radiance * (material.kd * s.diffuse) * material.diffuse;
             radiance.specular += lamp.radiance * (material.ks * s.specular) * material.specular;
         }
@@ -474,6 +479,30 @@ impl<'s> Renderer<'s> {
         let light = &self.scene.lights[light];
         Some(
             self.light_shading(kernel, material, light, &shading_point, receiver)
+                .0,
+        )
+    }
+
+    /// D and S of shape light `light` (an index into
+    /// [`Scene::shape_lights`]) at `point`, with the settings' shadow mode
+    /// and method; `None` when the point cannot be shaded (a zero normal).
+    pub fn shape_light_factors(&self, point: &SurfacePoint, light: usize) -> Option<Shading> {
+        let material = &self.scene.materials[point.material];
+        let view = self.scene.camera.position() - point.position;
+        let shading_point = ShadingPoint::new(point.position, point.normal, view).ok()?;
+        let query = crate::shape_shadow::ShapeShadowQuery {
+            kernel: self.material_kernel[point.material].map(|k| &self.kernels[k]),
+            exponent: material.exponent,
+            casters: self.casters.as_ref(),
+            mode: self.settings.shadows,
+            receiver: self
+                .casters
+                .as_ref()
+                .map(|c| c.id(point.mesh, point.triangle)),
+        };
+        Some(
+            query
+                .shade(&self.scene.shape_lights[light], &shading_point)
                 .0,
         )
     }

@@ -7,6 +7,8 @@ use std::path::Path;
 use arealight::{Kernel, Method, ShadingPoint};
 use arealight_render::render::{render, Renderer, Visible};
 use arealight_render::{RenderSettings, Scene, SceneError, ShadowMode};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
 
 /// The shared minimal scene (a grey floor under one square light).
 const GOOD: &str = include_str!("data/minimal.toml");
@@ -161,12 +163,9 @@ fn a_disk_seen_from_behind_shows_nothing() {
 }
 
 #[test]
-fn shape_lights_are_unshadowed_while_polygon_lights_are_shadowed() {
-    // A small quad between the floor and the light. The plane of the region
-    // a shape light shows a point is only a proxy for the source, so the
-    // renderer shades shape lights unshadowed in every shadow mode; the
-    // same occluder under the polygon light does cast a shadow, so the
-    // comparison below could fail.
+fn shape_lights_cast_shadows_like_polygon_lights() {
+    // A small quad between the floor and the light: in exact mode it
+    // darkens the floor under every light type, and `none` ignores it.
     const OCCLUDER: &str = "[[objects]]\ntype = \"quad\"\nmaterial = \"grey\"\n\
 origin = [-0.2, 0.6, 0.2]\nedge_u = [0.4, 0.0, 0.0]\nedge_v = [0.0, 0.0, -0.4]\n\n";
     let with_occluder = |light: &str| {
@@ -186,16 +185,123 @@ origin = [-0.2, 0.6, 0.2]\nedge_u = [0.4, 0.0, 0.0]\nedge_v = [0.0, 0.0, -0.4]\n
         let none = render(&scene, &unshadowed, &|_| {}).unwrap();
         (exact, none)
     };
-    let (exact, none) = images(&with_occluder(SPHERE));
-    assert_eq!(exact.image.radiance, none.image.radiance);
-    assert_eq!(exact.stats.booleans + exact.stats.covered, 0);
-    let (exact, none) = images(&with_occluder(quad));
-    let darker = exact
-        .image
-        .radiance
-        .iter()
-        .zip(&none.image.radiance)
-        .filter(|(a, b)| a[1] < 0.9 * b[1])
-        .count();
-    assert!(darker > 0, "the occluder shadows the polygon light");
+    for light in [SPHERE, quad, DISK, TUBE, BOX] {
+        let (exact, none) = images(&with_occluder(light));
+        let darker = exact
+            .image
+            .radiance
+            .iter()
+            .zip(&none.image.radiance)
+            .filter(|(a, b)| a[1] < 0.9 * b[1])
+            .count();
+        let brighter = exact
+            .image
+            .radiance
+            .iter()
+            .zip(&none.image.radiance)
+            .filter(|(a, b)| a[1] > b[1] * (1.0 + 1e-9) + 1e-12)
+            .count();
+        assert!(darker > 10, "{light}: the occluder casts no shadow");
+        assert_eq!(brighter, 0, "{light}: shadows only take light away");
+        assert!(exact.stats.booleans > 0, "{light}");
+    }
+}
+
+const DISK: &str = "type = \"disk\"\nradiance = [3, 3, 3]\ncenter = [0.1, 1.4, 0]\nnormal = [0, -1, 0.2]\nradius = 0.35\ntolerance = 1e-6";
+const TUBE: &str = "type = \"cylinder\"\nradiance = [3, 3, 3]\np0 = [-0.6, 1.3, 0.1]\np1 = [0.6, 1.3, -0.1]\nradius = 0.08\ntolerance = 1e-6";
+const BOX: &str = "type = \"box\"\nradiance = [3, 3, 3]\nmin = [-0.25, 1.1, -0.25]\nmax = [0.25, 1.4, 0.25]\nrotate = [10, 30, 0]";
+
+#[test]
+fn exact_shape_shadows_agree_with_many_shadow_rays() {
+    // The exact visible part of each shape light (Tanaka & Takahashi 1997,
+    // for the §4.5 shapes) against the renderer's shadow rays, which stop
+    // at the light's surface: 32 independent batches of 256 samples, within
+    // 5 standard errors of their mean, at floor points half of which the
+    // quad and the box shadow.
+    const BATCHES: u64 = 32;
+    const BLOCKERS: &str = "[[objects]]\ntype = \"quad\"\nmaterial = \"grey\"\n\
+origin = [-0.3, 0.7, 0.3]\nedge_u = [0.35, 0.05, 0.0]\nedge_v = [0.0, 0.0, -0.45]\n\n\
+[[objects]]\ntype = \"box\"\nmaterial = \"grey\"\nmin = [0.15, 0.0, -0.2]\nmax = [0.45, 0.5, 0.1]\n\n";
+    let sphere = SPHERE.to_string() + "\ntolerance = 1e-6";
+    let mut shadowed = 0;
+    for light in [sphere.as_str(), DISK, TUBE, BOX] {
+        let at = GOOD.find("[[lights]]").unwrap();
+        let text = format!("{}{BLOCKERS}[[lights]]\n{light}\n", &GOOD[..at]);
+        let scene = load(&text).unwrap();
+        let exact_settings = RenderSettings {
+            method: Method::Exact,
+            ..RenderSettings::for_scene(&scene)
+        };
+        let exact = Renderer::new(&scene, &exact_settings).unwrap();
+        let free = Renderer::new(
+            &scene,
+            &RenderSettings {
+                shadows: ShadowMode::None,
+                ..exact_settings
+            },
+        )
+        .unwrap();
+        let batches: Vec<Renderer> = (0..BATCHES)
+            .map(|seed| {
+                let settings = RenderSettings {
+                    shadows: ShadowMode::Rays { samples: 256, seed },
+                    ..exact_settings
+                };
+                Renderer::new(&scene, &settings).unwrap()
+            })
+            .collect();
+        let mut rng = Pcg64Mcg::seed_from_u64(11);
+        let (mut dark, mut lit) = (0, 0);
+        let mut tries = 0;
+        while (dark < 12 || lit < 6) && tries < 20_000 {
+            tries += 1;
+            let (x, y) = (rng.gen::<f64>() * 32.0, rng.gen::<f64>() * 24.0);
+            let Visible::Surface(point) = exact.trace(x, y) else {
+                continue;
+            };
+            let want = exact.shape_light_factors(&point, 0).unwrap();
+            let all = free.shape_light_factors(&point, 0).unwrap();
+            let in_shadow = want.diffuse < all.diffuse - 1e-6;
+            if (in_shadow && dark >= 12) || (!in_shadow && lit >= 6) {
+                continue;
+            }
+            if in_shadow {
+                dark += 1;
+            } else {
+                lit += 1;
+            }
+            let estimates: Vec<_> = batches
+                .iter()
+                .map(|r| r.shape_light_factors(&point, 0).unwrap())
+                .collect();
+            for (what, value, values) in [
+                (
+                    "D",
+                    want.diffuse,
+                    estimates.iter().map(|s| s.diffuse).collect::<Vec<_>>(),
+                ),
+                (
+                    "S",
+                    want.specular,
+                    estimates.iter().map(|s| s.specular).collect(),
+                ),
+            ] {
+                let n = values.len() as f64;
+                let mean = values.iter().sum::<f64>() / n;
+                let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+                let se = (var / n).sqrt();
+                assert!(
+                    (value - mean).abs() <= 5.0 * se + 2e-6,
+                    "{light}\nP = {:?}: {what} exact {value}, rays {mean} ± {se}",
+                    point.position
+                );
+            }
+        }
+        assert!(
+            dark >= 12 && lit >= 6,
+            "{light}: {dark} shadowed, {lit} lit points"
+        );
+        shadowed += dark;
+    }
+    assert!(shadowed >= 48);
 }

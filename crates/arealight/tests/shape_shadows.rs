@@ -424,7 +424,7 @@ fn pieces_tile_the_outline() {
     let kernel = Kernel::new(32.0, Method::Exact).unwrap();
     for case in cases_at(Resolution::Segments(200)) {
         let p = case.point.position();
-        let pieces = case.light.pieces(&case.point, 32.0);
+        let pieces = case.light.pieces(&case.point, Some(32.0));
         assert!(!pieces.is_empty(), "{}", case.name);
         let sum = pieces.iter().fold(Shading::default(), |s, piece| {
             let t = kernel.shade(&piece.region, &case.point);

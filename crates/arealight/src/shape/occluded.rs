@@ -116,11 +116,7 @@ impl ShapeLight {
         point: &ShadingPoint,
         occluders: &[Occluder],
     ) -> Result<OccludedShading> {
-        let demand = Demand {
-            exponent: kernel.exponent(),
-            specular: true,
-            whole: false,
-        };
+        let demand = occluded_demand(Some(kernel.exponent()));
         self.occluded(point, occluders, demand, &|region| {
             kernel.shade(region, point)
         })
@@ -133,42 +129,33 @@ impl ShapeLight {
         point: &ShadingPoint,
         occluders: &[Occluder],
     ) -> Result<OccludedShading> {
-        let demand = Demand {
-            exponent: 1.0,
-            specular: false,
-            whole: false,
-        };
+        let demand = occluded_demand(None);
         self.occluded(point, occluders, demand, &|region| Shading {
             diffuse: diffuse(region, point),
             specular: 0.0,
         })
     }
 
-    /// The pieces `point` sees the light as, polygonised for D and for S
-    /// with Phong exponent `exponent` (see the module notes); empty when P
-    /// sees none of the emitting side. Their regions tile the outline of
-    /// [`Self::region`] as directions.
-    pub fn pieces(&self, point: &ShadingPoint, exponent: f64) -> Vec<ShapePiece> {
-        let demand = Demand {
-            exponent,
-            specular: true,
-            whole: false,
-        };
-        self.pieces_for(point, demand)
+    /// The pieces `point` sees the light as (see the module notes),
+    /// polygonised as [`Self::shade_occluded`] does for Phong exponent
+    /// `exponent`, or as [`Self::diffuse_occluded`] does for `None`; empty
+    /// when P sees none of the emitting side. Their regions tile, as
+    /// directions, the outline [`Self::region`] gives for the same
+    /// polygons.
+    pub fn pieces(&self, point: &ShadingPoint, exponent: Option<f64>) -> Vec<ShapePiece> {
+        self.pieces_for(point, occluded_demand(exponent))
     }
 
     /// A convex volume (an intersection of half-spaces, as
     /// [`crate::shadow_pyramid`] gives) that every occluder able to hide
     /// part of the light from `point` meets: the pyramid from P over the
-    /// outline, closed by a plane behind the whole light. Empty when P
-    /// sees none of the light. For acceleration structures.
-    pub fn shadow_volume(&self, point: &ShadingPoint, exponent: f64) -> Vec<HalfSpace> {
-        let demand = Demand {
-            exponent,
-            specular: true,
-            whole: false,
-        };
-        self.volume_for(point, demand)
+    /// outline, closed by a plane behind the whole light, for
+    /// [`Self::shade_occluded`] with Phong exponent `exponent` or, for
+    /// `None`, [`Self::diffuse_occluded`]. Empty when P sees none of the
+    /// light. For acceleration structures: occluders outside it may be
+    /// left out of those calls.
+    pub fn shadow_volume(&self, point: &ShadingPoint, exponent: Option<f64>) -> Vec<HalfSpace> {
+        self.volume_for(point, occluded_demand(exponent))
     }
 
     /// The distance from `origin` along the unit `direction` to the light's
@@ -286,6 +273,16 @@ impl ShapeLight {
             return Vec::new();
         }
         shadow_pyramid(&Region::from_trusted(n, contours), point)
+    }
+}
+
+/// The polygons' demand when occluders may clip them: S for exponent n,
+/// or D alone for `None`, with no symmetric cancellation.
+fn occluded_demand(exponent: Option<f64>) -> Demand {
+    Demand {
+        exponent: exponent.unwrap_or(1.0),
+        specular: exponent.is_some(),
+        whole: false,
     }
 }
 
