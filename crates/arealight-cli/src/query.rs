@@ -28,7 +28,7 @@ front, e.g. [[[x,y,z],...],[[x,y,z],...]]. `method` is \"chebyshev\" (default), 
 radius, caps) or \"box\" (min, max); curved shapes take `tolerance` or `segments`.\n\
 Optional \"occluders\":[[[x,y,z],[x,y,z],[x,y,z]],...]: triangles (either orientation)\n\
 between the point and the light; D and S are then over the part of the light they\n\
-leave visible (exact shadows). Shape lights take no occluders.\n\
+leave visible (exact shadows), for polygon and shape lights alike.\n\
 Output, one line per query: {\"diffuse\":D,\"specular\":S} or {\"error\":\"line N: ...\"}.")]
 pub struct Args {}
 

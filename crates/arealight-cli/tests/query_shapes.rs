@@ -136,27 +136,89 @@ fn bad_shapes_name_the_field() {
 }
 
 #[test]
-fn occluders_with_a_shape_light_are_refused_by_name() {
-    // Shape lights are not shadowed (the plane of the region a point sees
-    // is only a proxy for the source): occluders are an error there, while
-    // the same line with a polygon light is answered.
-    let occluders = r#""occluders":[[[-0.1,-0.1,1],[0.1,-0.1,1],[0,0.1,1]]]"#;
-    let sphere = format!(
-        r#"{{"point":[0,0,0],"normal":[0,0,1],"view":[0,0,1],"light":{{"type":"sphere","center":[0,0,2],"radius":0.3}},"exponent":10,{occluders}}}"#
+fn occluders_shadow_a_shape_light_as_the_library_does() {
+    // A one-sided disk (48-gon) at height 2 facing down over a parallel
+    // square occluder at height 1.2 (two triangles, one reversed): the
+    // visible region is the disk's polygon with the square's central
+    // projection from P as a hole, and the kernel's closed forms over that
+    // hand-built region must match the command line's answer.
+    use arealight::{
+        DVec3, DiskLight, Kernel, Method, Region, Resolution, ShadingPoint, ShapeLight,
+    };
+    let (h, k, a) = (2.0, 1.2, 0.15);
+    let p = DVec3::new(0.2, -0.1, 0.0);
+    let (n, e) = (DVec3::new(0.1, 0.2, 1.0), DVec3::new(0.1, 0.3, 1.0));
+    let c = |x: f64, y: f64| format!("[{x},{y},{k}]");
+    let occluders = format!(
+        "[[{},{},{}],[{},{},{}]]",
+        c(-a, -a),
+        c(a, -a),
+        c(a, a),
+        c(-a, -a),
+        c(-a, a),
+        c(a, a)
     );
-    let square = format!(
-        r#"{{"point":[0,0,0],"normal":[0,0,1],"view":[0,0,1],"light":[[-1,-1,2],[-1,1,2],[1,1,2],[1,-1,2]],"exponent":10,{occluders}}}"#
+    let line = format!(
+        r#"{{"point":[0.2,-0.1,0],"normal":[0.1,0.2,1],"view":[0.1,0.3,1],"light":{{"type":"disk","center":[0,0,{h}],"normal":[0,0,-1],"radius":0.7,"segments":48}},"exponent":16,"method":"exact","occluders":{occluders}}}"#
     );
-    let (ok, lines) = run(&format!("{sphere}\n{square}\n"));
+    let (ok, lines) = run(&format!("{line}\n"));
+    assert!(ok, "{lines:?}");
+    let disk = ShapeLight::Disk(
+        DiskLight::new(
+            DVec3::new(0.0, 0.0, h),
+            -DVec3::Z,
+            0.7,
+            Resolution::Segments(48),
+        )
+        .unwrap(),
+    );
+    let point = ShadingPoint::new(p, n, e).unwrap();
+    let polygon = disk
+        .region(&point, 16.0)
+        .unwrap()
+        .contours()
+        .next()
+        .unwrap()
+        .to_vec();
+    let hole: Vec<DVec3> = [(-a, -a), (a, -a), (a, a), (-a, a)]
+        .iter()
+        .map(|&(x, y)| {
+            let q = DVec3::new(x, y, k);
+            p + (q - p) * ((h - p.z) / (q.z - p.z))
+        })
+        .collect();
+    let want = Kernel::new(16.0, Method::Exact)
+        .unwrap()
+        .shade(&Region::new(vec![polygon, hole]).unwrap(), &point);
+    let got_d = lines[0]["diffuse"].as_f64().unwrap();
+    let got_s = lines[0]["specular"].as_f64().unwrap();
+    assert!(
+        (got_d - want.diffuse).abs() <= 1e-12,
+        "{got_d} vs {}",
+        want.diffuse
+    );
+    assert!(
+        (got_s - want.specular).abs() <= 1e-12,
+        "{got_s} vs {}",
+        want.specular
+    );
+    // And the shadow is real: less than the unshadowed disk.
+    let free = run(&format!(
+        "{}\n",
+        line.replace(&format!(r#","occluders":{occluders}"#), "")
+    ))
+    .1;
+    assert!(free[0]["diffuse"].as_f64().unwrap() > got_d + 1e-3);
+}
+
+#[test]
+fn bad_occluders_with_a_shape_light_are_errors_in_place() {
+    let sphere = r#"{"point":[0,0,0],"normal":[0,0,1],"view":[0,0,1],"light":{"type":"sphere","center":[0,0,2],"radius":0.3},"exponent":10,"occluders":[[[-0.1,-0.1,1],[0.1,-0.1,1]]]}"#;
+    let (ok, lines) = run(&format!("{sphere}\n"));
     assert!(!ok);
     let error = lines[0]["error"].as_str().expect("an error line");
     assert!(
-        error.starts_with("line 1:") && error.contains("occluders") && error.contains("shape"),
+        error.starts_with("line 1: invalid query") && error.contains("column"),
         "{error}"
-    );
-    assert!(
-        lines[1]["diffuse"].as_f64().is_some_and(|d| d > 0.0),
-        "{}",
-        lines[1]
     );
 }

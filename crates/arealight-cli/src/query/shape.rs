@@ -2,11 +2,12 @@
 //! `{"type":"sphere","center":[0,0,2],"radius":0.3,"tolerance":1e-6}`,
 //! `disk` (`center`, `normal`, `radius`), `cylinder` (`p0`, `p1`,
 //! `radius`, `caps`), `box` (`min`, `max`). Curved shapes take `tolerance`
-//! or `segments`, not both.
+//! or `segments`, not both. `occluders` (triangles) shadow them exactly
+//! ([`arealight::ShapeLight::shade_occluded`]).
 
 use arealight::{
-    ConvexPolyhedron, CylinderLight, DVec3, DiskLight, Resolution, ShadingPoint, ShapeLight,
-    SphereLight,
+    weld_triangles, ConvexPolyhedron, CylinderLight, DVec3, DiskLight, Resolution, ShadingPoint,
+    ShapeLight, SphereLight,
 };
 use serde::Deserialize;
 use serde_json::json;
@@ -26,9 +27,10 @@ struct ShapeQuery {
     method: Option<String>,
     #[serde(default)]
     tolerance: Option<f64>,
-    /// Refused with a clear error: shape lights are not shadowed.
+    /// Occluding triangles, either orientation: D and S over the part of
+    /// the light they leave visible.
     #[serde(default)]
-    occluders: Option<serde_json::Value>,
+    occluders: Option<Vec<[[f64; 3]; 3]>>,
 }
 
 /// The shape light's keys, as in a scene file's `[[lights]]`.
@@ -60,16 +62,6 @@ pub(super) fn is_shape(line: &str) -> bool {
 pub(super) fn answer(line: &str, kernels: &mut Kernels) -> Result<serde_json::Value, String> {
     let query: ShapeQuery =
         serde_json::from_str(line).map_err(|e| format!("invalid query: {e}"))?;
-    if query.occluders.is_some() {
-        // The plane of the region a shape light shows a point is only a
-        // proxy for the curved or solid source: clipping it by occluders
-        // would not give the shadow of the shape itself.
-        return Err(
-            "occluders: shape lights are not shadowed; occluders apply to polygon \
-lights only"
-                .to_string(),
-        );
-    }
     let light = shape(&query.light).map_err(|e| format!("light ({}): {e}", query.light.kind))?;
     // The kernel's tolerance; the shape's is inside `light`.
     let method = arealight_query::method_from(query.method.as_deref(), query.tolerance)?;
@@ -82,7 +74,17 @@ lights only"
     let kernel = kernels
         .get(query.exponent, method)
         .map_err(|e| e.to_string())?;
-    let shading = light.shade(kernel, &point);
+    let shading = match &query.occluders {
+        None => light.shade(kernel, &point),
+        Some(triangles) => {
+            let triangles: Vec<[DVec3; 3]> = triangles.iter().map(|t| t.map(DVec3::from)).collect();
+            let occluders = weld_triangles(&triangles).map_err(|e| format!("occluders: {e}"))?;
+            light
+                .shade_occluded(kernel, &point, &occluders)
+                .map_err(|e| format!("occluders: {e}"))?
+                .shading
+        }
+    };
     Ok(json!({ "diffuse": shading.diffuse, "specular": shading.specular }))
 }
 
