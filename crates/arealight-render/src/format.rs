@@ -213,6 +213,9 @@ pub(crate) struct LightDef {
     pub max: Option<Spanned<Vec3>>,
     #[serde(default)]
     pub file: Option<Spanned<String>>,
+    /// Mesh lights: whether the mesh is a closed polyhedron (default true).
+    #[serde(default)]
+    pub closed: Option<Spanned<bool>>,
     #[serde(default)]
     pub tolerance: Option<Spanned<f64>>,
     #[serde(default)]

@@ -54,6 +54,11 @@ impl DisplayMesh {
                     mesh.fan(&face);
                 }
             }
+            ShapeLight::Mesh(m) => {
+                for triangle in m.triangles() {
+                    mesh.fan(&triangle);
+                }
+            }
             ShapeLight::Sphere(s) => mesh.sphere(s.center(), s.radius()),
             ShapeLight::Disk(d) => {
                 let ring = circle(d.center(), d.normal(), d.radius());

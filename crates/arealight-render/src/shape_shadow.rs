@@ -15,7 +15,14 @@
 //! mode treats the space between a light's surface and its pieces' planes
 //! as the light's inside).
 
-use arealight::{shade_with_visibility, Kernel, Occluder, Shading, ShadingPoint};
+use arealight::{
+    shade_with_visibility, Kernel, Occluder, SampledShading, Shading, ShadingPoint, ShapeLight,
+};
+
+/// A mesh face's sampled direction counts when the first face the ray
+/// meets is no nearer than the face's plane by more than this fraction
+/// (rounding of the two distances).
+const SAME_HIT: f64 = 1e-9;
 
 use crate::shadow::{ShadowCasters, ShadowMode};
 use crate::shape_light::ShapeLamp;
@@ -71,22 +78,7 @@ impl ShapeShadowQuery<'_> {
             ShadowMode::None => (unshadowed(), ShapeReach::default()),
             ShadowMode::Exact => self.exact(lamp, point, casters, unshadowed),
             ShadowMode::Rays { samples, seed } | ShadowMode::Ratio { samples, seed } => {
-                let Some(region) = lamp.shape.region(point, self.exponent) else {
-                    return (Shading::default(), ShapeReach::default());
-                };
-                let p = point.position();
-                let (d_p, n_l) = (region.signed_distance(p), region.normal());
-                let sampled =
-                    shade_with_visibility(&region, point, self.exponent, samples, seed, |u| {
-                        // To the emitting surface; a direction in the
-                        // polygon's sliver beside the true outline stops
-                        // at the outline's plane.
-                        let distance = lamp
-                            .shape
-                            .hit_distance(p, u)
-                            .unwrap_or_else(|| d_p / -n_l.dot(u));
-                        !casters.occluded(p, u, distance, self.receiver)
-                    });
+                let sampled = self.sampled(lamp, point, casters, samples, seed);
                 let shading = match self.mode {
                     ShadowMode::Ratio { .. } => {
                         let exact = unshadowed();
@@ -109,6 +101,56 @@ impl ShapeShadowQuery<'_> {
                 (shading, ShapeReach::default())
             }
         }
+    }
+
+    /// The shadow-ray estimates: over the outline, each ray stopping at
+    /// the light's surface; for a mesh light, over each front face, a ray
+    /// counting only where the face is the first thing of the mesh it
+    /// meets.
+    fn sampled(
+        &self,
+        lamp: &ShapeLamp,
+        point: &ShadingPoint,
+        casters: &ShadowCasters,
+        samples: u32,
+        seed: u64,
+    ) -> SampledShading {
+        let p = point.position();
+        let n = self.exponent;
+        if let ShapeLight::Mesh(_) = lamp.shape {
+            let mut sum = SampledShading::default();
+            for piece in lamp.shape.pieces(point, Some(n)) {
+                let region = &piece.region;
+                let (d_p, n_l) = (region.signed_distance(p), region.normal());
+                let s = shade_with_visibility(region, point, n, samples, seed, |u| {
+                    let distance = d_p / -n_l.dot(u);
+                    let first = lamp.shape.hit_distance(p, u);
+                    first.is_some_and(|t| t >= distance * (1.0 - SAME_HIT))
+                        && !casters.occluded(p, u, distance, self.receiver)
+                });
+                for (total, part) in [
+                    (&mut sum.shadowed, s.shadowed),
+                    (&mut sum.unshadowed, s.unshadowed),
+                ] {
+                    total.diffuse += part.diffuse;
+                    total.specular += part.specular;
+                }
+            }
+            return sum;
+        }
+        let Some(region) = lamp.shape.region(point, n) else {
+            return SampledShading::default();
+        };
+        let (d_p, n_l) = (region.signed_distance(p), region.normal());
+        shade_with_visibility(&region, point, n, samples, seed, |u| {
+            // To the emitting surface; a direction in the polygon's sliver
+            // beside the true outline stops at the outline's plane.
+            let distance = lamp
+                .shape
+                .hit_distance(p, u)
+                .unwrap_or_else(|| d_p / -n_l.dot(u));
+            !casters.occluded(p, u, distance, self.receiver)
+        })
     }
 
     fn exact(

@@ -92,13 +92,44 @@ fn an_open_mesh_is_refused_and_a_closed_convex_one_loads() {
         ));
         Scene::from_toml_str(&text, &dir, "shapes.toml")
     };
-    assert!(scene("tetra.obj").is_ok());
+    let tetra = scene("tetra.obj").unwrap();
+    assert!(matches!(
+        tetra.shape_lights[0].shape,
+        arealight::ShapeLight::Polyhedron(_)
+    ));
+    // Declared closed (the default), an open mesh is refused by name.
     let error = scene("open.obj").expect_err("open mesh").to_string();
     assert!(
-        error.contains("lights[0].file") && error.contains("not closed"),
+        error.contains("lights[0].file")
+            && error.contains("not closed")
+            && error.contains("closed = false"),
         "{error}"
     );
+    // Declared open, it loads and emits from each face's front.
+    let text = with_light(
+        "type = \"mesh\"\nradiance = [1, 1, 1]\nfile = \"open.obj\"\nclosed = false\ntranslate = [0, 1, 0]",
+    );
+    let open = Scene::from_toml_str(&text, &dir, "shapes.toml").unwrap();
+    assert!(matches!(
+        open.shape_lights[0].shape,
+        arealight::ShapeLight::Mesh(_)
+    ));
+    // A closed mesh that is not convex (an L-shaped prism) loads face by
+    // face.
+    std::fs::write(dir.join("l.obj"), L_PRISM_OBJ).unwrap();
+    let l = scene("l.obj").unwrap();
+    assert!(matches!(
+        l.shape_lights[0].shape,
+        arealight::ShapeLight::Mesh(_)
+    ));
 }
+
+/// An L-shaped prism (the L = [0,2]² minus [1,2]², y up over [0, 1]),
+/// faces counter-clockwise seen from outside.
+const L_PRISM_OBJ: &str = "v 0 0 0\nv 2 0 0\nv 2 0 1\nv 1 0 1\nv 1 0 2\nv 0 0 2\n\
+v 0 1 0\nv 2 1 0\nv 2 1 1\nv 1 1 1\nv 1 1 2\nv 0 1 2\n\
+f 1 2 3 4 5 6\nf 7 12 11 10 9 8\n\
+f 1 7 8 2\nf 2 8 9 3\nf 3 9 10 4\nf 4 10 11 5\nf 5 11 12 6\nf 6 12 7 1\n";
 
 #[test]
 fn camera_sees_the_sphere_and_the_floor_is_shaded_as_the_library_shades_it() {
@@ -223,8 +254,14 @@ fn exact_shape_shadows_agree_with_many_shadow_rays() {
 origin = [-0.3, 0.7, 0.3]\nedge_u = [0.35, 0.05, 0.0]\nedge_v = [0.0, 0.0, -0.45]\n\n\
 [[objects]]\ntype = \"box\"\nmaterial = \"grey\"\nmin = [0.15, 0.0, -0.2]\nmax = [0.45, 0.5, 0.1]\n\n";
     let sphere = SPHERE.to_string() + "\ntolerance = 1e-6";
+    std::fs::write(
+        Path::new(env!("CARGO_TARGET_TMPDIR")).join("l-light.obj"),
+        L_PRISM_OBJ,
+    )
+    .unwrap();
+    let mesh = "type = \"mesh\"\nradiance = [3, 3, 3]\nfile = \"l-light.obj\"\nscale = 0.25\nrotate = [20, 40, 0]\ntranslate = [-0.2, 1.1, -0.2]";
     let mut shadowed = 0;
-    for light in [sphere.as_str(), DISK, TUBE, BOX] {
+    for light in [sphere.as_str(), DISK, TUBE, BOX, mesh] {
         let at = GOOD.find("[[lights]]").unwrap();
         let text = format!("{}{BLOCKERS}[[lights]]\n{light}\n", &GOOD[..at]);
         let scene = load(&text).unwrap();
@@ -303,5 +340,5 @@ origin = [-0.3, 0.7, 0.3]\nedge_u = [0.35, 0.05, 0.0]\nedge_v = [0.0, 0.0, -0.45
         );
         shadowed += dark;
     }
-    assert!(shadowed >= 48);
+    assert!(shadowed >= 60);
 }

@@ -108,7 +108,7 @@ pub use sampling::{
 };
 pub use shading::Shading;
 pub use shape::{
-    ConvexPolyhedron, CylinderLight, DiskLight, OccludedShading, Resolution, ShapeLight,
+    ConvexPolyhedron, CylinderLight, DiskLight, MeshLight, OccludedShading, Resolution, ShapeLight,
     ShapePiece, SphereLight, CONVEXITY_TOLERANCE, DEFAULT_SHAPE_TOLERANCE, MAX_SEGMENTS,
     MAX_SHAPE_TOLERANCE, MIN_ADAPTIVE_SEGMENTS, MIN_SEGMENTS, MIN_SHAPE_TOLERANCE,
     SPHERE_NEAR_SURFACE,

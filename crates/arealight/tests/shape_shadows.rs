@@ -5,7 +5,7 @@
 //! against the unshadowed outline.
 
 use arealight::{
-    ConvexPolyhedron, CylinderLight, DVec3, DiskLight, Kernel, Method, Occluder, Region,
+    ConvexPolyhedron, CylinderLight, DVec3, DiskLight, Kernel, MeshLight, Method, Occluder, Region,
     Resolution, Shading, ShadingPoint, ShapeLight, SphereLight,
 };
 use rand::{Rng, SeedableRng};
@@ -696,4 +696,292 @@ fn shadowed_curved_shapes_meet_their_tolerance() {
             }
         }
     }
+}
+
+/// An L-shaped prism (the L = [0,2]² minus [1,2]², extruded over z ∈
+/// [0, 1]), scaled by `s` and moved to `at`: vertices and faces
+/// counter-clockwise seen from outside.
+fn l_prism(s: f64, at: DVec3) -> (Vec<DVec3>, Vec<Vec<usize>>) {
+    let outline = [
+        (0.0, 0.0),
+        (2.0, 0.0),
+        (2.0, 1.0),
+        (1.0, 1.0),
+        (1.0, 2.0),
+        (0.0, 2.0),
+    ];
+    let k = outline.len();
+    let mut vertices = Vec::new();
+    for z in [0.0, 1.0] {
+        for &(x, y) in &outline {
+            vertices.push(at + s * DVec3::new(x - 1.0, y - 1.0, z));
+        }
+    }
+    // The bottom runs clockwise seen from above, starting at the corner
+    // (0, 0), from which the L is star-shaped (the Monte Carlo fans it).
+    let bottom = std::iter::once(0).chain((1..k).rev()).collect::<Vec<_>>();
+    let mut faces = vec![bottom, (k..2 * k).collect()];
+    for i in 0..k {
+        let j = (i + 1) % k;
+        faces.push(vec![i, j, k + j, k + i]);
+    }
+    (vertices, faces)
+}
+
+/// Monte Carlo over a mesh light's faces (fanned into triangles here),
+/// each point counted when its face's front faces P and the segment to
+/// it crosses no other face and no occluder: the definition of what a
+/// mesh light shows P, independent of the library's per-face visibility.
+fn mesh_monte_carlo(
+    vertices: &[DVec3],
+    faces: &[Vec<usize>],
+    point: &ShadingPoint,
+    exponent: f64,
+    occluders: &[[DVec3; 3]],
+    samples: u32,
+) -> (Shading, Shading) {
+    let mut triangles = Vec::new();
+    for (f, face) in faces.iter().enumerate() {
+        // The faces here are star-shaped from their first vertex.
+        for k in 1..face.len() - 1 {
+            let t = [vertices[face[0]], vertices[face[k]], vertices[face[k + 1]]];
+            triangles.push((f, t));
+        }
+    }
+    let areas: Vec<f64> = triangles
+        .iter()
+        .map(|(_, [a, b, c])| 0.5 * (*b - *a).cross(*c - *a).length())
+        .collect();
+    let total: f64 = areas.iter().sum();
+    let p = point.position();
+    let mut rng = Pcg64Mcg::seed_from_u64(99);
+    let (mut sum, mut sq) = ([0.0f64; 2], [0.0f64; 2]);
+    for _ in 0..samples {
+        let mut pick = rng.gen::<f64>() * total;
+        let mut i = 0;
+        while i + 1 < areas.len() && pick > areas[i] {
+            pick -= areas[i];
+            i += 1;
+        }
+        let (face, [a, b, c]) = triangles[i];
+        let (mut u, mut v): (f64, f64) = (rng.gen(), rng.gen());
+        if u + v > 1.0 {
+            (u, v) = (1.0 - u, 1.0 - v);
+        }
+        let x = a + u * (b - a) + v * (c - a);
+        let normal = (b - a).cross(c - a).normalize();
+        let w = x - p;
+        let dist2 = w.length_squared();
+        let dir = w / dist2.sqrt();
+        let (cos_l, cos_n) = (-normal.dot(dir), point.normal().dot(dir));
+        let blocked = || {
+            triangles
+                .iter()
+                .any(|&(g, t)| g != face && segment_hits(p, x, t))
+                || occluders.iter().any(|&t| segment_hits(p, x, t))
+        };
+        let mut f = [0.0; 2];
+        if cos_l > 0.0 && cos_n > 0.0 && !blocked() {
+            let g = total * cos_l / dist2;
+            f[0] = g * cos_n / PI;
+            let cos_r = point.mirror().dot(dir).max(0.0);
+            f[1] = g * (exponent + 1.0) / TAU * cos_r.powf(exponent);
+        }
+        for k in 0..2 {
+            sum[k] += f[k];
+            sq[k] += f[k] * f[k];
+        }
+    }
+    let n = f64::from(samples);
+    let mean = sum.map(|s| s / n);
+    let sigma = [0, 1].map(|k| ((sq[k] / n - mean[k] * mean[k]).max(0.0) / n).sqrt());
+    let shading = |v: [f64; 2]| Shading {
+        diffuse: v[0],
+        specular: v[1],
+    };
+    (shading(mean), shading(sigma))
+}
+
+// A non-convex closed mesh: its front faces overlap as seen from P, so
+// their plain sum double counts; per face with self-occlusion it must
+// match the surface Monte Carlo (Tanaka & Takahashi 1997, §3–4, applied to
+// the faces of the §4.5 polyhedron), with and without a scene occluder.
+#[test]
+fn non_convex_mesh_light_matches_monte_carlo_over_its_faces() {
+    let (vertices, faces) = l_prism(0.4, DVec3::new(0.0, 0.0, 1.2));
+    let mesh = ShapeLight::Mesh(MeshLight::new(vertices.clone(), &faces, true).unwrap());
+    let point = ShadingPoint::new(
+        DVec3::new(0.75, -0.3, 0.6),
+        DVec3::new(-0.6, 0.3, 1.0),
+        DVec3::new(-0.3, 0.0, 1.0),
+    )
+    .unwrap();
+    let blocker = [
+        DVec3::new(0.35, -0.35, 0.9),
+        DVec3::new(0.65, -0.15, 0.9),
+        DVec3::new(0.4, 0.1, 0.95),
+    ];
+    for exponent in [1.0, 20.0] {
+        let kernel = Kernel::new(exponent, Method::Exact).unwrap();
+        let naive = mesh
+            .pieces(&point, Some(exponent))
+            .iter()
+            .map(|piece| kernel.shade(&piece.region, &point).diffuse)
+            .sum::<f64>();
+        for occluders in [vec![], vec![blocker]] {
+            let welded: Vec<Occluder> = occluders.iter().map(|&t| Occluder::triangle(t)).collect();
+            let exact = mesh.shade_occluded(&kernel, &point, &welded).unwrap();
+            let (mc, sigma) =
+                mesh_monte_carlo(&vertices, &faces, &point, exponent, &occluders, 400_000);
+            eprintln!(
+                "L prism (n = {exponent}, {} occluders): D {:.6} (MC {:.6} ± {:.1e}; faces summed \
+                 without self-occlusion {naive:.6}), S {:.6} (MC {:.6} ± {:.1e})",
+                occluders.len(),
+                exact.shading.diffuse,
+                mc.diffuse,
+                sigma.diffuse,
+                exact.shading.specular,
+                mc.specular,
+                sigma.specular
+            );
+            assert!(exact.partial > 0, "self-occlusion is exercised");
+            if !occluders.is_empty() {
+                let free = mesh.shade(&kernel, &point).diffuse;
+                assert!(exact.shading.diffuse < free - 1e-3, "the blocker shadows");
+            }
+            for (what, e, m, s) in [
+                ("D", exact.shading.diffuse, mc.diffuse, sigma.diffuse),
+                ("S", exact.shading.specular, mc.specular, sigma.specular),
+            ] {
+                assert!(
+                    (e - m).abs() <= 5.0 * s,
+                    "n = {exponent}, {} occluders: {what} exact {e} against {m} ± {s}",
+                    occluders.len()
+                );
+            }
+        }
+        // The plain sum counts hidden parts of faces: it is larger.
+        let alone = mesh.shade(&kernel, &point).diffuse;
+        assert!(naive > alone + 1e-3, "naive {naive} against {alone}");
+    }
+}
+
+// A convex closed mesh given as a MeshLight (face by face, with
+// self-occlusion that never applies) equals its silhouette as a
+// ConvexPolyhedron (Tanaka–Takahashi 1991, §4.5), to rounding, at random
+// points around it.
+#[test]
+fn convex_mesh_face_by_face_equals_the_silhouette() {
+    let solid =
+        ConvexPolyhedron::cuboid(DVec3::new(-0.3, -0.2, 0.8), DVec3::new(0.4, 0.3, 1.3)).unwrap();
+    let mesh = MeshLight::new(solid.vertices().to_vec(), &solid.face_lists(), true).unwrap();
+    let (silhouette, faces) = (ShapeLight::Polyhedron(solid), ShapeLight::Mesh(mesh));
+    let kernel = Kernel::new(12.0, Method::Exact).unwrap();
+    let mut rng = Pcg64Mcg::seed_from_u64(2);
+    let mut lit = 0;
+    for _ in 0..200 {
+        let p = DVec3::new(
+            rng.gen_range(-2.0..2.0),
+            rng.gen_range(-2.0..2.0),
+            rng.gen_range(-1.0..0.5),
+        );
+        let n = DVec3::new(rng.gen_range(-0.5..0.5), rng.gen_range(-0.5..0.5), 1.0);
+        let point = ShadingPoint::new(p, n, DVec3::new(0.2, 0.1, 1.0)).unwrap();
+        let (a, b) = (
+            silhouette.shade(&kernel, &point),
+            faces.shade(&kernel, &point),
+        );
+        assert!(
+            (a.diffuse - b.diffuse).abs() < 1e-12 && (a.specular - b.specular).abs() < 1e-12,
+            "P = {p:?}: {a:?} against {b:?}"
+        );
+        lit += usize::from(a.diffuse > 1e-3);
+    }
+    assert!(lit > 100);
+}
+
+// An open mesh of one non-convex face emits as the polygon light of that
+// outline: the kernel's closed forms (Tanaka–Takahashi 1991, eq. 12 and
+// the exact recurrence) to rounding.
+#[test]
+fn open_single_face_mesh_is_the_polygon_light() {
+    let (vertices, faces) = l_prism(0.5, DVec3::new(0.1, 0.0, 1.0));
+    let top: Vec<usize> = faces[0].clone(); // z = 1.0, facing down
+    let mesh = ShapeLight::Mesh(MeshLight::new(vertices.clone(), &[top.clone()], false).unwrap());
+    let polygon =
+        arealight::PolygonLight::new(top.iter().map(|&i| vertices[i]).collect::<Vec<_>>()).unwrap();
+    let kernel = Kernel::new(30.0, Method::Exact).unwrap();
+    let point = ShadingPoint::new(
+        DVec3::new(0.3, -0.2, 0.0),
+        DVec3::Z,
+        DVec3::new(0.2, 0.4, 1.0),
+    )
+    .unwrap();
+    let (a, b) = (mesh.shade(&kernel, &point), kernel.shade(&polygon, &point));
+    assert!(a.diffuse > 0.01);
+    assert!((a.diffuse - b.diffuse).abs() < 1e-13 && (a.specular - b.specular).abs() < 1e-13);
+}
+
+// An open box (no top) seen from above: the inner sides face away from
+// their emitting side and block the floor of the box's outside faces; the
+// result against the surface Monte Carlo with the same rule.
+#[test]
+fn open_mesh_matches_monte_carlo_over_its_faces() {
+    let solid =
+        ConvexPolyhedron::cuboid(DVec3::new(-0.3, -0.3, 0.0), DVec3::new(0.3, 0.3, 0.4)).unwrap();
+    let mut faces = solid.face_lists();
+    faces.remove(5); // z = max
+    let vertices = solid.vertices().to_vec();
+    let mesh = ShapeLight::Mesh(MeshLight::new(vertices.clone(), &faces, false).unwrap());
+    // Beside and above it, looking down on a tilted receiver.
+    let point = ShadingPoint::new(
+        DVec3::new(0.7, 0.2, 0.9),
+        DVec3::new(-1.0, 0.0, -0.4),
+        DVec3::new(-1.0, 0.2, 0.3),
+    )
+    .unwrap();
+    let kernel = Kernel::new(8.0, Method::Exact).unwrap();
+    let exact = mesh.shade_occluded(&kernel, &point, &[]).unwrap();
+    let (mc, sigma) = mesh_monte_carlo(&vertices, &faces, &point, 8.0, &[], 400_000);
+    eprintln!(
+        "open box: D {:.6} (MC {:.6} ± {:.1e}), S {:.6} (MC {:.6} ± {:.1e})",
+        exact.shading.diffuse,
+        mc.diffuse,
+        sigma.diffuse,
+        exact.shading.specular,
+        mc.specular,
+        sigma.specular
+    );
+    assert!(exact.shading.diffuse > 0.01);
+    assert!((exact.shading.diffuse - mc.diffuse).abs() <= 5.0 * sigma.diffuse);
+    assert!((exact.shading.specular - mc.specular).abs() <= 5.0 * sigma.specular);
+}
+
+#[test]
+fn meshes_declared_closed_must_be_polyhedra() {
+    let solid = ConvexPolyhedron::cuboid(DVec3::ZERO, DVec3::ONE).unwrap();
+    let vertices = solid.vertices().to_vec();
+    let mut open = solid.face_lists();
+    open.pop();
+    let err = MeshLight::new(vertices.clone(), &open, true).unwrap_err();
+    assert!(err.to_string().contains("not closed"), "{err}");
+    assert!(MeshLight::new(vertices.clone(), &open, false).is_ok());
+    let mut flipped = solid.face_lists();
+    flipped[2].reverse();
+    let err = MeshLight::new(vertices.clone(), &flipped, true).unwrap_err();
+    assert!(err.to_string().contains("same direction"), "{err}");
+    let inward: Vec<Vec<usize>> = solid
+        .face_lists()
+        .into_iter()
+        .map(|mut f| {
+            f.reverse();
+            f
+        })
+        .collect();
+    let err = MeshLight::new(vertices.clone(), &inward, true).unwrap_err();
+    assert!(err.to_string().contains("counter-clockwise"), "{err}");
+    let mut bad = solid.face_lists();
+    bad[0][1] = 42;
+    let err = MeshLight::new(vertices, &bad, false).unwrap_err();
+    assert!(err.to_string().contains("face 0 uses vertex 42"), "{err}");
 }

@@ -4,7 +4,9 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use arealight::{ConvexPolyhedron, CylinderLight, DiskLight, Resolution, ShapeLight, SphereLight};
+use arealight::{
+    ConvexPolyhedron, CylinderLight, DiskLight, MeshLight, Resolution, ShapeLight, SphereLight,
+};
 use glam::DVec3;
 use toml::Spanned;
 
@@ -119,7 +121,7 @@ impl Loader<'_> {
                     .map_err(kernel_error)?;
                 ShapeLight::Polyhedron(solid)
             }
-            LightKind::Mesh => ShapeLight::Polyhedron(self.convex_mesh(field, def)?),
+            LightKind::Mesh => self.mesh_light(field, def)?,
             LightKind::Polygon | LightKind::Quad | LightKind::Star => {
                 unreachable!("polygon lights are loaded by lights.rs")
             }
@@ -127,9 +129,11 @@ impl Loader<'_> {
         Ok(shape)
     }
 
-    /// A closed convex OBJ polyhedron, vertices welded where their
-    /// positions coincide, transformed by the table's keys.
-    fn convex_mesh(&self, field: &str, def: &Spanned<LightDef>) -> Result<ConvexPolyhedron> {
+    /// An OBJ mesh light, vertices welded where their positions coincide,
+    /// transformed by the table's keys: a closed convex polyhedron by its
+    /// silhouette, any other closed polyhedron or (`closed = false`) open
+    /// mesh face by face ([`arealight::MeshLight`]).
+    fn mesh_light(&self, field: &str, def: &Spanned<LightDef>) -> Result<ShapeLight> {
         let l = def.get_ref();
         let file = l.file.as_ref().ok_or_else(|| {
             self.invalid(
@@ -168,15 +172,25 @@ impl Loader<'_> {
                 faces.push(face);
             }
         }
-        ConvexPolyhedron::new(vertices, &faces).map_err(|e| {
-            self.invalid(
-                file.span(),
-                format!("{field}.file"),
-                format!(
-                    "{}: {e} (mesh lights must be closed convex polyhedra)",
-                    file.get_ref()
-                ),
-            )
-        })
+        let closed = l.closed.as_ref().is_none_or(|c| *c.get_ref());
+        if closed {
+            if let Ok(solid) = ConvexPolyhedron::new(vertices.clone(), &faces) {
+                return Ok(ShapeLight::Polyhedron(solid));
+            }
+        }
+        MeshLight::new(vertices, &faces, closed)
+            .map(ShapeLight::Mesh)
+            .map_err(|e| {
+                let hint = if closed {
+                    " (a mesh light is a closed polyhedron unless `closed = false`)"
+                } else {
+                    ""
+                };
+                self.invalid(
+                    file.span(),
+                    format!("{field}.file"),
+                    format!("{}: {e}{hint}", file.get_ref()),
+                )
+            })
     }
 }

@@ -25,6 +25,7 @@
 mod bound;
 mod cylinder;
 mod disk;
+mod mesh;
 mod occluded;
 mod polyhedron;
 mod resolution;
@@ -42,6 +43,7 @@ use bound::Demand;
 
 pub use cylinder::CylinderLight;
 pub use disk::DiskLight;
+pub use mesh::MeshLight;
 pub use occluded::{OccludedShading, ShapePiece};
 pub use polyhedron::{ConvexPolyhedron, CONVEXITY_TOLERANCE};
 pub use resolution::{
@@ -62,6 +64,9 @@ pub enum ShapeLight {
     Disk(DiskLight),
     /// A cylinder (tube), with or without emitting end caps.
     Cylinder(CylinderLight),
+    /// A polyhedral mesh that is not convex or not closed: exact, face by
+    /// face with self-occlusion (`occluded.rs`).
+    Mesh(MeshLight),
 }
 
 /// The planar region that P sees a shape as, for one shading point:
@@ -98,6 +103,11 @@ impl ShapeLight {
             specular: true,
             whole: true,
         };
+        if let ShapeLight::Mesh(_) = self {
+            return self
+                .shade_occluded(kernel, point, &[])
+                .map_or_else(|_| unreachable_occluders(), |report| report.shading);
+        }
         match self.outline(point, demand) {
             Some(outline) => shade_outline(kernel, outline, point),
             None => Shading::default(),
@@ -112,6 +122,11 @@ impl ShapeLight {
             specular: false,
             whole: true,
         };
+        if let ShapeLight::Mesh(_) = self {
+            return self
+                .diffuse_occluded(point, &[])
+                .map_or_else(|_| unreachable_occluders().diffuse, |r| r.shading.diffuse);
+        }
         self.outline(point, demand).map_or(0.0, |outline| {
             crate::kernel::diffuse(&outline.region(), point)
         })
@@ -122,7 +137,9 @@ impl ShapeLight {
     /// (for the shadow code, which clips it against occluders). `None` when
     /// P is inside the light or sees none of its emitting side. Its plane
     /// is the one P's view of the outline was projected onto, not
-    /// necessarily a plane of the light.
+    /// necessarily a plane of the light. Always `None` for a
+    /// [`ShapeLight::Mesh`], whose faces may overlap as seen from P: see
+    /// [`Self::pieces`].
     pub fn region(&self, point: &ShadingPoint, exponent: f64) -> Option<Region> {
         let demand = Demand {
             exponent,
@@ -141,6 +158,12 @@ impl ShapeLight {
             specular: true,
             whole: true,
         };
+        if let ShapeLight::Mesh(mesh) = self {
+            return mesh
+                .front_faces(point.position())
+                .map(|(_, r)| r.edge_count())
+                .sum();
+        }
         self.outline(point, demand)
             .map_or(0, |o| o.contours.iter().map(Vec::len).sum())
     }
@@ -151,8 +174,16 @@ impl ShapeLight {
             ShapeLight::Sphere(sphere) => sphere.outline(point, demand),
             ShapeLight::Disk(disk) => disk.outline(point, demand),
             ShapeLight::Cylinder(tube) => tube.outline(point, demand),
+            ShapeLight::Mesh(_) => None,
         }
     }
+}
+
+/// The mesh's own triangles are validated finite and linked within their
+/// list, so its self-occlusion query cannot fail.
+fn unreachable_occluders() -> Shading {
+    debug_assert!(false, "a mesh light's own faces were refused as occluders");
+    Shading::default()
 }
 
 /// D and S over an outline, as a region.

@@ -41,6 +41,7 @@ use smallvec::SmallVec;
 
 use super::bound::Demand;
 use super::cylinder::{arc_segments_fixed, fan_radius, CylinderLight, Rim};
+use super::mesh::MeshLight;
 use super::polyhedron::ConvexPolyhedron;
 use super::resolution::Resolution;
 use super::sphere::SphereLight;
@@ -174,6 +175,10 @@ impl ShapeLight {
                 direction,
             ),
             ShapeLight::Cylinder(tube) => cylinder_hit(tube, origin, direction),
+            ShapeLight::Mesh(mesh) => match mesh.first_hit(origin, direction) {
+                Some((distance, true)) => Some(distance),
+                _ => None,
+            },
         }
     }
 
@@ -192,6 +197,9 @@ impl ShapeLight {
         };
         // Fast path: no occluder near the light, integrate the outline.
         check_occluders(occluders)?;
+        if let ShapeLight::Mesh(mesh) = self {
+            return mesh_occluded(mesh, point, occluders, &volume, integrate);
+        }
         if volume.is_empty() || !occluders.iter().any(meets) {
             // Unclipped: the outline polygonised as for unshadowed shading.
             let whole = Demand {
@@ -233,10 +241,17 @@ impl ShapeLight {
             ShapeLight::Sphere(sphere) => whole(sphere_piece(sphere, point, demand)),
             ShapeLight::Disk(disk) => whole(disk.outline(point, demand)),
             ShapeLight::Cylinder(tube) => cylinder_pieces(tube, point, demand),
+            ShapeLight::Mesh(mesh) => mesh
+                .front_faces(point.position())
+                .map(|(_, region)| ShapePiece::unbounded(region))
+                .collect(),
         }
     }
 
     fn volume_for(&self, point: &ShadingPoint, demand: Demand) -> Vec<HalfSpace> {
+        if let ShapeLight::Mesh(mesh) = self {
+            return mesh_volume(mesh, point);
+        }
         let Some(outline) = self.outline(point, demand) else {
             return Vec::new();
         };
@@ -255,6 +270,7 @@ impl ShapeLight {
                 .iter()
                 .map(|&e| (p - e).dot(n) + c.radius())
                 .fold(f64::NEG_INFINITY, f64::max),
+            ShapeLight::Mesh(_) => unreachable!("mesh lights have no outline"),
         };
         let contours: Vec<Vec<DVec3>> = outline
             .contours
@@ -644,4 +660,95 @@ fn cylinder_hit(tube: &CylinderLight, o: DVec3, u: DVec3) -> Option<f64> {
         }
     }
     best
+}
+
+/// A mesh light face by face: each front face's visible part past the
+/// scene's occluders that meet the light's volume and the mesh's other
+/// faces (see `mesh.rs`).
+fn mesh_occluded(
+    mesh: &MeshLight,
+    point: &ShadingPoint,
+    occluders: &[Occluder],
+    volume: &[HalfSpace],
+    integrate: &dyn Fn(&Region) -> Shading,
+) -> Result<OccludedShading> {
+    let meets = |o: &Occluder| {
+        !volume
+            .iter()
+            .any(|h| o.vertices.iter().all(|&x| h.distance(x) < 0.0))
+    };
+    let scene: Vec<Occluder> = if occluders.iter().any(|o| !meets(o)) {
+        // Only those that meet the volume; their links are dropped.
+        occluders
+            .iter()
+            .filter(|o| meets(o))
+            .map(|o| Occluder::triangle(o.vertices))
+            .collect()
+    } else {
+        occluders.to_vec()
+    };
+    let mut report = OccludedShading::default();
+    let mut all = Vec::new();
+    for (f, region) in mesh.front_faces(point.position()) {
+        report.pieces += 1;
+        mesh.occluders_for_face(f, &scene, &mut all);
+        match visible_region(&region, point, &all)? {
+            Visibility::Unoccluded => add(&mut report.shading, integrate(&region)),
+            Visibility::Covered => report.covered += 1,
+            Visibility::Partial(visible) => {
+                report.partial += 1;
+                add(&mut report.shading, integrate(&visible));
+            }
+        }
+    }
+    Ok(report)
+}
+
+/// The pyramid from P over the front faces projected onto a plane behind
+/// the whole mesh, seen along the direction to the mesh's centre; P's
+/// upper half-space alone when no such plane has every vertex in front of
+/// P (P inside a concavity or beside an open mesh).
+fn mesh_volume(mesh: &MeshLight, point: &ShadingPoint) -> Vec<HalfSpace> {
+    let p = point.position();
+    let fronts: Vec<Region> = mesh.front_faces(p).map(|(_, r)| r).collect();
+    if fronts.is_empty() {
+        return Vec::new();
+    }
+    let horizon = vec![HalfSpace {
+        normal: point.normal(),
+        offset: -point.normal().dot(p),
+    }];
+    let vertices = mesh.vertices();
+    let centre = vertices.iter().copied().sum::<DVec3>() / vertices.len() as f64;
+    let n = (p - centre).normalize_or_zero();
+    let depths = vertices.iter().map(|&v| (p - v).dot(n));
+    let (near, far) = depths.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), d| {
+        (lo.min(d), hi.max(d))
+    });
+    if n == DVec3::ZERO || near.is_nan() || near <= 1e-9 * far {
+        return horizon;
+    }
+    let contours: Vec<Vec<DVec3>> = fronts
+        .iter()
+        .flat_map(|r| r.contours().map(|c| c.to_vec()).collect::<Vec<_>>())
+        .map(|c| {
+            c.iter()
+                .map(|&x| p + (x - p) * (far / (p - x).dot(n)))
+                .collect::<Vec<DVec3>>()
+        })
+        .filter(|c| {
+            // Faces seen edge-on along n project to slivers: keep those
+            // with area, oriented about n.
+            crate::geometry::newell_normal(c).dot(n) > 0.0
+        })
+        .collect();
+    if contours.is_empty() {
+        return horizon;
+    }
+    let volume = shadow_pyramid(&Region::from_trusted(n, contours), point);
+    if volume.is_empty() {
+        horizon
+    } else {
+        volume
+    }
 }

@@ -37,11 +37,11 @@ pub struct ConvexPolyhedron {
 
 /// One face: its corners' range and its outward plane `normal·x = offset`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Face {
-    start: u32,
-    len: u32,
-    normal: DVec3,
-    offset: f64,
+pub(super) struct Face {
+    pub start: u32,
+    pub len: u32,
+    pub normal: DVec3,
+    pub offset: f64,
 }
 
 /// One edge of the silhouette, as vertex indices, in the direction of the
@@ -269,14 +269,14 @@ fn chain(edges: &mut [SilhouetteEdge]) -> Option<SmallVec<[u32; 32]>> {
     (at.from == edges[0].from).then_some(order)
 }
 
-fn invalid(reason: String) -> Error {
+pub(super) fn invalid(reason: String) -> Error {
     Error::InvalidParameter {
         what: "mesh",
         reason,
     }
 }
 
-fn bounding_diameter(vertices: &[DVec3]) -> f64 {
+pub(super) fn bounding_diameter(vertices: &[DVec3]) -> f64 {
     let lo = vertices.iter().copied().fold(DVec3::INFINITY, DVec3::min);
     let hi = vertices
         .iter()
@@ -285,7 +285,12 @@ fn bounding_diameter(vertices: &[DVec3]) -> f64 {
     (hi - lo).max_element().max(0.0)
 }
 
-fn check_face(vertices: &[DVec3], f: usize, face: &[usize], diameter: f64) -> Result<Face> {
+pub(super) fn check_face(
+    vertices: &[DVec3],
+    f: usize,
+    face: &[usize],
+    diameter: f64,
+) -> Result<Face> {
     if face.len() < 3 {
         return Err(invalid(format!(
             "face {f} has {} vertices (needs at least 3)",
@@ -325,7 +330,7 @@ fn check_face(vertices: &[DVec3], f: usize, face: &[usize], diameter: f64) -> Re
 
 /// For every corner (edge to the next corner), the face across it; each
 /// directed edge must appear once and its reverse once.
-fn match_edges(faces: &[Face], corners: &[u32]) -> Result<Vec<u32>> {
+pub(super) fn match_edges(faces: &[Face], corners: &[u32]) -> Result<Vec<u32>> {
     let mut directed: Vec<(u32, u32, u32, u32)> = Vec::with_capacity(corners.len());
     for (f, face) in faces.iter().enumerate() {
         let c = &corners[face.start as usize..(face.start + face.len) as usize];
