@@ -100,7 +100,7 @@ static SCENES: [PaperScene; 11] = [
     PaperScene {
         name: "shapes",
         figure: "§4.5",
-        shows: "the Fig. 5 room lit by a spherical lamp, a fluorescent tube and a glowing box (no shadows)",
+        shows: "the Fig. 5 room lit by a spherical lamp, a fluorescent tube and a glowing box, with exact soft shadows of a crate, a teapot and a stool",
         toml: scene_file!("shapes"),
     },
     PaperScene {

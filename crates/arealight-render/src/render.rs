@@ -182,11 +182,9 @@ pub struct RenderStats {
     /// Kernel evaluations (shading points × lights).
     pub evaluations: u64,
     /// Exact shadows: point–light pairs whose visible part needed the
-    /// boolean (the light partly hidden); for a shape light, each piece
-    /// partly hidden.
+    /// boolean (the light partly hidden; for a shape light, some piece).
     pub booleans: u64,
-    /// Exact shadows: point–light pairs with the light wholly hidden; for
-    /// a shape light, each piece wholly hidden.
+    /// Exact shadows: point–light pairs with the light wholly hidden.
     pub covered: u64,
 }
 

@@ -30,10 +30,10 @@ use crate::shape_light::ShapeLamp;
 /// How a shape light reached a point, for the render's counts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub(crate) struct ShapeReach {
-    /// Pieces partly hidden (the exact boolean ran).
-    pub partial: u32,
-    /// Pieces wholly hidden.
-    pub covered: u32,
+    /// Some piece was partly hidden (the exact boolean ran).
+    pub partial: bool,
+    /// Every piece was wholly hidden.
+    pub covered: bool,
 }
 
 /// Per-thread buffers of the exact query.
@@ -180,8 +180,8 @@ impl ShapeShadowQuery<'_> {
                 Ok(report) => (
                     report.shading,
                     ShapeReach {
-                        partial: report.partial,
-                        covered: report.covered,
+                        partial: report.partial > 0,
+                        covered: report.pieces > 0 && report.covered == report.pieces,
                     },
                 ),
                 Err(error) => {

@@ -985,3 +985,49 @@ fn meshes_declared_closed_must_be_polyhedra() {
     let err = MeshLight::new(vertices, &bad, false).unwrap_err();
     assert!(err.to_string().contains("face 0 uses vertex 42"), "{err}");
 }
+
+// A box light standing on the floor, seen from a wall: the floor touches
+// the shadow pyramids of its side faces only along their bottom edges and
+// hides nothing, so no boolean runs and the result is the unshadowed one
+// (to rounding); a blocker beside it still shadows.
+#[test]
+fn the_floor_under_a_box_light_hides_nothing() {
+    let light = ShapeLight::Polyhedron(
+        ConvexPolyhedron::cuboid(DVec3::new(-0.3, -0.3, 0.0), DVec3::new(0.3, 0.3, 0.6)).unwrap(),
+    );
+    let floor: Vec<Occluder> = quad([
+        DVec3::new(-3.0, -3.0, 0.0),
+        DVec3::new(3.0, -3.0, 0.0),
+        DVec3::new(3.0, 3.0, 0.0),
+        DVec3::new(-3.0, 3.0, 0.0),
+    ])
+    .into_iter()
+    .map(Occluder::triangle)
+    .collect();
+    let kernel = Kernel::new(10.0, Method::Exact).unwrap();
+    for (p, n) in [
+        (DVec3::new(2.0, 0.4, 0.9), -DVec3::X),
+        (DVec3::new(1.2, -1.5, 0.3), DVec3::new(-1.0, 1.0, 0.2)),
+    ] {
+        let point = ShadingPoint::new(p, n, DVec3::new(-1.0, 0.0, 0.5)).unwrap();
+        let got = light.shade_occluded(&kernel, &point, &floor).unwrap();
+        let free = light.shade(&kernel, &point);
+        assert_eq!(got.partial + got.covered, 0, "P = {p:?}: {got:?}");
+        assert!(
+            (got.shading.diffuse - free.diffuse).abs() < 1e-12
+                && (got.shading.specular - free.specular).abs() < 1e-12,
+            "P = {p:?}: {:?} against {free:?}",
+            got.shading
+        );
+        let mut with_blocker = floor.clone();
+        with_blocker.push(Occluder::triangle([
+            0.5 * p + DVec3::new(0.0, -0.2, -0.2),
+            0.5 * p + DVec3::new(0.0, 0.2, -0.2),
+            0.5 * p + DVec3::new(0.0, 0.0, 0.2),
+        ]));
+        let shadowed = light
+            .shade_occluded(&kernel, &point, &with_blocker)
+            .unwrap();
+        assert!(shadowed.partial > 0 && shadowed.shading.diffuse < free.diffuse - 1e-4);
+    }
+}

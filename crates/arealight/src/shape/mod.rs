@@ -1,5 +1,6 @@
 //! Light shapes beyond the planar polygon (Tanaka–Takahashi 1991, §4.5):
-//! convex polyhedra by their silhouette, and spheres, disks and cylinders
+//! convex polyhedra by their silhouette, other meshes face by face, and
+//! spheres, disks and cylinders
 //! by polygonising, per shading point, the outline P actually sees.
 //!
 //! A Lambertian emitter of uniform radiance L contributes to P exactly what
@@ -9,6 +10,12 @@
 //! central projection from P is that region of directions — exactly for a
 //! convex polyhedron, within a tested error bound for the curved ones
 //! ([`Resolution`]) — and the kernel integrates it as it does a polygon.
+//!
+//! With occluders ([`ShapeLight::shade_occluded`]) the light is split into
+//! [`ShapePiece`]s, each on a plane beyond which lies only what is behind
+//! its emitting surface, and each piece is clipped by the exact visibility
+//! step. Meshes that are not convex or not closed ([`MeshLight`]) are
+//! always shaded that way, face by face with self-occlusion.
 //!
 //! ```
 //! use arealight::{DVec3, Kernel, Method, Resolution, ShadingPoint, ShapeLight, SphereLight};

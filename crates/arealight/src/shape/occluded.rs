@@ -217,7 +217,8 @@ impl ShapeLight {
         let mut report = OccludedShading::default();
         for piece in self.pieces_for(point, demand) {
             report.pieces += 1;
-            let local = clip_to_bounds(occluders, &piece.bounds);
+            let bounded = clip_to_bounds(occluders, &piece.bounds);
+            let local = hiding(&bounded, &piece.region, point);
             match visible_region(&piece.region, point, &local)? {
                 Visibility::Unoccluded => add(&mut report.shading, integrate(&piece.region)),
                 Visibility::Covered => report.covered += 1,
@@ -252,7 +253,13 @@ impl ShapeLight {
         if let ShapeLight::Mesh(mesh) = self {
             return mesh_volume(mesh, point);
         }
-        let Some(outline) = self.outline(point, demand) else {
+        let outline = match self {
+            // A coarse polygon around every polygon the cap may become:
+            // the volume costs a plane per hull edge in the BVH query.
+            ShapeLight::Sphere(sphere) => sphere_cover(sphere, point),
+            _ => self.outline(point, demand),
+        };
+        let Some(outline) = outline else {
             return Vec::new();
         };
         let p = point.position();
@@ -662,6 +669,107 @@ fn cylinder_hit(tube: &CylinderLight, o: DVec3, u: DVec3) -> Option<f64> {
     best
 }
 
+/// A clipped occluder hides nothing when its central projection onto the
+/// piece's plane covers less than this fraction of the piece's area: it
+/// only touches the shadow pyramid along its boundary (the floor a box
+/// light stands on, seen from a wall). Such a sliver changes D and S by
+/// ~1e-12 at most, as [`crate::COVER_TOLERANCE`] does, and would cost a
+/// boolean for nothing.
+const SLIVER: f64 = 1e-12;
+
+/// The occluders that can hide part of `region` from `point`: those
+/// whose part inside the region's shadow pyramid projects onto the
+/// region's plane with more than a [`SLIVER`] of area (adjacency among
+/// them kept).
+fn hiding<'a>(
+    occluders: &'a [Occluder],
+    region: &Region,
+    point: &ShadingPoint,
+) -> Cow<'a, [Occluder]> {
+    let pyramid = shadow_pyramid(region, point);
+    if pyramid.is_empty() || occluders.is_empty() {
+        return Cow::Borrowed(occluders);
+    }
+    let p = point.position();
+    let n = region.normal();
+    let height = region.signed_distance(p);
+    let limit = SLIVER * region.area();
+    let keep: Vec<bool> = occluders
+        .iter()
+        .map(|o| {
+            let mut polygon: SmallVec<[DVec3; 8]> = SmallVec::from_slice(&o.vertices);
+            for h in &pyramid {
+                polygon = clip_polygon(&polygon, h);
+                if polygon.len() < 3 {
+                    return false;
+                }
+            }
+            let projected: SmallVec<[DVec3; 8]> = polygon
+                .iter()
+                .map(|&x| p + (x - p) * (height / (p - x).dot(n)))
+                .collect();
+            let area = 0.5 * crate::geometry::newell_normal(&projected).dot(n).abs();
+            // NaN (a corner on P's parallel plane) keeps the occluder.
+            !(area <= limit)
+        })
+        .collect();
+    if keep.iter().all(|&k| k) {
+        return Cow::Borrowed(occluders);
+    }
+    let mut index = vec![None; occluders.len()];
+    let mut kept = Vec::new();
+    for (t, o) in occluders.iter().enumerate() {
+        if keep[t] {
+            index[t] = Some(kept.len() as u32);
+            kept.push(*o);
+        }
+    }
+    for o in &mut kept {
+        o.neighbours = o.neighbours.map(|n| n.and_then(|n| index[n as usize]));
+    }
+    Cow::Owned(kept)
+}
+
+/// A regular octagon around the cone of half-angle `β₀(k)`, `tan β₀ =
+/// tan γ / cos(π/k)` (the circumscribed k-gon's circumradius) with k the
+/// fewest segments the sphere's resolution allows: every cap polygon the
+/// sphere can show P (circumradius between γ and β₀(K), K ≥ k) lies
+/// inside. On the plane through the centre perpendicular to the axis,
+/// counter-clockwise seen from P; `None` as for the cap itself.
+fn sphere_cover(sphere: &SphereLight, point: &ShadingPoint) -> Option<Outline> {
+    let (c, r) = (sphere.center(), sphere.radius());
+    let p = point.position();
+    let v = c - p;
+    let d = v.length();
+    if d.is_nan() || d <= r {
+        return None;
+    }
+    let axis = v / d;
+    let seen = d.max(r * (1.0 + super::SPHERE_NEAR_SURFACE));
+    let (sin, cos) = (r / seen, safe_sqrt((seen - r) * (seen + r)) / seen);
+    if point.normal().dot(axis) <= -sin {
+        return None;
+    }
+    let k = match sphere.resolution() {
+        Resolution::Segments(k) => k,
+        Resolution::Tolerance(_) => super::MIN_ADAPTIVE_SEGMENTS,
+    };
+    let tan_beta = sin / cos / (std::f64::consts::PI / k as f64).cos();
+    // Inradius d·tan β₀ (a little more, for rounding) of the octagon.
+    let circumradius = d * tan_beta * (1.0 + 1e-9) / (std::f64::consts::PI / 8.0).cos();
+    let (e1, e2) = axis.any_orthonormal_pair();
+    let (e1, e2) = if e1.cross(e2).dot(axis) > 0.0 {
+        (e2, e1)
+    } else {
+        (e1, e2)
+    };
+    let centre = p + d * axis;
+    let octagon = ring(0.0, TAU / 8.0, 8)
+        .map(|(cs, sn)| centre + circumradius * (cs * e1 + sn * e2))
+        .collect();
+    Some(Outline::single(-axis, octagon))
+}
+
 /// A mesh light face by face: each front face's visible part past the
 /// scene's occluders that meet the light's volume and the mesh's other
 /// faces (see `mesh.rs`).
@@ -692,7 +800,8 @@ fn mesh_occluded(
     for (f, region) in mesh.front_faces(point.position()) {
         report.pieces += 1;
         mesh.occluders_for_face(f, &scene, &mut all);
-        match visible_region(&region, point, &all)? {
+        let local = hiding(&all, &region, point);
+        match visible_region(&region, point, &local)? {
             Visibility::Unoccluded => add(&mut report.shading, integrate(&region)),
             Visibility::Covered => report.covered += 1,
             Visibility::Partial(visible) => {
