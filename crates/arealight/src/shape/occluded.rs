@@ -710,7 +710,7 @@ fn hiding<'a>(
                 .collect();
             let area = 0.5 * crate::geometry::newell_normal(&projected).dot(n).abs();
             // NaN (a corner on P's parallel plane) keeps the occluder.
-            !(area <= limit)
+            area.is_nan() || area > limit
         })
         .collect();
     if keep.iter().all(|&k| k) {
