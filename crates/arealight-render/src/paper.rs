@@ -185,9 +185,10 @@ mod tests {
 
     #[test]
     fn the_paper_figures_have_no_shadows_and_the_companions_exact_ones() {
+        // The §4.5 figure (shape lights) is one of the shadowed ones.
         for paper in scenes() {
             let scene = paper.load().unwrap();
-            let want = if paper.name.ends_with("-shadows") {
+            let want = if paper.name.ends_with("-shadows") || paper.name == "shapes" {
                 crate::ShadowMode::Exact
             } else {
                 crate::ShadowMode::None

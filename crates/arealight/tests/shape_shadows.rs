@@ -907,7 +907,9 @@ fn convex_mesh_face_by_face_equals_the_silhouette() {
 fn open_single_face_mesh_is_the_polygon_light() {
     let (vertices, faces) = l_prism(0.5, DVec3::new(0.1, 0.0, 1.0));
     let top: Vec<usize> = faces[0].clone(); // z = 1.0, facing down
-    let mesh = ShapeLight::Mesh(MeshLight::new(vertices.clone(), std::slice::from_ref(&top), false).unwrap());
+    let mesh = ShapeLight::Mesh(
+        MeshLight::new(vertices.clone(), std::slice::from_ref(&top), false).unwrap(),
+    );
     let polygon =
         arealight::PolygonLight::new(top.iter().map(|&i| vertices[i]).collect::<Vec<_>>()).unwrap();
     let kernel = Kernel::new(30.0, Method::Exact).unwrap();
