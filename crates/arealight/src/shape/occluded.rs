@@ -677,6 +677,9 @@ fn cylinder_hit(tube: &CylinderLight, o: DVec3, u: DVec3) -> Option<f64> {
 /// boolean for nothing.
 const SLIVER: f64 = 1e-12;
 
+/// Pieces with more edges than this skip the sliver test (see [`hiding`]).
+const SLIVER_TEST_EDGES: usize = 16;
+
 /// The occluders that can hide part of `region` from `point`: those
 /// whose part inside the region's shadow pyramid projects onto the
 /// region's plane with more than a [`SLIVER`] of area (adjacency among
@@ -686,8 +689,14 @@ fn hiding<'a>(
     region: &Region,
     point: &ShadingPoint,
 ) -> Cow<'a, [Occluder]> {
+    // Faces (boxes, meshes) are what lights stand on surfaces with; a
+    // curved shape's fine polygon would make this test cost a clip
+    // against hundreds of planes per occluder.
+    if occluders.is_empty() || region.edge_count() > SLIVER_TEST_EDGES {
+        return Cow::Borrowed(occluders);
+    }
     let pyramid = shadow_pyramid(region, point);
-    if pyramid.is_empty() || occluders.is_empty() {
+    if pyramid.is_empty() {
         return Cow::Borrowed(occluders);
     }
     let p = point.position();
