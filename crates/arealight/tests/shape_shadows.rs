@@ -1033,3 +1033,18 @@ fn the_floor_under_a_box_light_hides_nothing() {
         assert!(shadowed.partial > 0 && shadowed.shading.diffuse < free.diffuse - 1e-4);
     }
 }
+
+#[test]
+fn a_moved_mesh_light_moves_its_light() {
+    let (vertices, faces) = l_prism(0.4, DVec3::new(0.0, 0.0, 1.2));
+    let mesh = MeshLight::new(vertices, &faces, true).unwrap();
+    let offset = DVec3::new(0.3, -0.2, 0.1);
+    let moved = mesh.transformed(|v| v + offset).unwrap();
+    assert_eq!(moved.face_lists(), mesh.face_lists());
+    let kernel = Kernel::new(4.0, Method::Exact).unwrap();
+    let at = |p: DVec3| ShadingPoint::new(p, DVec3::Z, DVec3::Z).unwrap();
+    let a = ShapeLight::Mesh(mesh).shade(&kernel, &at(DVec3::new(0.5, 0.1, 0.0)));
+    let b = ShapeLight::Mesh(moved).shade(&kernel, &at(DVec3::new(0.5, 0.1, 0.0) + offset));
+    assert!(a.diffuse > 0.01);
+    assert!((a.diffuse - b.diffuse).abs() < 1e-12 && (a.specular - b.specular).abs() < 1e-12);
+}

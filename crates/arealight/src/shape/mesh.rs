@@ -35,6 +35,8 @@ pub struct MeshLight {
     occluders: Vec<Occluder>,
     /// The face of each triangle in `occluders`.
     owner: Vec<u32>,
+    /// The faces as given (vertex indices).
+    face_lists: Vec<Vec<usize>>,
     closed: bool,
 }
 
@@ -116,18 +118,22 @@ impl MeshLight {
             faces: mesh_faces,
             occluders,
             owner,
+            face_lists: faces.to_vec(),
             closed,
         })
     }
 
     /// The same mesh with every vertex mapped by `map` (an affine
     /// transform keeping orientation), validated again.
-    pub fn transformed(&self, map: impl Fn(DVec3) -> DVec3, faces: &[Vec<usize>]) -> Result<Self> {
-        Self::new(
-            self.vertices.iter().map(|&v| map(v)).collect(),
-            faces,
-            self.closed,
-        )
+    pub fn transformed(&self, map: impl Fn(DVec3) -> DVec3) -> Result<Self> {
+        let vertices = self.vertices.iter().map(|&v| map(v)).collect();
+        Self::new(vertices, &self.face_lists, self.closed)
+    }
+
+    /// The faces as vertex-index lists, counter-clockwise seen from their
+    /// emitting side.
+    pub fn face_lists(&self) -> &[Vec<usize>] {
+        &self.face_lists
     }
 
     /// Whether the mesh was declared (and validated) closed.
