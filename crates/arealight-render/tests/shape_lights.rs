@@ -342,3 +342,53 @@ origin = [-0.3, 0.7, 0.3]\nedge_u = [0.35, 0.05, 0.0]\nedge_v = [0.0, 0.0, -0.45
     }
     assert!(shadowed >= 60);
 }
+
+#[test]
+fn ratio_estimator_is_exact_where_lit_and_between_in_shadow() {
+    // Heitz, Hill & McGuire 2018 for shape lights: the exact unshadowed D
+    // and S times the visible fraction the shadow rays measure; where no
+    // ray is blocked that is the unshadowed value itself.
+    const BLOCKER: &str = "[[objects]]\ntype = \"quad\"\nmaterial = \"grey\"\n\
+origin = [-0.1, 0.6, 0.1]\nedge_u = [0.15, 0.0, 0.0]\nedge_v = [0.0, 0.0, -0.15]\n\n";
+    for light in [SPHERE, DISK, TUBE, BOX] {
+        let at = GOOD.find("[[lights]]").unwrap();
+        let scene = load(&format!("{}{BLOCKER}[[lights]]\n{light}\n", &GOOD[..at])).unwrap();
+        let base = RenderSettings {
+            method: Method::Exact,
+            ..RenderSettings::for_scene(&scene)
+        };
+        let with = |shadows| Renderer::new(&scene, &RenderSettings { shadows, ..base }).unwrap();
+        let (exact, free) = (with(ShadowMode::Exact), with(ShadowMode::None));
+        let ratio = with(ShadowMode::Ratio {
+            samples: 64,
+            seed: 1,
+        });
+        let (mut lit, mut dark, mut missed) = (0, 0, 0);
+        for j in 0..24 {
+            for i in 0..32 {
+                let Visible::Surface(point) = exact.trace(i as f64 + 0.5, j as f64 + 0.5) else {
+                    continue;
+                };
+                let e = exact.shape_light_factors(&point, 0).unwrap();
+                let f = free.shape_light_factors(&point, 0).unwrap();
+                let r = ratio.shape_light_factors(&point, 0).unwrap();
+                assert!(r.diffuse <= f.diffuse * (1.0 + 1e-12) + 1e-15, "{light}");
+                if (e.diffuse - f.diffuse).abs() <= 1e-4 && f.diffuse > 1e-6 {
+                    // A lit point (exact and unshadowed agree within the
+                    // shape's tolerance): every ray sees the light, so the
+                    // ratio is 1 and the result the unshadowed one.
+                    lit += 1;
+                    if (r.diffuse - f.diffuse).abs() > 1e-12 * f.diffuse {
+                        missed += 1;
+                    }
+                } else if e.diffuse < 0.9 * f.diffuse {
+                    dark += 1;
+                    assert!(r.diffuse < f.diffuse, "{light}: ratio sees no shadow");
+                }
+            }
+        }
+        eprintln!("{lit} lit ({missed} with a blocked ray), {dark} shadowed");
+        assert!(lit > 50 && dark > 5, "{light}: {lit} lit, {dark} shadowed");
+        assert!(missed * 50 <= lit, "{light}: {missed} of {lit} lit points");
+    }
+}
