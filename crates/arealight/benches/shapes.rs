@@ -1,7 +1,8 @@
 //! D + S per shading point for the light shapes (Tanaka–Takahashi 1991,
 //! §4.5) against a quadrilateral light of similar size, in one run so the
 //! ratios share the machine's state: a sphere at tolerance 1e-4 and 1e-6,
-//! a box given as 12 triangles (its silhouette per point), a cylinder.
+//! a box given as 12 triangles (its silhouette per point), a disk, a
+//! cylinder.
 //!
 //! `cargo bench -p arealight --bench shapes` (single thread). Each
 //! iteration shades one point; the points cycle through a fixed set of
@@ -12,7 +13,7 @@
 use std::cell::Cell;
 
 use arealight::{
-    ConvexPolyhedron, CylinderLight, DVec3, Kernel, Method, PolygonLight, Resolution, ShadingPoint,
+    ConvexPolyhedron, CylinderLight, DVec3, DiskLight, Kernel, Method, PolygonLight, Resolution, ShadingPoint,
     ShapeLight, SphereLight,
 };
 use divan::{black_box, Bencher};
@@ -91,6 +92,19 @@ fn box12() -> ShapeLight {
     )
 }
 
+/// A disk of radius 0.3 at height 2 facing down, tolerance 1e-4.
+fn disk() -> ShapeLight {
+    ShapeLight::Disk(
+        DiskLight::new(
+            DVec3::new(0.0, 0.0, 2.0),
+            -DVec3::Z,
+            0.3,
+            Resolution::Tolerance(1e-4),
+        )
+        .expect("valid disk"),
+    )
+}
+
 /// A 1.2-long tube of radius 0.05 with caps, tolerance 1e-4.
 fn cylinder() -> ShapeLight {
     ShapeLight::Cylinder(
@@ -149,6 +163,12 @@ fn box_12_faces(bencher: Bencher, n: f64) {
     run_shape(bencher, box12(), n);
 }
 
+/// Disk, shape tolerance 1e-4.
+#[divan::bench(args = EXPONENTS, sample_size = 256, sample_count = 100)]
+fn disk_tol_1e4(bencher: Bencher, n: f64) {
+    run_shape(bencher, disk(), n);
+}
+
 /// Cylinder with caps, shape tolerance 1e-4.
 #[divan::bench(args = EXPONENTS, sample_size = 256, sample_count = 100)]
 fn cylinder_tol_1e4(bencher: Bencher, n: f64) {
@@ -165,6 +185,7 @@ fn edge_counts() {
             ("sphere 1e-4", sphere(1e-4)),
             ("sphere 1e-6", sphere(1e-6)),
             ("box (12 faces)", box12()),
+            ("disk 1e-4", disk()),
             ("cylinder 1e-4", cylinder()),
         ] {
             let total: usize = points.iter().map(|p| light.edge_count(p, n)).sum();
