@@ -24,9 +24,11 @@ fn integrand(factor: Factor, point: &ShadingPoint, u: DVec3) -> f64 {
     }
     match factor {
         Factor::Diffuse => horizon / PI,
-        Factor::Specular { exponent } => {
-            (exponent + 1.0) / TAU * point.mirror().dot(u).max(0.0).powf(exponent)
-        }
+        // Zero behind E_r's plane, also for n = 0 (where 0⁰ would be 1).
+        Factor::Specular { exponent } => match point.mirror().dot(u) {
+            c if c > 0.0 => (exponent + 1.0) / TAU * c.powf(exponent),
+            _ => 0.0,
+        },
     }
 }
 
@@ -743,4 +745,223 @@ fn points_inside_or_behind_see_nothing() {
     // inside is seen.
     let above = point(DVec3::new(0.0, 0.0, 2.0), -DVec3::Z, -DVec3::Z);
     assert_eq!(tube.shade(&kernel, &above).diffuse, 0.0);
+}
+
+/// A log-uniform integer exponent in [1, 10⁴], or 0 one time in eight.
+fn random_exponent(rng: &mut Pcg64) -> f64 {
+    if rng.gen_range(0..8) == 0 {
+        0.0
+    } else {
+        10f64.powf(rng.gen_range(0.0..4.0)).round()
+    }
+}
+
+/// A unit normal whose horizon passes within `spread` (radians) of the
+/// direction `towards`: the shape straddles the horizon half the time.
+fn normal_near_horizon(rng: &mut Pcg64, towards: DVec3, spread: f64) -> DVec3 {
+    let tilt = PI / 2.0 + rng.gen_range(-1.0..1.0) * spread;
+    let side = (random_unit(rng) - towards * towards.dot(random_unit(rng))).normalize();
+    let side = (side - towards * towards.dot(side)).normalize();
+    (tilt.cos() * towards + tilt.sin() * side).normalize()
+}
+
+/// Ratios true error / tolerance, collected per factor.
+#[derive(Default)]
+struct Tightness {
+    diffuse: Vec<f64>,
+    specular: Vec<f64>,
+}
+
+impl Tightness {
+    fn add(&mut self, what: &str, got: (f64, f64), reference: (f64, f64), tolerance: f64) {
+        let (ed, es) = ((got.0 - reference.0).abs(), (got.1 - reference.1).abs());
+        assert!(
+            ed <= tolerance,
+            "{what}: D {} vs reference {}: error {ed:e} > tolerance {tolerance:e}",
+            got.0,
+            reference.0
+        );
+        assert!(
+            es <= tolerance,
+            "{what}: S {} vs reference {}: error {es:e} > tolerance {tolerance:e}",
+            got.1,
+            reference.1
+        );
+        self.diffuse.push(ed / tolerance);
+        self.specular.push(es / tolerance);
+    }
+
+    /// min / median / max of one list.
+    fn summary(values: &mut [f64]) -> (f64, f64, f64) {
+        values.sort_by(f64::total_cmp);
+        (
+            values[0],
+            values[values.len() / 2],
+            values[values.len() - 1],
+        )
+    }
+
+    fn report(&mut self, shape: &str) -> f64 {
+        let d = Self::summary(&mut self.diffuse);
+        let s = Self::summary(&mut self.specular);
+        println!(
+            "{shape}: {} cases; true error / tolerance: D min {:.1e} median {:.1e} max {:.2}; \
+             S min {:.1e} median {:.1e} max {:.2}",
+            self.diffuse.len(),
+            d.0,
+            d.1,
+            d.2,
+            s.0,
+            s.1,
+            s.2
+        );
+        d.2.max(s.2)
+    }
+}
+
+/// D and S of a shape light at `at` with exponent n, exact recurrence.
+fn shaded(light: &ShapeLight, at: &ShadingPoint, n: f64) -> (f64, f64) {
+    let s = light.shade(&Kernel::new(n, Method::Exact).unwrap(), at);
+    (light.diffuse(at), s.specular)
+}
+
+#[test]
+fn shape_bounds_hold_over_random_configurations() {
+    // The third-order bound of `bound.rs` against cubature over the true
+    // shapes: distances from near the surface to far, normals whose horizon
+    // cuts the shape half the time, mirror directions on the outline, at
+    // the centre or random, n from 0 to 10⁴, tolerances 1e-4 and 1e-6.
+    let mut rng = Pcg64::seed_from_u64(2026);
+    let tolerances = [1e-4, 1e-6];
+    let mut worst: f64 = 0.0;
+    // Sphere.
+    let mut tight = Tightness::default();
+    for case in 0..160 {
+        let tolerance = tolerances[case % 2];
+        let (center, radius) = (DVec3::new(0.2, -0.1, 1.0), rng.gen_range(0.05..1.0));
+        let distance = radius * 10f64.powf(rng.gen_range(0.01..1.3));
+        let p = center - random_unit(&mut rng) * distance;
+        let axis = (center - p).normalize();
+        let gamma = (radius / distance).asin();
+        let n = if case % 4 < 2 {
+            normal_near_horizon(&mut rng, axis, gamma)
+        } else {
+            (axis + random_unit(&mut rng)).normalize()
+        };
+        let (e1, _) = axis.any_orthonormal_pair();
+        let mirror = match case % 3 {
+            0 => (gamma.cos() * axis + gamma.sin() * e1).normalize(),
+            1 => (axis + 0.3 * gamma * random_unit(&mut rng)).normalize(),
+            _ => random_unit(&mut rng),
+        };
+        if n.dot(mirror) <= 0.02 {
+            continue;
+        }
+        let at = point(p, n, view_for_mirror(n, mirror));
+        let exponent = random_exponent(&mut rng);
+        let light = sphere(center, radius, Resolution::Tolerance(tolerance));
+        let reference = (
+            cap_cubature(&at, axis, gamma, Factor::Diffuse),
+            cap_cubature(&at, axis, gamma, Factor::Specular { exponent }),
+        );
+        let what =
+            format!("sphere r {radius:.3}, d {distance:.3}, n {exponent}, tol {tolerance:e}");
+        tight.add(&what, shaded(&light, &at, exponent), reference, tolerance);
+    }
+    worst = worst.max(tight.report("sphere"));
+    // Disk.
+    let mut tight = Tightness::default();
+    let (center, normal) = (
+        DVec3::new(0.0, 0.0, 1.5),
+        DVec3::new(0.3, -0.2, -1.0).normalize(),
+    );
+    for case in 0..120 {
+        let tolerance = tolerances[case % 2];
+        let radius = rng.gen_range(0.1..0.8);
+        let (e1, e2) = normal.any_orthonormal_pair();
+        let spot = center
+            + radius
+                * rng.gen_range(0.0..2.0)
+                * (rng.gen_range(-1.0..1.0) * e1 + rng.gen_range(-1.0..1.0) * e2);
+        let p = spot + normal * radius * 10f64.powf(rng.gen_range(-1.3..1.0));
+        let towards = (center - p).normalize();
+        let n = if case % 4 < 2 {
+            normal_near_horizon(&mut rng, towards, 0.5)
+        } else {
+            (towards + random_unit(&mut rng)).normalize()
+        };
+        let rim = center + radius * e1;
+        let mirror = match case % 3 {
+            0 => (rim - p).normalize(),
+            1 => towards,
+            _ => random_unit(&mut rng),
+        };
+        if n.dot(mirror) <= 0.02 {
+            continue;
+        }
+        let at = point(p, n, view_for_mirror(n, mirror));
+        let exponent = random_exponent(&mut rng);
+        let light = ShapeLight::Disk(
+            DiskLight::new(center, normal, radius, Resolution::Tolerance(tolerance)).unwrap(),
+        );
+        let reference = (
+            disk_cubature(&at, center, normal, radius, Factor::Diffuse),
+            disk_cubature(&at, center, normal, radius, Factor::Specular { exponent }),
+        );
+        let what = format!("disk r {radius:.3}, P {p:?}, n {exponent}, tol {tolerance:e}");
+        tight.add(&what, shaded(&light, &at, exponent), reference, tolerance);
+    }
+    worst = worst.max(tight.report("disk"));
+    // Cylinder.
+    let mut tight = Tightness::default();
+    let (p0, p1) = (DVec3::new(-0.8, 0.1, 1.6), DVec3::new(0.7, -0.2, 1.9));
+    let axis = (p1 - p0).normalize();
+    for case in 0..100 {
+        let tolerance = tolerances[case % 2];
+        let radius = rng.gen_range(0.03..0.3);
+        let along = p0 + (p1 - p0) * rng.gen_range(-0.3..1.3);
+        let out = (random_unit(&mut rng) - axis * 0.0).normalize();
+        let out = (out - axis * axis.dot(out)).normalize();
+        let p = along + out * radius * 10f64.powf(rng.gen_range(0.05..1.2));
+        let z = (p - p0).dot(axis);
+        if !(0.0..=(p1 - p0).length()).contains(&z)
+            && ((p - p0) - z * axis).length() < radius * 1.05
+        {
+            continue;
+        }
+        let towards = ((p0 + p1) * 0.5 - p).normalize();
+        let n = if case % 4 < 2 {
+            normal_near_horizon(&mut rng, towards, 0.5)
+        } else {
+            (towards + random_unit(&mut rng)).normalize()
+        };
+        let mirror = match case % 3 {
+            0 => (p1 + radius * out - p).normalize(),
+            1 => towards,
+            _ => random_unit(&mut rng),
+        };
+        if n.dot(mirror) <= 0.02 {
+            continue;
+        }
+        let at = point(p, n, view_for_mirror(n, mirror));
+        let exponent = random_exponent(&mut rng);
+        let caps = case % 5 != 0;
+        let light = ShapeLight::Cylinder(
+            CylinderLight::new(p0, p1, radius, caps, Resolution::Tolerance(tolerance)).unwrap(),
+        );
+        let reference = (
+            cylinder_cubature(&at, p0, p1, radius, caps, Factor::Diffuse),
+            cylinder_cubature(&at, p0, p1, radius, caps, Factor::Specular { exponent }),
+        );
+        let what = format!(
+            "cylinder r {radius:.3}, P {p:?}, caps {caps}, n {exponent}, tol {tolerance:e}"
+        );
+        tight.add(&what, shaded(&light, &at, exponent), reference, tolerance);
+    }
+    worst = worst.max(tight.report("cylinder"));
+    // The bound is meant to be tight: the worst case uses a fair share of it.
+    assert!(
+        worst > 0.05,
+        "bounds far looser than derived: worst ratio {worst}"
+    );
 }

@@ -2,23 +2,70 @@
 //! they ask for.
 //!
 //! Every curved light is replaced, per shading point, by a polygon whose
-//! boundary stays within a thin strip Δ around the true outline (on the
-//! unit sphere around P for the sphere, in the light's plane for the disk
-//! and the cylinder's end curves). The error of any integral `∫ f dω` is
-//! then at most `∫_Δ |f| dω`, and with f the integrand of D,
-//! `(1/π) max(0, N·u)`, or of S, `((n+1)/2π) max(0, E_r·u)^n`, that is at
-//! most the strip's width times the line integral of |f| along the curve.
-//! The bounds below are first order in the width, which the constructions
-//! make O(K⁻²); the errors they bound are smaller still (the constructions
-//! match the area or moment, so the first-order terms cancel), which the
-//! tests measure.
+//! boundary runs close to the true outline C: on the unit sphere around P
+//! for the sphere, in the light's plane for the disk and the cylinder's
+//! end curves. Let δ(s) be the signed normal distance from C to the
+//! polygon at arc length s along C (outward positive). For any integrand
+//! f (D's `(1/π) max(0, N·u)`, S's `((n+1)/2π) max(0, E_r·u)^n`, both cut
+//! at P's horizon), the error of `∫ f dω` is to first order in δ
+//!
+//! ```text
+//!   ε_f = ∮_C f J δ ds,    J = 1 on the sphere, J = |h| / d³ on a plane
+//! ```
+//!
+//! (h the height of P over the plane, d the distance to the point: the
+//! solid angle per unit area). The constructions match the area or the
+//! first axial moment, so δ has zero mean over every side of the polygon
+//! (for the cylinder's polylines, over the whole arc), and its running
+//! integral `Δ₁(s) = ∫^s δ` is periodic, or vanishes at the arc's ends.
+//! Integrating by parts (Stieltjes, f J of bounded variation),
+//!
+//! ```text
+//!   |ε_f| = |∮ Δ₁ d(f J)| ≤ ‖Δ₁‖∞ · TV_C(f J).
+//! ```
+//!
+//! `‖Δ₁‖∞` is third order in the side's angle, `c ε³ (1 + ε/2)` (ε = π/K, the
+//! constant per construction in `sphere.rs`, `disk.rs`, `cylinder.rs`),
+//! which is the observed order of the error: the horizon cuts S's
+//! integrand with a jump (its trace on C jumps by `f` at the crossings),
+//! and a narrow lobe (width ~ 1/√n against the side's length) does not
+//! average over a side. Both sit in the total variation, bounded here from
+//! the angular ranges of N·u and E_r·u over the curve ([`AngleRange`]):
+//! along a circle e·u has one maximum and one minimum, along a planar
+//! circle seen from P (a conic on the sphere, which meets any circle of
+//! directions in at most 4 points) at most two of each, so
+//! `TV(g(e·u)) ≤ 2 m (g(cos t_near) − g(cos t_far))` with m maxima, for g
+//! monotone, and the horizon (a plane through P, meeting a circle in at
+//! most 2 points) adds at most two jumps of at most `max f`. On a plane,
+//! `TV(f J) ≤ max f · TV(J) + max J · TV(f)`.
+//!
+//! D's trace has no jump (a kink at the horizon), so its true error is of
+//! fourth order where S's is of third; the bound keeps the third-order
+//! term for both, so for D alone it is one order pessimistic. The sphere's
+//! D is exact when the polygon is wholly above the horizon (and S at n = 1
+//! when it is inside both hemispheres): both integrands are then linear in
+//! u, and the moment is matched.
+//!
+//! What the first-order term leaves out (terms in δ², the curvature of the
+//! horizon near a crossing, the departure of δ from its parabola) is
+//! O(ε⁴) relative to it and covered by [`SAFETY`]; `shape_bounds` in the
+//! tests measures the ratio of the true error (against cubature) to the
+//! tolerance over random configurations and asserts it stays ≤ 1.
 
 use std::f64::consts::{PI, TAU};
 
 use glam::DVec3;
 
-use super::resolution::{MAX_SEGMENTS, MIN_ADAPTIVE_SEGMENTS};
+use super::resolution::MAX_SEGMENTS;
 use crate::geometry::angle_between;
+
+/// Factor between the first-order error bound and the tolerance it is
+/// held to: the segment count makes `SAFETY · ‖Δ₁‖∞ · TV ≤ tolerance`. It
+/// covers the terms the first-order bound leaves out, all O(ε²) relative
+/// to it; over the random configurations of `tests/shapes.rs`
+/// (`shape_bounds_hold_over_random_configurations`) the true error stays
+/// below the tolerance by the margin reported there (`docs/shape-bounds.md`).
+pub(crate) const SAFETY: f64 = 2.0;
 
 /// What the polygon must be accurate for at one shading point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,78 +76,237 @@ pub(crate) struct Demand {
     pub specular: bool,
 }
 
-/// `L_n`: an upper bound on the line integral, along any convex curve of
-/// the unit sphere (arc length), of `max(0, e·u)^n` for any unit e.
-///
-/// Derivation (layer cake): `∫ cosⁿt ds = ∫₀^{π/2} ℓ(t) n cos^{n−1}t sin t dt`
-/// with ℓ(t) the curve's length within angle t of e. A convex curve inside
-/// the convex cap of radius t ≤ π/2 is no longer than its perimeter
-/// `2π sin t`, so the integral is at most
-/// `2πn ∫ sin²t cos^{n−1}t dt = 2πn W_{n−1}/(n+1)` with Wallis' integral
-/// `W_m = ∫₀^{π/2} cos^m t dt`, `W_m ≤ sqrt(π/2m)` for m ≥ 1 (from
-/// `W_m W_{m−1} = π/2m` and W decreasing) and ≤ π/2 otherwise; and, the
-/// curve lying in the hemisphere `e·u > 0` where the integrand is non-zero,
-/// never more than that hemisphere's perimeter 2π. For large n the bound is
-/// `~ 2π sqrt(π/2n) ≈ 7.9/sqrt(n)`; `line_integral_bound_holds` in the tests
-/// re-measures it on circles.
-#[inline]
-pub(crate) fn lobe_line_bound(n: f64) -> f64 {
-    if n < 1.0 {
-        return TAU;
+/// The angular distances from a unit vector e to the nearest and the
+/// farthest direction of a set of directions holding the curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct AngleRange {
+    pub near: f64,
+    pub far: f64,
+}
+
+impl AngleRange {
+    /// Directions from `p` into the ball of radius `radius` around
+    /// `center` (every direction when P is in it).
+    #[inline]
+    pub fn to_ball(e: DVec3, p: DVec3, center: DVec3, radius: f64) -> Self {
+        let v = center - p;
+        let d = v.length();
+        if d <= radius {
+            return Self { near: 0.0, far: PI };
+        }
+        let theta = angle_between(e, v);
+        let half = (radius / d).asin();
+        Self {
+            near: (theta - half).max(0.0),
+            far: (theta + half).min(PI),
+        }
     }
-    // W_{n−1} with m = n − 1.
-    let wallis = if n >= 2.0 {
-        (PI / (2.0 * (n - 1.0))).sqrt()
+
+    /// Directions at polar angles in `[inner, outer]` around an axis at
+    /// angle `theta` from e.
+    #[inline]
+    pub fn of_annulus(theta: f64, inner: f64, outer: f64) -> Self {
+        Self {
+            near: (theta - outer).max(inner - theta).max(0.0),
+            far: (theta + outer).min(PI),
+        }
+    }
+}
+
+/// Bounds on an integrand f near the curve: its largest value, the rise
+/// of its smooth part (`max − min`, per monotone piece), the sum of its
+/// jumps along the curve (at P's horizon), and its largest angular slope
+/// `|∇f|` (per radian; infinite for a step), over the set of directions
+/// the ranges were taken on.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Trace {
+    pub peak: f64,
+    pub rise: f64,
+    pub jumps: f64,
+    pub slope: f64,
+    /// Local maxima of the smooth part along the curve.
+    pub maxima: f64,
+}
+
+impl Trace {
+    /// The total variation along the curve: `2 m · rise + jumps`.
+    #[inline]
+    pub fn variation(&self) -> f64 {
+        2.0 * self.maxima * self.rise + self.jumps
+    }
+}
+
+/// D's trace `(1/π) max(0, N·u)` along a curve on which N·u has at most
+/// `maxima` local maxima: no jump (the horizon is a kink), slope ≤ 1/π.
+#[inline]
+pub(crate) fn diffuse_trace(normal: AngleRange, maxima: f64) -> Trace {
+    let (hi, lo) = (cos_plus(normal.near), cos_plus(normal.far));
+    Trace {
+        peak: hi / PI,
+        rise: (hi - lo) / PI,
+        jumps: 0.0,
+        slope: if hi > 0.0 { 1.0 / PI } else { 0.0 },
+        maxima,
+    }
+}
+
+/// S's trace `((n+1)/2π) max(0, E_r·u)^n`, cut to zero below P's horizon,
+/// along a curve on which E_r·u has at most `maxima` local maxima: the
+/// lobe's rise and, when the horizon may cross the curve, two jumps.
+#[inline]
+pub(crate) fn specular_trace(normal: AngleRange, mirror: AngleRange, n: f64, maxima: f64) -> Trace {
+    if normal.near >= PI / 2.0 {
+        return Trace::default();
+    }
+    let scale = (n + 1.0) / TAU;
+    let hi = power_plus(cos_plus(mirror.near), n);
+    let lo = power_plus(cos_plus(mirror.far), n);
+    let jumps = if normal.far > PI / 2.0 { 2.0 * hi } else { 0.0 };
+    Trace {
+        peak: scale * hi,
+        rise: scale * (hi - lo),
+        jumps: scale * jumps,
+        slope: scale * lobe_slope(mirror, n),
+        maxima,
+    }
+}
+
+/// `max |d/dt cosⁿt|₊ = n cos^{n−1}t sin t` over t in the range: rising up
+/// to `t* = atan(1/√(n−1))`, falling after; infinite for n < 1 when the
+/// range reaches E_r's plane (the lobe's edge is then a cusp or a step).
+#[inline]
+fn lobe_slope(mirror: AngleRange, n: f64) -> f64 {
+    if mirror.near >= PI / 2.0 {
+        return 0.0;
+    }
+    if n < 1.0 {
+        return if n == 0.0 && mirror.far < PI / 2.0 {
+            0.0
+        } else {
+            f64::INFINITY
+        };
+    }
+    let peak_at = if n > 1.0 {
+        (1.0 / (n - 1.0).sqrt()).atan()
     } else {
         PI / 2.0
     };
-    (TAU * n * wallis / (n + 1.0)).min(TAU)
+    let t = peak_at.clamp(mirror.near, mirror.far.min(PI / 2.0));
+    n * t.cos().powf(n - 1.0) * t.sin()
 }
 
-/// The coefficient G with `|error| ≤ w · G` for a strip of angular width
-/// at most w swept by convex curves of angular length at most `length`,
-/// lying at angular distance at least `t_normal` from N and `t_mirror`
-/// from E_r: the larger of D's (unless `diffuse_exact`) and, when wanted,
-/// S's. Each is the largest integrand's line integral along one curve,
-/// `min(length · peak, L_n)`, times the integrand's scale.
+/// `TV(f J) ≤ max f · TV(J) + max J · TV(f)` along a planar curve on which
+/// J, between `j_min` and `j_max`, has one maximum and one minimum.
 #[inline]
-pub(crate) fn strip_coefficient(
-    length: f64,
-    t_normal: f64,
-    t_mirror: f64,
-    diffuse_exact: bool,
-    demand: Demand,
-) -> f64 {
-    // D: (1/π)·∫ max(0, N·u) ds.
-    let d = if diffuse_exact {
-        0.0
+pub(crate) fn planar_variation(trace: Trace, j_min: f64, j_max: f64) -> f64 {
+    trace.peak * 2.0 * (j_max - j_min) + j_max * trace.variation()
+}
+
+/// The solid angle per unit area `J = |h| / d³` over a planar curve seen
+/// from P: its range, and the least distance, for its gradient
+/// `|∇J| ≤ 3 J / d`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PlanarBound {
+    pub j_min: f64,
+    pub j_max: f64,
+    pub d_min: f64,
+}
+
+impl PlanarBound {
+    /// The error bound for one integrand on a planar curve: the first-order
+    /// `‖Δ₁‖∞ · TV(f J)` (`offset` = ‖Δ₁‖∞) and the sliver's second-order
+    /// terms for f J, whose spatial slope is at most
+    /// `|∇f| J + f |∇J| ≤ (slope_f + 3 f) J_max / d_min` (an angle moves by
+    /// at most 1/d per unit length) and which changes by at most its peak.
+    #[inline]
+    pub fn error(&self, trace: &Trace, offset: f64, sliver: &Sliver) -> f64 {
+        let first = offset * planar_variation(*trace, self.j_min, self.j_max);
+        let slope = (trace.slope + 3.0 * trace.peak) * self.j_max / self.d_min;
+        let second = sliver.second_order(slope, trace.peak * self.j_max, trace.jumps * self.j_max);
+        first + second
+    }
+}
+
+/// The thin region between the curve C and its polygon, for the terms of
+/// second order: the polygon lies within `offset` (η, an angle on the
+/// sphere, a length on a plane) of C, which has length `length` and
+/// geodesic curvature `curvature`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Sliver {
+    pub offset: f64,
+    pub length: f64,
+    pub curvature: f64,
+}
+
+impl Sliver {
+    /// What the first-order term leaves out, `∫ (f − f|_C)` over the
+    /// region between C and the polygon, for an integrand whose smooth part
+    /// changes by at most `slope · η` (and by no more than `spread`) across
+    /// it and which jumps by `jumps` in all where a curve of curvature 0
+    /// (the horizon) crosses C: a band of width η along C gives
+    /// `η L min(slope η / 2, spread)`, and near each crossing the horizon
+    /// stays within η of C along at most `2 √(2η/κ)` (its tangency), so
+    /// the jumps add at most `jumps · η · min(2 √(2η/κ), L)`.
+    #[inline]
+    pub fn second_order(&self, slope: f64, spread: f64, jumps: f64) -> f64 {
+        let eta = self.offset;
+        let band = eta * self.length * (0.5 * slope * eta).min(spread);
+        let along = (2.0 * (2.0 * eta / self.curvature).sqrt()).min(self.length);
+        let crossings = if jumps > 0.0 {
+            jumps * eta * along
+        } else {
+            0.0
+        };
+        band + crossings
+    }
+}
+
+/// The least count in `[least, MAX_SEGMENTS]` whose `bound(count)` is at
+/// most `limit`, for a bound that falls as the count grows: `least` first
+/// (most points: the lobe misses the light), then `start()` (the cubic
+/// term's own count, a lower estimate), growth by a quarter until the
+/// bound holds, and bisection back to the least. A NaN bound counts as not
+/// met.
+#[inline]
+pub(crate) fn least_count(
+    least: u32,
+    limit: f64,
+    start: impl FnOnce() -> f64,
+    bound: impl Fn(u32) -> f64,
+) -> u32 {
+    let met = |k: u32| bound(k) <= limit;
+    if met(least) {
+        return least;
+    }
+    let start = start();
+    let mut k = if start.is_nan() {
+        MAX_SEGMENTS
     } else {
-        (length * cos_plus(t_normal)).min(lobe_line_bound(1.0)) / PI
+        (start.ceil().min(MAX_SEGMENTS as f64) as u32).max(least)
     };
-    if !demand.specular {
-        return d;
+    let mut below = least;
+    while !met(k) {
+        if k == MAX_SEGMENTS {
+            return MAX_SEGMENTS;
+        }
+        below = k;
+        k = (k + k / 4 + 1).min(MAX_SEGMENTS);
     }
-    let n = demand.exponent;
-    let peak = cos_plus(t_mirror).powf(n);
-    let s = (n + 1.0) / TAU * (length * peak).min(lobe_line_bound(n));
-    d.max(s)
-}
-
-/// Angular distance from the unit vector `e` to every direction from `p`
-/// into the ball of radius `radius` around `center` (0 when P is in it).
-#[inline]
-pub(crate) fn distance_to_ball(e: DVec3, p: DVec3, center: DVec3, radius: f64) -> f64 {
-    let v = center - p;
-    let d = v.length();
-    if d <= radius {
-        return 0.0;
+    // bound(below) > limit ≥ bound(k).
+    while k - below > 1 {
+        let mid = below + (k - below) / 2;
+        if met(mid) {
+            k = mid;
+        } else {
+            below = mid;
+        }
     }
-    (angle_between(e, v) - (radius / d).asin()).max(0.0)
+    k
 }
 
 /// `max(0, cos t)` for t ≥ 0.
 #[inline]
-fn cos_plus(t: f64) -> f64 {
+pub(crate) fn cos_plus(t: f64) -> f64 {
     if t >= PI / 2.0 {
         0.0
     } else {
@@ -108,101 +314,139 @@ fn cos_plus(t: f64) -> f64 {
     }
 }
 
-/// The least K in [[`MIN_ADAPTIVE_SEGMENTS`], [`MAX_SEGMENTS`]] with
-/// `sin²(π/K) / cos(π/K) ≤ q` (the sphere's strip width in units of
-/// `sin γ cos γ`, see `sphere.rs`).
+/// `x^n` for x > 0, else 0 (also for n = 0: the lobe is zero behind E_r's
+/// plane).
 #[inline]
-pub(crate) fn segments_for_sin2_over_cos(q: f64) -> u32 {
-    // sin²x = q cos x  ⇔  cos x = 2 / (q + sqrt(q² + 4)).
-    let c = 2.0 / (q + (q * q + 4.0).sqrt());
-    let x = (1.0 - c * c).max(0.0).sqrt().atan2(c);
-    segments_for_angle(x)
+fn power_plus(x: f64, n: f64) -> f64 {
+    if x <= 0.0 {
+        0.0
+    } else {
+        x.powf(n)
+    }
 }
 
-/// The least K in [[`MIN_ADAPTIVE_SEGMENTS`], [`MAX_SEGMENTS`]] with
-/// `π/K ≤ x`.
+/// The largest step x with `x³ (1 + x/2) ≤ q`, from below: with
+/// `x₀ = ∛q ≥ x*`, `x = ∛(q / (1 + x₀/2))` meets the condition. The
+/// factor `1 + x/2` holds the departures of each construction's offset
+/// from its leading term (measured in their tests). Infinite for q = ∞
+/// (nothing to bound), NaN for NaN.
 #[inline]
-pub(crate) fn segments_for_angle(x: f64) -> u32 {
-    if x.is_nan() || x <= 0.0 {
-        return MAX_SEGMENTS;
+pub(crate) fn step_for_cubic(q: f64) -> f64 {
+    if q == f64::INFINITY {
+        return q;
     }
-    let k = (PI / x).ceil();
-    if k >= MAX_SEGMENTS as f64 {
-        MAX_SEGMENTS
-    } else {
-        (k as u32).max(MIN_ADAPTIVE_SEGMENTS)
-    }
+    let x0 = q.cbrt();
+    (q / (1.0 + 0.5 * x0)).cbrt()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// Trapezoidal rule over the full period: spectrally accurate for the
-    /// smooth periodic integrand, and exact enough at the kink of (·)₊
-    /// with this many nodes for a bound check.
-    fn circle_integral(psi: f64, theta_e: f64, n: f64) -> f64 {
-        let (a, b) = (psi.cos() * theta_e.cos(), psi.sin() * theta_e.sin());
-        let m = 4000;
-        let sum: f64 = (0..m)
+    /// Total variation of `f(φ)` sampled finely over a full turn.
+    fn variation(f: impl Fn(f64) -> f64) -> f64 {
+        let m = 20_000;
+        (0..m)
             .map(|i| {
-                let phi = TAU * i as f64 / m as f64;
-                (a + b * phi.cos()).max(0.0).powf(n)
+                let (a, b) = (TAU * i as f64 / m as f64, TAU * (i + 1) as f64 / m as f64);
+                (f(b) - f(a)).abs()
             })
-            .sum();
-        psi.sin() * TAU * sum / m as f64
+            .sum()
     }
 
     #[test]
-    fn line_integral_bound_holds() {
+    fn traces_bound_the_variation_along_circles_and_conics() {
+        // Random circles of directions (one maximum) and planar circles
+        // seen from P (conics, two), against a fine sampling of the trace.
         let mut worst: f64 = 0.0;
-        for &n in &[0.0, 0.5, 1.0, 2.0, 8.0, 64.0, 512.0, 4096.0] {
-            for i in 1..=60 {
-                let psi = PI / 2.0 * i as f64 / 60.0;
-                for j in 0..=60 {
-                    let theta_e = PI * j as f64 / 60.0;
-                    let ratio = circle_integral(psi, theta_e, n) / lobe_line_bound(n);
-                    worst = worst.max(ratio);
-                }
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut unit = || loop {
+            let v = DVec3::new(
+                uniform() * 2.0 - 1.0,
+                uniform() * 2.0 - 1.0,
+                uniform() * 2.0 - 1.0,
+            );
+            if (0.01..1.0).contains(&v.length_squared()) {
+                return v.normalize();
             }
-            // Around the worst small circle for large n, sample finely.
-            let psi_star = (1.0 / (n + 1.0)).sqrt().asin();
-            for i in 0..200 {
-                let psi = psi_star * (0.2 + 3.0 * i as f64 / 200.0);
-                if psi < PI / 2.0 {
-                    worst = worst.max(circle_integral(psi, 0.0, n) / lobe_line_bound(n));
-                    worst = worst.max(circle_integral(psi, psi, n) / lobe_line_bound(n));
+        };
+        for case in 0..400 {
+            let (normal, mirror) = (unit(), unit());
+            let center = 2.0 * unit();
+            let axis = unit();
+            let radius = 0.1 + 1.5 * (case as f64 / 400.0);
+            let (e1, e2) = axis.any_orthonormal_pair();
+            let at = |phi: f64| (center + radius * (phi.cos() * e1 + phi.sin() * e2)).normalize();
+            let n = [0.0, 1.0, 4.0, 64.0, 1000.0][case % 5];
+            let d_true = variation(|phi| normal.dot(at(phi)).max(0.0) / PI);
+            let s_true = variation(|phi| {
+                let u = at(phi);
+                if normal.dot(u) <= 0.0 {
+                    0.0
+                } else {
+                    (n + 1.0) / TAU * power_plus(mirror.dot(u), n)
                 }
+            });
+            let nr = AngleRange::to_ball(normal, DVec3::ZERO, center, radius);
+            let mr = AngleRange::to_ball(mirror, DVec3::ZERO, center, radius);
+            if center.length() <= radius {
+                continue;
+            }
+            let d_bound = diffuse_trace(nr, 2.0).variation();
+            let s_bound = specular_trace(nr, mr, n, 2.0).variation();
+            assert!(
+                d_true <= d_bound * (1.0 + 1e-9) + 1e-12,
+                "D {d_true} > {d_bound}"
+            );
+            assert!(
+                s_true <= s_bound * (1.0 + 1e-9) + 1e-9,
+                "n {n}: S {s_true} > {s_bound}"
+            );
+            if s_bound > 0.0 {
+                worst = worst.max(s_true / s_bound);
             }
         }
-        assert!(
-            worst <= 1.0 + 1e-12,
-            "line integral reaches {worst} of the bound"
-        );
-        println!("line integral over circles: at most {worst:.4} of L_n");
-        assert!(worst > 0.3, "bound is looser than derived: {worst}");
+        println!("S trace: largest variation / bound {worst:.3}");
+        assert!(worst > 0.2, "bound is looser than derived: {worst}");
     }
 
     #[test]
-    fn segment_counts_meet_their_conditions() {
-        for &q in &[1e-12, 1e-8, 1e-5, 1e-3, 0.05] {
-            let k = segments_for_sin2_over_cos(q) as f64;
-            let x = PI / k;
-            if k < MAX_SEGMENTS as f64 {
-                assert!(
-                    x.sin().powi(2) / x.cos() <= q * (1.0 + 1e-12),
-                    "q {q}: K {k}"
-                );
-            }
-            if k > MIN_ADAPTIVE_SEGMENTS as f64 {
-                let y = PI / (k - 1.0);
-                assert!(
-                    y.sin().powi(2) / y.cos() > q,
-                    "q {q}: K {k} is not the least"
-                );
+    fn steps_meet_their_condition() {
+        for &q in &[1e-15, 1e-9, 1e-4, 0.1, 1.0] {
+            let x = step_for_cubic(q);
+            assert!(x.powi(3) * (1.0 + 0.5 * x) <= q * (1.0 + 1e-12), "q {q}");
+            assert!(
+                x.powi(3) * (1.0 + 0.5 * x) > 0.7 * q,
+                "q {q}: step too small"
+            );
+        }
+        assert_eq!(step_for_cubic(f64::INFINITY), f64::INFINITY);
+        assert!(step_for_cubic(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn least_count_is_the_least_that_meets_the_limit() {
+        let bound = |k: u32| 1.0 / (k as f64).powi(3);
+        for &limit in &[1.0, 1e-4, 1e-7, 1e-9, 1e-13] {
+            for &start in &[0.0, 3.0, 20.0] {
+                let k = least_count(8, limit, || start, bound);
+                let exact = ((1.0 / limit).cbrt() * (1.0 - 1e-12)).ceil() as u32;
+                let want = exact.clamp(8, MAX_SEGMENTS);
+                // From a start above the least, the start is kept.
+                if start <= want as f64 {
+                    assert_eq!(k, want, "limit {limit}, start {start}");
+                }
+                assert!(k == MAX_SEGMENTS || bound(k) <= limit);
             }
         }
-        assert_eq!(segments_for_angle(2.0), MIN_ADAPTIVE_SEGMENTS);
-        assert_eq!(segments_for_angle(0.0), MAX_SEGMENTS);
+        assert_eq!(least_count(8, 1.0, || 0.0, |_| f64::NAN), MAX_SEGMENTS);
+        // A NaN start still finds the least count.
+        assert_eq!(least_count(8, 1e-6, || f64::NAN, bound), 100);
     }
 }

@@ -16,9 +16,12 @@ use std::f64::consts::TAU;
 
 use glam::DVec3;
 
-use super::bound::{distance_to_ball, strip_coefficient, Demand};
+use super::bound::{
+    diffuse_trace, least_count, planar_variation, specular_trace, step_for_cubic, AngleRange,
+    Demand, PlanarBound, Sliver, SAFETY,
+};
 use super::disk::Circle;
-use super::resolution::{Resolution, MAX_SEGMENTS, MIN_ADAPTIVE_SEGMENTS};
+use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
 use super::{check_positive, check_vector, ring, Outline};
 use crate::error::{Error, Result};
 use crate::frame::ShadingPoint;
@@ -176,16 +179,24 @@ impl CylinderLight {
         circle.outline(point, demand, self.resolution)
     }
 
-    /// The polyline count for one arc meeting `tolerance`.
+    /// The polyline count for one arc meeting `tolerance` (`bound.rs`).
     ///
-    /// The polyline stays in the annulus sector between radii `r cos(Δ/2)`
-    /// (the chords' midpoints) and R (the interior vertices), Δ = span/m,
-    /// at distance ≥ `d = sqrt(h² + max(0, ρ − R)²)` from P. Swept by arcs
-    /// of radius s, whose projections are convex curves no longer than
-    /// `span R / d`, it is at most `(R − r cos(Δ/2)) / d` wide in angle,
-    /// so the error is at most that width times G (`bound.rs`), the lobes'
-    /// distances taken to the ball of radius R around the end's centre.
-    /// Start from the width's leading term `(5/24) r Δ²` and refine.
+    /// The fan of m segments (step Δ = span/m) has the sector's area, so
+    /// the area offset `(ρ² − r²)/2` per unit azimuth integrates to zero
+    /// over the arc, and its running integral vanishes at both ends (the
+    /// tangent points); in between it drifts through the two end segments,
+    /// whose chords start on the circle, and oscillates over each side:
+    ///
+    /// ```text
+    ///   ‖Δ₁‖∞ ≤ r R Δ³ / 20
+    /// ```
+    ///
+    /// (measured 1/20.3 for many segments, less for few:
+    /// `arc_offset_meets_its_bound`), R the interior vertices' radius at
+    /// the fewest segments (the largest). J = |h| / d³ over the arc, h the
+    /// height of P over this end's plane, is unimodal; the traces' ranges
+    /// are taken over the ball of radius R around the end's centre, two
+    /// maxima each (the arc is part of a conic seen from P).
     fn arc_segments(
         &self,
         point: &ShadingPoint,
@@ -198,27 +209,46 @@ impl CylinderLight {
         let p = point.position();
         let r = self.radius;
         let least = arc_segments_fixed(MIN_ADAPTIVE_SEGMENTS, span);
-        let error = |m: u32| {
-            let step = span / m as f64;
-            let big_r = fan_radius(r, step, m);
-            let d = rim.height.hypot((rho - big_r).max(0.0));
-            let g = strip_coefficient(
-                span * big_r / d,
-                distance_to_ball(point.normal(), p, rim.center, big_r),
-                distance_to_ball(point.mirror(), p, rim.center, big_r),
-                false,
-                demand,
-            );
-            (g * (big_r - r * (0.5 * step).cos()) / d, g, d)
+        let big_r = fan_radius(r, span / least as f64, least);
+        let h = rim.height.abs();
+        // Plain square roots: hypot's overflow care costs and is not needed here.
+        let gap = (rho - big_r).max(0.0);
+        let d_min = (h * h + gap * gap).sqrt();
+        let d_max = (h * h + (rho + big_r) * (rho + big_r)).sqrt();
+        let (j_min, j_max) = (h / d_max.powi(3), h / d_min.powi(3));
+        let normal = AngleRange::to_ball(point.normal(), p, rim.center, big_r);
+        let diffuse = diffuse_trace(normal, 2.0);
+        let specular = demand.specular.then(|| {
+            let mirror = AngleRange::to_ball(point.mirror(), p, rim.center, big_r);
+            specular_trace(normal, mirror, demand.exponent, 2.0)
+        });
+        let traces = [Some(diffuse), specular];
+        let traces = traces.iter().flatten();
+        let cubic = r * big_r / ARC_OFFSET_DIVISOR;
+        let planar = PlanarBound {
+            j_min,
+            j_max,
+            d_min,
         };
-        let (_, g, d) = error(least);
-        let delta = (tolerance * d / (g * r * 5.0 / 24.0)).sqrt();
-        let mut m = ((span / delta).ceil().min(MAX_SEGMENTS as f64) as u32).max(least);
-        // A NaN bound (P on the rim) counts as not met.
-        while m < MAX_SEGMENTS && nan_or_above(error(m).0, tolerance) {
-            m = (m + m / 4 + 1).min(MAX_SEGMENTS);
-        }
-        m
+        let bound = |m: u32| {
+            let step = span / m as f64;
+            let sliver = Sliver {
+                offset: big_r * step * step / 6.0,
+                length: span * big_r,
+                curvature: 1.0 / r,
+            };
+            traces.clone().fold(0.0f64, |worst, t| {
+                worst.max(planar.error(t, cubic * step.powi(3), &sliver))
+            })
+        };
+        let limit = tolerance / SAFETY;
+        let start = || {
+            let variation = traces
+                .clone()
+                .fold(0.0f64, |v, t| v.max(planar_variation(*t, j_min, j_max)));
+            span / step_for_cubic(limit / (cubic * variation))
+        };
+        least_count(least, limit, start, bound)
     }
 
     /// The loop projected from P onto the plane that separates P from the
@@ -267,10 +297,10 @@ impl CylinderLight {
     }
 }
 
-/// `x > limit`, or x is NaN.
-fn nan_or_above(x: f64, limit: f64) -> bool {
-    x.is_nan() || x > limit
-}
+/// `r R Δ³ / ARC_OFFSET_DIVISOR` bounds the running integral of a fan
+/// polyline's area offset (`CylinderLight::arc_segments`); measured
+/// ‖Δ₁‖∞ / (r R Δ³) tends to 1/20.3 from below as m grows.
+const ARC_OFFSET_DIVISOR: f64 = 20.0;
 
 /// One end circle as the loop passes it.
 struct Rim {
@@ -305,6 +335,49 @@ fn fan_radius(r: f64, step: f64, m: u32) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn arc_offset_meets_its_bound() {
+        // The running integral of (ρ² − r²)/2 per unit azimuth along the
+        // polyline, side by side by the trapezoidal rule, ρ(φ) where the
+        // ray at azimuth φ meets the side's chord.
+        let r = 0.3;
+        let mut worst: f64 = 0.0;
+        for &m in &[2u32, 3, 4, 8, 32, 200] {
+            for &span in &[0.5, 2.0, 5.0] {
+                let step = span / m as f64;
+                let big_r = fan_radius(r, step, m);
+                let radius = |i: u32| if i == 0 || i == m { r } else { big_r };
+                let samples = 400;
+                let (mut run, mut largest) = (0.0f64, 0.0f64);
+                for i in 0..m {
+                    let a = DVec3::new(radius(i), 0.0, 0.0);
+                    let b = DVec3::new(radius(i + 1) * step.cos(), radius(i + 1) * step.sin(), 0.0);
+                    let d = b - a;
+                    let offset = |j: u32| {
+                        let phi = step * j as f64 / samples as f64;
+                        let (s, c) = phi.sin_cos();
+                        let t = (a.x * d.y - a.y * d.x) / (c * d.y - s * d.x);
+                        0.5 * (t * t - r * r)
+                    };
+                    for j in 0..samples {
+                        run += 0.5 * step / samples as f64 * (offset(j) + offset(j + 1));
+                        largest = largest.max(run.abs());
+                    }
+                }
+                let bound = r * big_r * step.powi(3) / ARC_OFFSET_DIVISOR;
+                assert!(
+                    run.abs() < 1e-2 * bound,
+                    "m {m}, span {span}: total {run:e}"
+                );
+                let ratio = largest / bound;
+                assert!(ratio <= 1.0, "m {m}, span {span}: {ratio}");
+                worst = worst.max(ratio);
+            }
+        }
+        println!("arcs: measured offset / bound at most {worst:.3}");
+        assert!(worst > 0.95, "bound looser than derived: {worst}");
+    }
 
     #[test]
     fn fan_has_the_sectors_area() {

@@ -3,16 +3,19 @@
 //! approximation).
 //!
 //! The K-gon's circumradius is `R = r sqrt((2π/K) / sin(2π/K))`, so its
-//! area is πr²: the first-order error term, the integrand times the signed
-//! area between polygon and circle, cancels (an inscribed polygon would lose
-//! ~(2π/K)²/6 of the area). What is left is bounded by the annulus
-//! `R cos(π/K) ≤ ρ ≤ R` that holds the difference (`Circle::segments`).
+//! area is πr²: the error's second-order term, the integrand's mean times
+//! the signed area between polygon and circle, cancels (an inscribed
+//! polygon would lose ~(2π/K)²/6 of the area). What is left is of third
+//! order in π/K, bounded in `bound.rs` and `Circle::segments`.
 
 use std::f64::consts::{PI, TAU};
 
 use glam::DVec3;
 
-use super::bound::{distance_to_ball, segments_for_angle, strip_coefficient, Demand};
+use super::bound::{
+    diffuse_trace, least_count, planar_variation, specular_trace, step_for_cubic, AngleRange,
+    Demand, PlanarBound, Sliver, SAFETY,
+};
 use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
 use super::{check_positive, check_unit, check_vector, ring, Outline};
 use crate::error::Result;
@@ -117,36 +120,70 @@ impl Circle {
         Some(Outline::single(self.normal, vertices))
     }
 
-    /// The least K whose annulus bound meets `tolerance`.
+    /// The least K meeting `tolerance` at `point` (`bound.rs`).
     ///
-    /// The polygon and the circle differ only inside the annulus
-    /// `R cos(π/K) ≤ s ≤ R`, and for K ≥ [`MIN_ADAPTIVE_SEGMENTS`] that
-    /// lies within radii `[r cos(π/8), R₈]`, at distance ≥ `d = sqrt(h² +
-    /// q²)` from P (height h, q the radial gap from P's foot to those
-    /// radii). Swept by the circles of radius s, whose projections are
-    /// convex curves no longer than `2πR₈/d`, it is at most
-    /// `R₈ (1 − cos(π/K)) / d` wide in angle (a planar step δ subtends at
-    /// most δ/d), so the error is at most that width times G
-    /// (`bound::strip_coefficient`), the lobes' distances taken to the
-    /// ball of radius R₈ around the centre.
+    /// On the circle C (arc length `s = r φ`) the equal-area K-gon's side
+    /// at azimuth x ∈ [−ε, ε] from its middle, ε = π/K, lies at radius
+    /// `ρ = R cos ε / cos x`; its offset in area per unit length,
+    /// `δ = (ρ² − r²) / 2r ≈ R cos ε (x² − ε²/3) / 2`, has exactly zero mean
+    /// over the side (the area is matched), and its running integral peaks
+    /// at `x = ε/√3`:
+    ///
+    /// ```text
+    ///   ‖Δ₁‖∞ ≤ r R₈ ε³ (1 + ε/2) / (9√3)
+    /// ```
+    ///
+    /// (R₈ ≥ R the circumradius at K = [`MIN_ADAPTIVE_SEGMENTS`]; the factor
+    /// covers the departure from the parabola, measured in
+    /// `offset_meets_its_bound`). The solid angle per unit area is
+    /// `J = h / d³`, between `h / d_max³` and `h / d_min³` over the annulus
+    /// `r cos(π/8) ≤ ρ ≤ R₈` that holds every K ≥ 8 polygon, and unimodal
+    /// along C; seen from P, C is a conic, so N·u and E_r·u have at most two
+    /// maxima along it, their ranges taken over the ball of radius R₈.
     fn segments(&self, point: &ShadingPoint, h: f64, demand: Demand, tolerance: f64) -> u32 {
         let p = point.position();
         let r = self.radius;
         let outer = r * equal_area_scale(MIN_ADAPTIVE_SEGMENTS);
         let inner = r * (PI / MIN_ADAPTIVE_SEGMENTS as f64).cos();
         let radial = ((p - self.center) - h * self.normal).length();
-        let q = (inner - radial).max(radial - outer).max(0.0);
-        let d = h.hypot(q);
-        let g = strip_coefficient(
-            TAU * outer / d,
-            distance_to_ball(point.normal(), p, self.center, outer),
-            distance_to_ball(point.mirror(), p, self.center, outer),
-            false,
-            demand,
-        );
-        // g · R₈ (1 − cos x) / d ≤ tolerance, x = π/K.
-        let q = tolerance * d / (g * outer);
-        segments_for_angle(2.0 * (0.5 * q).sqrt().min(1.0).asin())
+        let gap = (inner - radial).max(radial - outer).max(0.0);
+        // Plain square roots: hypot's overflow care costs and is not needed here.
+        let d_min = (h * h + gap * gap).sqrt();
+        let d_max = (h * h + (radial + outer) * (radial + outer)).sqrt();
+        let (j_min, j_max) = (h / d_max.powi(3), h / d_min.powi(3));
+        let normal = AngleRange::to_ball(point.normal(), p, self.center, outer);
+        let diffuse = diffuse_trace(normal, 2.0);
+        let specular = demand.specular.then(|| {
+            let mirror = AngleRange::to_ball(point.mirror(), p, self.center, outer);
+            specular_trace(normal, mirror, demand.exponent, 2.0)
+        });
+        let traces = [Some(diffuse), specular];
+        let traces = traces.iter().flatten();
+        let cubic = r * outer / (9.0 * 3f64.sqrt());
+        let planar = PlanarBound {
+            j_min,
+            j_max,
+            d_min,
+        };
+        let bound = |k: u32| {
+            let e = PI / k as f64;
+            let sliver = Sliver {
+                offset: outer * e * e / 3.0 * (1.0 + e),
+                length: TAU * outer,
+                curvature: 1.0 / r,
+            };
+            traces.clone().fold(0.0f64, |worst, t| {
+                worst.max(planar.error(t, cubic * e.powi(3) * (1.0 + 0.5 * e), &sliver))
+            })
+        };
+        let limit = tolerance / SAFETY;
+        let start = || {
+            let variation = traces
+                .clone()
+                .fold(0.0f64, |v, t| v.max(planar_variation(*t, j_min, j_max)));
+            PI / step_for_cubic(limit / (cubic * variation))
+        };
+        least_count(MIN_ADAPTIVE_SEGMENTS, limit, start, bound)
     }
 }
 
@@ -159,6 +196,39 @@ pub(crate) fn equal_area_scale(k: u32) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn offset_meets_its_bound() {
+        // The running integral of the area offset (ρ² − r²)/2 per unit
+        // azimuth over one side, by the trapezoidal rule: its half range
+        // against r R ε³ (1 + ε/2) / (9√3) (the side's total is zero).
+        let mut worst: f64 = 0.0;
+        let r = 0.7;
+        for &k in &[8u32, 12, 16, 64, 256] {
+            let eps = PI / k as f64;
+            let big_r = r * equal_area_scale(k);
+            let m = 20_000;
+            let h = 2.0 * eps / m as f64;
+            let offset = |i: usize| {
+                let x = -eps + 2.0 * eps * i as f64 / m as f64;
+                let rho = big_r * eps.cos() / x.cos();
+                0.5 * (rho * rho - r * r)
+            };
+            let (mut run, mut lo, mut hi) = (0.0f64, 0.0f64, 0.0f64);
+            for i in 0..m {
+                run += 0.5 * h * (offset(i) + offset(i + 1));
+                lo = lo.min(run);
+                hi = hi.max(run);
+            }
+            assert!(run.abs() < 1e-6 * hi, "K {k}: side total {run:e}");
+            let bound = r * big_r * eps.powi(3) * (1.0 + 0.5 * eps) / (9.0 * 3f64.sqrt());
+            let ratio = 0.5 * (hi - lo) / bound;
+            assert!(ratio <= 1.0, "K {k}: {ratio}");
+            worst = worst.max(ratio);
+        }
+        println!("disk: measured offset / bound at most {worst:.3}");
+        assert!(worst > 0.9, "bound looser than derived: {worst}");
+    }
 
     #[test]
     fn polygon_has_the_disks_area() {

@@ -11,14 +11,16 @@
 //! normal N with the polygon wholly above the horizon
 //! `D = (1/π) N·∫u dω = (N·a) sin²γ` exactly — the form factor of a sphere,
 //! `(r/d)² cos θ`. An inscribed polygon (β = γ) would instead lose
-//! ~(2π/K)²/6 of it. S and the clipped D keep an error, bounded by the
-//! strip `α ≤ ψ ≤ β` between the polygon's in- and circumradius (`bound.rs`).
+//! ~(2π/K)²/6 of it. S and the clipped D keep an error of third order in
+//! π/K, bounded in `bound.rs` and `Cap::segments`.
 
-use std::f64::consts::PI;
+use std::f64::consts::{PI, TAU};
 
 use glam::DVec3;
 
-use super::bound::{segments_for_sin2_over_cos, strip_coefficient, Demand};
+use super::bound::{
+    diffuse_trace, least_count, specular_trace, step_for_cubic, AngleRange, Demand, Sliver, SAFETY,
+};
 use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
 use super::{check_positive, check_vector, ring, Outline};
 use crate::error::Result;
@@ -124,40 +126,84 @@ impl Cap {
         self.sin.atan2(self.cos)
     }
 
-    /// The least K meeting `tolerance` at `point`.
+    /// The least K meeting `tolerance` at `point` (`bound.rs`).
     ///
-    /// The K-gon lies between its inradius α and circumradius β, and
-    /// `α ≥ α₀`, `β ≤ β₀` with `tan α₀ = tan γ cos(π/K)` (inscribed) and
-    /// `tan β₀ = tan γ / cos(π/K)` (circumscribed), so the strip width is
-    /// `w ≤ β₀ − α₀ = atan(sin γ cos γ sin²(π/K) / cos(π/K))`. The error
-    /// is at most `w·G` (`bound.rs`), with G taken at K =
-    /// [`MIN_ADAPTIVE_SEGMENTS`], where the strip is widest: D's term is
-    /// zero when the strip is wholly above the horizon (D exact there), and
-    /// so is S's at n = 1 with the strip wholly in E_r's hemisphere.
+    /// On the cap's circle C (arc length `s = sin γ · φ`) the matched
+    /// K-gon's side at azimuth x ∈ [−ε, ε] from its middle, ε = π/K, lies
+    /// at polar angle ψ with `tan ψ = tan α / cos x`, α the inradius; its
+    /// offset from C in solid angle per unit length,
+    /// `δ = (cos γ − cos ψ) / sin γ ≈ sin α cos α (x² − ε²/3) / 2`, has zero
+    /// mean over the side to leading order (the moment is matched), and
+    /// its running integral peaks at `x = ε/√3`:
+    ///
+    /// ```text
+    ///   ‖Δ₁‖∞ ≤ sin²γ cos α₀ ε³ (1 + ε/2) / (9√3)
+    /// ```
+    ///
+    /// with α₀ ≤ α the inradius at K = [`MIN_ADAPTIVE_SEGMENTS`]. The
+    /// factor 1 + ε/2 covers the departure from the parabola (measured
+    /// ≤ 3% at K = 8, O(ε²)) and the solid angle X the moment matching
+    /// leaves in excess (an offset of δ's mean, O(ε⁴)), which adds at most
+    /// X·TV/4: f less its multiple of a·u (constant on C, integrated
+    /// exactly) oscillates by at most TV/2. Measured, X/4 ≤ 0.11 ‖Δ₁‖∞ at
+    /// K = 8, falling as 1/K; `offset_meets_its_bound` re-measures both.
+    ///
+    /// The traces' ranges are taken over the strip between the K = 8
+    /// polygon's in- and circumradius, where every K ≥ 8 polygon lies; e·u
+    /// has one maximum along a circle. D is exact when the strip lies
+    /// wholly above the horizon; otherwise its error is also that of
+    /// `max(0, −N·u)` (the two differ by N·u, integrated exactly), so the
+    /// smaller trace counts. S at n = 1 inside both hemispheres is exact.
     fn segments(&self, point: &ShadingPoint, demand: Demand, tolerance: f64) -> u32 {
-        let gamma = self.angle();
         let c = (PI / MIN_ADAPTIVE_SEGMENTS as f64).cos();
         let tan = self.sin / self.cos;
-        let outer = (tan / c).atan();
-        let inner = (tan * c).atan();
-        let theta_n = angle_between(point.normal(), self.axis);
-        let theta_e = angle_between(point.mirror(), self.axis);
-        let distance_to_strip = |theta: f64| (theta - outer).max(inner - theta).max(0.0);
-        let diffuse_exact = theta_n + outer <= PI / 2.0;
-        // S at n = 1 is D's integral about E_r: exact by the same symmetry.
-        let demand = Demand {
-            specular: demand.specular && !(demand.exponent == 1.0 && theta_e + outer <= PI / 2.0),
-            ..demand
+        let (outer, inner) = ((tan / c).atan(), (tan * c).atan());
+        let normal = AngleRange::of_annulus(angle_between(point.normal(), self.axis), inner, outer);
+        let mirror = AngleRange::of_annulus(angle_between(point.mirror(), self.axis), inner, outer);
+        let above = normal.far <= PI / 2.0;
+        // D: the lit part's trace max(0, N·u) or the unlit part's
+        // max(0, −N·u), whichever is smaller.
+        let diffuse = (!above).then(|| {
+            let lit = diffuse_trace(normal, 1.0);
+            let flipped = AngleRange {
+                near: PI - normal.far,
+                far: PI - normal.near,
+            };
+            let unlit = diffuse_trace(flipped, 1.0);
+            if lit.peak <= unlit.peak {
+                lit
+            } else {
+                unlit
+            }
+        });
+        let n = demand.exponent;
+        let linear = n == 1.0 && above && mirror.far <= PI / 2.0;
+        let specular = (demand.specular && !linear).then(|| specular_trace(normal, mirror, n, 1.0));
+        let traces = [diffuse, specular];
+        let traces = traces.iter().flatten();
+        let (sin, cos_a0) = (self.sin, inner.cos());
+        let cubic = sin * sin * cos_a0 / (9.0 * 3f64.sqrt());
+        let quartic = PI * sin.powi(4) * cos_a0 / 45.0;
+        let bound = |k: u32| {
+            let e = PI / k as f64;
+            let sliver = Sliver {
+                offset: sin * cos_a0 * e * e / 3.0 * (1.0 + e),
+                length: TAU * sin,
+                curvature: self.cos / sin,
+            };
+            traces.clone().fold(0.0f64, |worst, t| {
+                let first = cubic * e.powi(3) * (1.0 + 0.5 * e) * t.variation();
+                let excess = quartic * e.powi(4) * (1.0 + e) * t.peak;
+                let second = sliver.second_order(t.slope, t.rise, t.jumps);
+                worst.max(first + excess + second)
+            })
         };
-        let g = strip_coefficient(
-            std::f64::consts::TAU * outer.sin(),
-            distance_to_strip(theta_n),
-            distance_to_strip(theta_e),
-            diffuse_exact,
-            demand,
-        );
-        debug_assert!(gamma < PI / 2.0);
-        segments_for_sin2_over_cos(tolerance.tan() / (g * self.sin * self.cos))
+        let limit = tolerance / SAFETY;
+        let start = || {
+            let variation = traces.clone().fold(0.0f64, |v, t| v.max(t.variation()));
+            PI / step_for_cubic(limit / (cubic * variation))
+        };
+        least_count(MIN_ADAPTIVE_SEGMENTS, limit, start, bound)
     }
 
     /// The moment-matched K-gon, on the plane through the centre
@@ -197,26 +243,65 @@ fn axial_moment(beta: f64, k: u32) -> f64 {
 }
 
 /// The circumradius β of the K-gon whose first axial moment equals the
-/// cap's, `π sin²γ`, by the Illinois variant of false position on
-/// `[γ, β₀]` (β₀ circumscribed): the moment grows with β, the inscribed
-/// polygon has less, the circumscribed one more.
+/// cap's, `π sin²γ`: secant steps from the planar limit (the equal-area
+/// K-gon, `tan β = tan γ sqrt(x / sin x)`, x = 2π/K), the first one with
+/// the cap's own slope `dM/dβ ≈ 2π sin β cos β`; they converge in a few
+/// steps (`matched_polygon_has_the_caps_moment` counts them). Should they
+/// leave the bracket `[γ, β₀]` (β₀ circumscribed: the moment grows with β,
+/// the inscribed polygon has less, the circumscribed one more) or stall,
+/// the Illinois variant of false position on the bracket finishes.
 pub(crate) fn matched_circumradius(gamma: f64, k: u32) -> f64 {
+    matched_circumradius_counted(gamma, k).0
+}
+
+/// [`matched_circumradius`] and the number of moment evaluations it took.
+fn matched_circumradius_counted(gamma: f64, k: u32) -> (f64, u32) {
     let target = PI * gamma.sin().powi(2);
     let f = |beta: f64| axial_moment(beta, k) - target;
-    let (mut lo, mut hi) = (gamma, (gamma.tan() / (PI / k as f64).cos()).atan());
+    let (lo, hi) = (gamma, (gamma.tan() / (PI / k as f64).cos()).atan());
+    let x = TAU / k as f64;
+    let mut b0 = (gamma.tan() * (x / x.sin()).sqrt()).atan().clamp(lo, hi);
+    let mut f0 = f(b0);
+    let mut b1 = b0 - f0 / (TAU * b0.sin() * b0.cos());
+    let mut evaluations = 1;
+    for _ in 0..SECANT_STEPS {
+        if !(lo..=hi).contains(&b1) {
+            break;
+        }
+        let f1 = f(b1);
+        evaluations += 1;
+        // At the moment's rounding level, or at β's.
+        if f1.abs() <= 4.0 * f64::EPSILON * target || (b1 - b0).abs() <= 4.0 * f64::EPSILON * b1 {
+            return (b1, evaluations);
+        }
+        let next = b1 - f1 * (b1 - b0) / (f1 - f0);
+        (b0, f0, b1) = (b1, f1, next);
+    }
+    let (beta, more) = illinois(&f, lo, hi);
+    (beta, evaluations + more)
+}
+
+/// Secant steps before [`matched_circumradius`] falls back to the
+/// bracketing method: from the planar guess, 3–5 reach full precision.
+const SECANT_STEPS: u32 = 8;
+
+/// The root of the increasing `f` on `[lo, hi]` by the Illinois variant
+/// of false position, and the number of evaluations.
+fn illinois(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, u32) {
+    let (mut lo, mut hi) = (lo, hi);
     let (mut f_lo, mut f_hi) = (f(lo), f(hi));
     if f_lo >= 0.0 {
-        return lo;
+        return (lo, 2);
     }
     if f_hi <= 0.0 {
-        return hi;
+        return (hi, 2);
     }
     let mut side = 0;
-    for _ in 0..100 {
+    for evaluations in 3..103 {
         let mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
         let f_mid = f(mid);
         if f_mid == 0.0 || hi - lo <= 4.0 * f64::EPSILON * hi {
-            return mid;
+            return (mid, evaluations);
         }
         if (f_mid < 0.0) == (f_lo < 0.0) {
             lo = mid;
@@ -234,7 +319,7 @@ pub(crate) fn matched_circumradius(gamma: f64, k: u32) -> f64 {
             side = 1;
         }
     }
-    0.5 * (lo + hi)
+    (0.5 * (lo + hi), 103)
 }
 
 #[cfg(test)]
@@ -243,15 +328,66 @@ mod tests {
 
     #[test]
     fn matched_polygon_has_the_caps_moment() {
+        let mut most = 0;
         for &gamma in &[1e-4, 0.01, 0.3, 1.0, 1.5, 1.57] {
-            for &k in &[3, 8, 64, 1000] {
-                let beta = matched_circumradius(gamma, k);
+            for &k in &[3, 8, 9, 13, 64, 1000] {
+                let (beta, evaluations) = matched_circumradius_counted(gamma, k);
+                most = most.max(evaluations);
                 let inradius = (beta.tan() * (PI / k as f64).cos()).atan();
                 assert!(inradius < gamma && gamma < beta, "γ {gamma}, K {k}");
                 let relative = axial_moment(beta, k) / (PI * gamma.sin().powi(2)) - 1.0;
                 assert!(relative.abs() < 1e-12, "γ {gamma}, K {k}: {relative:e}");
             }
         }
+        println!("matched circumradius: at most {most} moment evaluations");
+        assert!(most <= 8, "the secant steps stall: {most} evaluations");
+    }
+
+    /// `‖Δ₁‖∞ + X/4` of the matched K-gon, measured by the trapezoidal
+    /// rule over one side (the offset in solid angle per unit azimuth,
+    /// `cos γ − cos ψ`), against the bound of `Cap::segments`.
+    fn measured_offset(gamma: f64, k: u32) -> f64 {
+        let eps = PI / k as f64;
+        let beta = matched_circumradius(gamma, k);
+        let tan_alpha = beta.tan() * eps.cos();
+        let m = 20_000;
+        let offset = |i: usize| {
+            let x = -eps + 2.0 * eps * i as f64 / m as f64;
+            gamma.cos() - (tan_alpha / x.cos()).atan().cos()
+        };
+        let h = 2.0 * eps / m as f64;
+        let mut running = vec![0.0];
+        for i in 0..m {
+            let last = running[running.len() - 1];
+            running.push(last + 0.5 * h * (offset(i) + offset(i + 1)));
+        }
+        let side = running[m];
+        // Less the mean drift, the running integral is periodic; its
+        // half range is what the bound needs.
+        let drift = |i: usize| running[i] - side * i as f64 / m as f64;
+        let (lo, hi) = (0..=m)
+            .map(drift)
+            .fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        0.5 * (hi - lo) + 0.25 * k as f64 * side.abs()
+    }
+
+    #[test]
+    fn offset_meets_its_bound() {
+        let mut worst: f64 = 0.0;
+        for &gamma in &[0.01f64, 0.3, 1.0, 1.4, 1.55] {
+            let c = (PI / MIN_ADAPTIVE_SEGMENTS as f64).cos();
+            let alpha0 = (gamma.tan() * c).atan();
+            for &k in &[8, 12, 16, 64, 256] {
+                let eps = PI / k as f64;
+                let leading =
+                    gamma.sin().powi(2) * alpha0.cos() * eps.powi(3) / (9.0 * 3f64.sqrt());
+                let ratio = measured_offset(gamma, k) / (leading * (1.0 + 0.5 * eps));
+                assert!(ratio <= 1.0, "γ {gamma}, K {k}: {ratio}");
+                worst = worst.max(ratio);
+            }
+        }
+        println!("sphere: measured offset / bound at most {worst:.3}");
+        assert!(worst > 0.9, "bound looser than derived: {worst}");
     }
 
     #[test]
