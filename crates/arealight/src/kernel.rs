@@ -123,15 +123,78 @@ impl Kernel {
     /// optimised) once, in this crate.
     fn shade_region(&self, region: &Region, point: &ShadingPoint) -> Shading {
         match &self.evaluator {
-            Evaluator::Chebyshev(tables) => self.shade_chebyshev(tables, region, point),
-            Evaluator::Exact { n } => shade_analytic(region, point, &mut 0, |lobe, w| {
-                exact::specular_sum(lobe, w, *n)
-            }),
             Evaluator::Points { count } => points::shade(region, point, self.exponent, *count),
             Evaluator::MonteCarlo { samples, seed } => {
                 montecarlo::shade(region, point, self.exponent, *samples, *seed)
             }
+            _ => self.shade_analytic_contours(Contours::Region(region), point),
         }
+    }
+
+    /// D and S over one contour the crate built itself (a shape light's
+    /// outline for one point: simple, counter-clockwise about the unit
+    /// `normal`), without making a [`Region`] of it: the closed-form
+    /// evaluators read the vertices where they are, so a caller reusing
+    /// its buffer shades with no allocation. The sampling baselines
+    /// triangulate a region made of it.
+    pub(crate) fn shade_contour(
+        &self,
+        normal: glam::DVec3,
+        vertices: &[glam::DVec3],
+        point: &ShadingPoint,
+    ) -> Shading {
+        match &self.evaluator {
+            Evaluator::Points { .. } | Evaluator::MonteCarlo { .. } => self.shade_region(
+                &Region::from_trusted(normal, vec![vertices.to_vec()]),
+                point,
+            ),
+            _ => self.shade_analytic_contours(Contours::Single { normal, vertices }, point),
+        }
+    }
+
+    /// The closed-form evaluators (Chebyshev, exact) over contours.
+    fn shade_analytic_contours(&self, contours: Contours<'_>, point: &ShadingPoint) -> Shading {
+        match &self.evaluator {
+            Evaluator::Chebyshev(tables) => self.shade_chebyshev(tables, contours, point),
+            Evaluator::Exact { n } => shade_analytic(contours, point, &mut 0, |lobe, w| {
+                exact::specular_sum(lobe, w, *n)
+            }),
+            Evaluator::Points { .. } | Evaluator::MonteCarlo { .. } => {
+                unreachable!("sampling evaluators take a region")
+            }
+        }
+    }
+}
+
+/// What the closed-form evaluators integrate: a region's contours, or one
+/// trusted contour with its front normal.
+#[derive(Clone, Copy)]
+enum Contours<'a> {
+    Region(&'a Region),
+    Single {
+        normal: glam::DVec3,
+        vertices: &'a [glam::DVec3],
+    },
+}
+
+impl<'a> Contours<'a> {
+    /// Signed distance of `point` from the contours' plane, positive in
+    /// front.
+    #[inline]
+    fn signed_distance(self, point: glam::DVec3) -> f64 {
+        match self {
+            Contours::Region(region) => region.signed_distance(point),
+            Contours::Single { normal, vertices } => (point - vertices[0]).dot(normal),
+        }
+    }
+
+    #[inline]
+    fn iter(self) -> impl Iterator<Item = &'a [glam::DVec3]> {
+        let (region, single) = match self {
+            Contours::Region(region) => (Some(region), None),
+            Contours::Single { vertices, .. } => (None, Some(vertices)),
+        };
+        region.into_iter().flat_map(Region::contours).chain(single)
     }
 }
 
@@ -150,7 +213,7 @@ impl Kernel {
     fn shade_chebyshev(
         &self,
         tables: &PhongTables,
-        region: &Region,
+        region: Contours<'_>,
         point: &ShadingPoint,
     ) -> Shading {
         let base = tables.base();
@@ -172,7 +235,7 @@ impl Kernel {
     fn shade_chebyshev_refined(
         &self,
         tables: &PhongTables,
-        region: &Region,
+        region: Contours<'_>,
         point: &ShadingPoint,
         first: Shading,
     ) -> Shading {
@@ -227,7 +290,7 @@ impl fmt::Display for Kernel {
 
 /// Edges of the region, clipped to both hemispheres, that enter the
 /// table's cone around E_r.
-fn count_in_cone(table: &PhongTable, region: &Region, point: &ShadingPoint) -> usize {
+fn count_in_cone(table: &PhongTable, region: Contours<'_>, point: &ShadingPoint) -> usize {
     let mut count = 0;
     shade_analytic(region, point, &mut 0, |lobe, w| {
         count += edges_in_cone(table, lobe, w);
@@ -241,7 +304,7 @@ fn count_in_cone(table: &PhongTable, region: &Region, point: &ShadingPoint) -> u
 /// contour's unclamped S term from its polygon clipped to both hemispheres;
 /// `clipped_edges` is increased by the number of edges those polygons had.
 fn shade_analytic(
-    region: &Region,
+    region: Contours<'_>,
     point: &ShadingPoint,
     clipped_edges: &mut usize,
     mut specular: impl FnMut(&SphericalPolygon, glam::DVec3) -> f64,
@@ -257,7 +320,7 @@ fn shade_analytic(
     // on the hot path.
     let mut lit = SphericalPolygon::default();
     let (mut diffuse, mut s) = (0.0, 0.0);
-    for contour in region.contours() {
+    for contour in region.iter() {
         // Ω⁺: the contour seen from P (eq. 14), clipped to N's hemisphere.
         lit.set_projected_clipped(contour, p, normal);
         if lit.is_empty() {
@@ -292,13 +355,27 @@ pub fn diffuse(light: &(impl AsRef<Region> + ?Sized), point: &ShadingPoint) -> f
 
 /// [`diffuse`] for a region, compiled once in this crate.
 fn diffuse_region(region: &Region, point: &ShadingPoint) -> f64 {
+    diffuse_contours(Contours::Region(region), point)
+}
+
+/// [`diffuse`] over one trusted contour with its front normal (see
+/// [`Kernel::shade_contour`]).
+pub(crate) fn diffuse_contour(
+    normal: glam::DVec3,
+    vertices: &[glam::DVec3],
+    point: &ShadingPoint,
+) -> f64 {
+    diffuse_contours(Contours::Single { normal, vertices }, point)
+}
+
+fn diffuse_contours(region: Contours<'_>, point: &ShadingPoint) -> f64 {
     let p = point.position();
     if region.signed_distance(p) <= 0.0 {
         return 0.0;
     }
     let mut lit = SphericalPolygon::default();
     let mut sum = 0.0;
-    for contour in region.contours() {
+    for contour in region.iter() {
         lit.set_projected_clipped(contour, p, point.normal());
         sum += lambert_sum(&lit, point.normal());
     }

@@ -106,13 +106,27 @@ impl CylinderLight {
     /// The outline seen from `point`; `None` inside, or with only an
     /// unseen or absent cap in view.
     pub(crate) fn outline(&self, point: &ShadingPoint, demand: Demand) -> Option<Outline> {
+        let mut vertices = Vec::new();
+        let normal = self.outline_into(point, demand, &mut vertices)?;
+        Some(Outline::single(normal, vertices))
+    }
+
+    /// [`Self::outline`] written into `vertices` (cleared first), its
+    /// plane's front normal returned: no allocation once `vertices` has the
+    /// capacity.
+    pub(crate) fn outline_into(
+        &self,
+        point: &ShadingPoint,
+        demand: Demand,
+        vertices: &mut Vec<DVec3>,
+    ) -> Option<DVec3> {
         let p = point.position();
         let z = (p - self.p0).dot(self.axis);
         let radial = (p - self.p0) - z * self.axis;
         let rho = radial.length();
         let r = self.radius;
         if rho <= r {
-            return self.cap_outline(point, demand, z);
+            return self.cap_outline(point, demand, z, vertices);
         }
         let e1 = radial / rho;
         let e2 = self.axis.cross(e1);
@@ -134,7 +148,7 @@ impl CylinderLight {
         ];
         // Right line up, top arc from +φ_t leftwards, left line down,
         // bottom arc from −φ_t rightwards: counter-clockwise seen from P.
-        let mut vertices = Vec::new();
+        vertices.clear();
         for (index, rim) in rims.iter().enumerate() {
             let near_span = 2.0 * phi_t;
             let span = if rim.far { TAU - near_span } else { near_span };
@@ -165,7 +179,13 @@ impl CylinderLight {
 
     /// Only a cap can be seen (ρ ≤ r): the cap beyond which P lies, if
     /// the cylinder has caps.
-    fn cap_outline(&self, point: &ShadingPoint, demand: Demand, z: f64) -> Option<Outline> {
+    fn cap_outline(
+        &self,
+        point: &ShadingPoint,
+        demand: Demand,
+        z: f64,
+        vertices: &mut Vec<DVec3>,
+    ) -> Option<DVec3> {
         if !self.caps {
             return None;
         }
@@ -176,7 +196,7 @@ impl CylinderLight {
         } else {
             return None;
         };
-        circle.outline(point, demand, self.resolution)
+        circle.outline_into(point, demand, self.resolution, vertices)
     }
 
     /// The polyline count for one arc meeting `tolerance` (`bound.rs`).
@@ -257,7 +277,7 @@ impl CylinderLight {
     /// the loop lies in the plane's back half-space, at least that far
     /// along its normal from P, so the central projection moves it towards P
     /// and keeps it finite.
-    fn project(&self, p: DVec3, z: f64, rho: f64, e1: DVec3, vertices: Vec<DVec3>) -> Outline {
+    fn project(&self, p: DVec3, z: f64, rho: f64, e1: DVec3, vertices: &mut [DVec3]) -> DVec3 {
         let candidates = [
             (e1, rho - self.radius),
             (self.axis, z - self.length),
@@ -273,27 +293,23 @@ impl CylinderLight {
             .iter()
             .map(|&x| (p - x).dot(m))
             .fold(f64::INFINITY, f64::min);
-        let vertices = if depth > 0.0 {
-            vertices
-                .iter()
-                .map(|&x| p + (x - p) * (depth / (p - x).dot(m)))
-                .collect()
+        if depth > 0.0 {
+            for x in vertices.iter_mut() {
+                *x = p + (*x - p) * (depth / (p - *x).dot(m));
+            }
         } else {
             // P within the arcs' outward bulge (≲ rΔ²/12 of the surface):
             // no plane through the loop's vertices separates them from P.
             // Fall back to the true circle's points, radially pulled in.
             let depth = (rho - self.radius).max(f64::MIN_POSITIVE);
-            vertices
-                .iter()
-                .map(|&x| {
-                    let along = self.p0 + (x - self.p0).dot(self.axis) * self.axis;
-                    let radial = x - along;
-                    let on = along + radial * (self.radius / radial.length());
-                    p + (on - p) * (depth / (p - on).dot(m).max(depth))
-                })
-                .collect()
-        };
-        Outline::single(m, vertices)
+            for x in vertices.iter_mut() {
+                let along = self.p0 + (*x - self.p0).dot(self.axis) * self.axis;
+                let radial = *x - along;
+                let on = along + radial * (self.radius / radial.length());
+                *x = p + (on - p) * (depth / (p - on).dot(m).max(depth));
+            }
+        }
+        m
     }
 }
 

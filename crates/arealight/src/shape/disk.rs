@@ -64,7 +64,21 @@ impl DiskLight {
 
     /// The disk's polygon for `point`; `None` behind or on its plane.
     pub(crate) fn outline(&self, point: &ShadingPoint, demand: Demand) -> Option<Outline> {
-        self.circle.outline(point, demand, self.resolution)
+        let mut vertices = Vec::new();
+        let normal = self.outline_into(point, demand, &mut vertices)?;
+        Some(Outline::single(normal, vertices))
+    }
+
+    /// [`Self::outline`] written into `vertices` (cleared first), its front
+    /// normal returned: no allocation once `vertices` has the capacity.
+    pub(crate) fn outline_into(
+        &self,
+        point: &ShadingPoint,
+        demand: Demand,
+        vertices: &mut Vec<DVec3>,
+    ) -> Option<DVec3> {
+        self.circle
+            .outline_into(point, demand, self.resolution, vertices)
     }
 }
 
@@ -97,13 +111,15 @@ impl Circle {
     }
 
     /// The equal-area K-gon seen from `point`, counter-clockwise about the
-    /// normal; `None` when P is behind or on the plane.
-    pub fn outline(
+    /// normal, into `vertices` (cleared first); returns the normal, or
+    /// `None` when P is behind or on the plane.
+    pub fn outline_into(
         &self,
         point: &ShadingPoint,
         demand: Demand,
         resolution: Resolution,
-    ) -> Option<Outline> {
+        vertices: &mut Vec<DVec3>,
+    ) -> Option<DVec3> {
         let h = (point.position() - self.center).dot(self.normal);
         if h <= 0.0 {
             return None;
@@ -114,10 +130,11 @@ impl Circle {
         };
         let big_r = self.radius * equal_area_scale(k);
         let step = TAU / k as f64;
-        let vertices = ring(0.0, step, k)
-            .map(|(c, s)| self.center + big_r * (c * self.e1 + s * self.e2))
-            .collect();
-        Some(Outline::single(self.normal, vertices))
+        vertices.clear();
+        vertices.extend(
+            ring(0.0, step, k).map(|(c, s)| self.center + big_r * (c * self.e1 + s * self.e2)),
+        );
+        Some(self.normal)
     }
 
     /// The least K meeting `tolerance` at `point` (`bound.rs`).

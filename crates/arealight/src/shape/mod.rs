@@ -29,6 +29,8 @@ mod polyhedron;
 mod resolution;
 mod sphere;
 
+use std::cell::RefCell;
+
 use glam::DVec3;
 
 use crate::error::{Error, Result};
@@ -95,9 +97,24 @@ impl ShapeLight {
             exponent: kernel.exponent(),
             specular: true,
         };
-        match self.outline(point, demand) {
-            Some(outline) => shade_outline(kernel, outline, point),
+        let shade = |outline: Option<DVec3>, vertices: &[DVec3]| match outline {
+            Some(normal) => kernel.shade_contour(normal, vertices, point),
             None => Shading::default(),
+        };
+        match self {
+            ShapeLight::Polyhedron(_) => match self.outline(point, demand) {
+                Some(outline) => shade_outline(kernel, outline, point),
+                None => Shading::default(),
+            },
+            ShapeLight::Sphere(sphere) => {
+                with_outline_scratch(|v| shade(sphere.outline_into(point, demand, v), v))
+            }
+            ShapeLight::Disk(disk) => {
+                with_outline_scratch(|v| shade(disk.outline_into(point, demand, v), v))
+            }
+            ShapeLight::Cylinder(tube) => {
+                with_outline_scratch(|v| shade(tube.outline_into(point, demand, v), v))
+            }
         }
     }
 
@@ -108,9 +125,25 @@ impl ShapeLight {
             exponent: 1.0,
             specular: false,
         };
-        self.outline(point, demand).map_or(0.0, |outline| {
-            crate::kernel::diffuse(&outline.region(), point)
-        })
+        let diffuse = |outline: Option<DVec3>, vertices: &[DVec3]| {
+            outline.map_or(0.0, |normal| {
+                crate::kernel::diffuse_contour(normal, vertices, point)
+            })
+        };
+        match self {
+            ShapeLight::Polyhedron(_) => self.outline(point, demand).map_or(0.0, |outline| {
+                crate::kernel::diffuse(&outline.region(), point)
+            }),
+            ShapeLight::Sphere(sphere) => {
+                with_outline_scratch(|v| diffuse(sphere.outline_into(point, demand, v), v))
+            }
+            ShapeLight::Disk(disk) => {
+                with_outline_scratch(|v| diffuse(disk.outline_into(point, demand, v), v))
+            }
+            ShapeLight::Cylinder(tube) => {
+                with_outline_scratch(|v| diffuse(tube.outline_into(point, demand, v), v))
+            }
+        }
     }
 
     /// The region `point` sees the light as, polygonised for D and for S
@@ -147,6 +180,33 @@ impl ShapeLight {
             ShapeLight::Cylinder(tube) => tube.outline(point, demand),
         }
     }
+}
+
+thread_local! {
+    /// Each thread's vertex buffer for the curved shapes' outlines, reused
+    /// from point to point: shading allocates only when an outline
+    /// outgrows every earlier one on the thread.
+    static OUTLINE_SCRATCH: RefCell<Vec<DVec3>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Capacity (vertices) the outline buffer keeps between points; a rare
+/// outline near [`MAX_SEGMENTS`] per curve does not pin ~1 MB per thread.
+const SCRATCH_KEPT: usize = 4096;
+
+/// Runs `f` with this thread's outline buffer (a fresh one if it is in use
+/// further up the stack).
+fn with_outline_scratch<R>(f: impl FnOnce(&mut Vec<DVec3>) -> R) -> R {
+    OUTLINE_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut vertices) => {
+            let out = f(&mut vertices);
+            if vertices.capacity() > SCRATCH_KEPT {
+                vertices.clear();
+                vertices.shrink_to(SCRATCH_KEPT);
+            }
+            out
+        }
+        Err(_) => f(&mut Vec::new()),
+    })
 }
 
 /// D and S over an outline, as a region.

@@ -72,6 +72,19 @@ impl SphereLight {
     /// The cap seen from `point`: `None` when P is inside or on the sphere,
     /// or the cap lies wholly below P's horizon.
     pub(crate) fn outline(&self, point: &ShadingPoint, demand: Demand) -> Option<Outline> {
+        let mut vertices = Vec::new();
+        let normal = self.outline_into(point, demand, &mut vertices)?;
+        Some(Outline::single(normal, vertices))
+    }
+
+    /// [`Self::outline`] written into `vertices` (cleared first), its front
+    /// normal returned: no allocation once `vertices` has the capacity.
+    pub(crate) fn outline_into(
+        &self,
+        point: &ShadingPoint,
+        demand: Demand,
+        vertices: &mut Vec<DVec3>,
+    ) -> Option<DVec3> {
         let cap = Cap::seen_from(self.center, self.radius, point.position())?;
         let normal = point.normal();
         // Wholly below the horizon: N·a ≤ −sin γ.
@@ -82,7 +95,7 @@ impl SphereLight {
             Resolution::Segments(k) => k,
             Resolution::Tolerance(t) => cap.segments(point, demand, t),
         };
-        Some(cap.polygon(k))
+        Some(cap.polygon(k, vertices))
     }
 }
 
@@ -207,8 +220,9 @@ impl Cap {
     }
 
     /// The moment-matched K-gon, on the plane through the centre
-    /// perpendicular to the axis, counter-clockwise seen from P.
-    fn polygon(&self, k: u32) -> Outline {
+    /// perpendicular to the axis, counter-clockwise seen from P, into
+    /// `vertices`; returns its front normal −a.
+    fn polygon(&self, k: u32, vertices: &mut Vec<DVec3>) -> DVec3 {
         let beta = matched_circumradius(self.angle(), k);
         let (e1, e2) = self.axis.any_orthonormal_pair();
         // Counter-clockwise about the front normal −a: e1 × e2 = −a.
@@ -219,11 +233,10 @@ impl Cap {
         };
         let center = self.origin + self.distance * self.axis;
         let rho = self.distance * beta.tan();
-        let step = std::f64::consts::TAU / k as f64;
-        let vertices = ring(0.0, step, k)
-            .map(|(c, s)| center + rho * (c * e1 + s * e2))
-            .collect();
-        Outline::single(-self.axis, vertices)
+        let step = TAU / k as f64;
+        vertices.clear();
+        vertices.extend(ring(0.0, step, k).map(|(c, s)| center + rho * (c * e1 + s * e2)));
+        -self.axis
     }
 }
 
@@ -243,13 +256,14 @@ fn axial_moment(beta: f64, k: u32) -> f64 {
 }
 
 /// The circumradius β of the K-gon whose first axial moment equals the
-/// cap's, `π sin²γ`: secant steps from the planar limit (the equal-area
-/// K-gon, `tan β = tan γ sqrt(x / sin x)`, x = 2π/K), the first one with
-/// the cap's own slope `dM/dβ ≈ 2π sin β cos β`; they converge in a few
-/// steps (`matched_polygon_has_the_caps_moment` counts them). Should they
-/// leave the bracket `[γ, β₀]` (β₀ circumscribed: the moment grows with β,
-/// the inscribed polygon has less, the circumscribed one more) or stall,
-/// the Illinois variant of false position on the bracket finishes.
+/// cap's, `π sin²γ`: Newton steps (with [`axial_moment_and_slope`]) from the
+/// planar limit, the equal-area K-gon `tan β = tan γ sqrt(x / sin x)`,
+/// x = 2π/K, which is within O((γ π/K)²) relative; quadratic convergence
+/// takes 1–3 evaluations (`matched_polygon_has_the_caps_moment` counts
+/// them). Should a step leave the bracket `[γ, β₀]` (β₀ circumscribed:
+/// the moment grows with β, the inscribed polygon has less, the
+/// circumscribed one more) or the steps stall, the Illinois variant of
+/// false position on the bracket finishes.
 pub(crate) fn matched_circumradius(gamma: f64, k: u32) -> f64 {
     matched_circumradius_counted(gamma, k).0
 }
@@ -257,33 +271,58 @@ pub(crate) fn matched_circumradius(gamma: f64, k: u32) -> f64 {
 /// [`matched_circumradius`] and the number of moment evaluations it took.
 fn matched_circumradius_counted(gamma: f64, k: u32) -> (f64, u32) {
     let target = PI * gamma.sin().powi(2);
-    let f = |beta: f64| axial_moment(beta, k) - target;
     let (lo, hi) = (gamma, (gamma.tan() / (PI / k as f64).cos()).atan());
     let x = TAU / k as f64;
-    let mut b0 = (gamma.tan() * (x / x.sin()).sqrt()).atan().clamp(lo, hi);
-    let mut f0 = f(b0);
-    let mut b1 = b0 - f0 / (TAU * b0.sin() * b0.cos());
-    let mut evaluations = 1;
-    for _ in 0..SECANT_STEPS {
-        if !(lo..=hi).contains(&b1) {
+    let mut beta = (gamma.tan() * (x / x.sin()).sqrt()).atan().clamp(lo, hi);
+    for evaluations in 1..=NEWTON_STEPS {
+        let (moment, slope) = axial_moment_and_slope(beta, k);
+        let step = (moment - target) / slope;
+        let next = beta - step;
+        if !(lo..=hi).contains(&next) || !step.is_finite() {
             break;
         }
-        let f1 = f(b1);
-        evaluations += 1;
-        // At the moment's rounding level, or at β's.
-        if f1.abs() <= 4.0 * f64::EPSILON * target || (b1 - b0).abs() <= 4.0 * f64::EPSILON * b1 {
-            return (b1, evaluations);
+        // Quadratic convergence: after a step this small the next one is
+        // below rounding.
+        if step.abs() <= NEWTON_DONE * beta {
+            return (next, evaluations);
         }
-        let next = b1 - f1 * (b1 - b0) / (f1 - f0);
-        (b0, f0, b1) = (b1, f1, next);
+        beta = next;
     }
+    let f = |beta: f64| axial_moment(beta, k) - target;
     let (beta, more) = illinois(&f, lo, hi);
-    (beta, evaluations + more)
+    (beta, NEWTON_STEPS + more)
 }
 
-/// Secant steps before [`matched_circumradius`] falls back to the
-/// bracketing method: from the planar guess, 3–5 reach full precision.
-const SECANT_STEPS: u32 = 8;
+/// Newton steps before [`matched_circumradius`] falls back to bracketing.
+const NEWTON_STEPS: u32 = 8;
+
+/// A relative Newton step below this ends the iteration: the error left
+/// is ~its square (times M''/2M', O(1/β)), ~1e-14 relative, far below any
+/// shape tolerance; the moment test checks 1e-12.
+const NEWTON_DONE: f64 = 1e-7;
+
+/// [`axial_moment`] `M = (K/2) Θ sin α` and its slope `dM/dβ`, sharing
+/// the trigonometry: `Θ = 2 asin(sin β sin x)`,
+/// `sin α = t c / sqrt(1 + t² c²)` with t = tan β, c = cos x, x = π/K.
+fn axial_moment_and_slope(beta: f64, k: u32) -> (f64, f64) {
+    let x = PI / k as f64;
+    let (sb, cb) = beta.sin_cos();
+    let (sx, c) = x.sin_cos();
+    let s = (sb * sx).min(1.0);
+    let theta = 2.0 * s.asin();
+    let d_theta = 2.0 * cb * sx / safe_sqrt(1.0 - s * s);
+    let q = cb * cb + sb * sb * c * c;
+    let root = q.sqrt();
+    let sin_alpha = sb * c / root;
+    // d/dβ of t c / sqrt(1 + t² c²) = c sec²β / (1 + t² c²)^{3/2}
+    // = c cb / q^{3/2}.
+    let d_sin_alpha = c * cb / (q * root);
+    let half_k = 0.5 * k as f64;
+    (
+        half_k * theta * sin_alpha,
+        half_k * (d_theta * sin_alpha + theta * d_sin_alpha),
+    )
+}
 
 /// The root of the increasing `f` on `[lo, hi]` by the Illinois variant
 /// of false position, and the number of evaluations.
