@@ -147,53 +147,54 @@ fn table_build(n: f64) -> Kernel {
 /// around the crossover.
 const CROSSOVER: &[f64] = &[8.0, 12.0, 16.0, 20.0, 24.0, 32.0];
 
-/// Quadrilateral light, exact recurrence, around the crossover.
-#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
-fn crossover_quad_exact(bencher: Bencher, n: f64) {
-    run(bencher, room(), exact(n));
+/// One scene's crossover group: the exact recurrence and the Chebyshev
+/// table at tolerances 1e-3, 1e-6 and 1e-9, over [`CROSSOVER`], as one
+/// bench function each (their names are the rows of the output).
+macro_rules! crossover_group {
+    ($what:literal, $scene:ident, $exact:ident, $t3:ident, $t6:ident, $t9:ident) => {
+        #[doc = concat!($what, ", exact recurrence, around the crossover.")]
+        #[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
+        fn $exact(bencher: Bencher, n: f64) {
+            run(bencher, $scene(), exact(n));
+        }
+
+        #[doc = concat!($what, ", Chebyshev tolerance 1e-3, around the crossover.")]
+        #[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
+        fn $t3(bencher: Bencher, n: f64) {
+            run(bencher, $scene(), table(n, 1e-3));
+        }
+
+        #[doc = concat!($what, ", Chebyshev tolerance 1e-6, around the crossover.")]
+        #[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
+        fn $t6(bencher: Bencher, n: f64) {
+            run(bencher, $scene(), table(n, 1e-6));
+        }
+
+        #[doc = concat!($what, ", Chebyshev tolerance 1e-9, around the crossover.")]
+        #[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
+        fn $t9(bencher: Bencher, n: f64) {
+            run(bencher, $scene(), table(n, 1e-9));
+        }
+    };
 }
 
-/// Quadrilateral light, Chebyshev tolerance 1e-3, around the crossover.
-#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
-fn crossover_quad_chebyshev_1e3(bencher: Bencher, n: f64) {
-    run(bencher, room(), table(n, 1e-3));
-}
+crossover_group!(
+    "Quadrilateral light",
+    room,
+    crossover_quad_exact,
+    crossover_quad_chebyshev_1e3,
+    crossover_quad_chebyshev_1e6,
+    crossover_quad_chebyshev_1e9
+);
 
-/// Quadrilateral light, Chebyshev tolerance 1e-6, around the crossover.
-#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
-fn crossover_quad_chebyshev_1e6(bencher: Bencher, n: f64) {
-    run(bencher, room(), table(n, 1e-6));
-}
-
-/// Quadrilateral light, Chebyshev tolerance 1e-9, around the crossover.
-#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
-fn crossover_quad_chebyshev_1e9(bencher: Bencher, n: f64) {
-    run(bencher, room(), table(n, 1e-9));
-}
-
-/// Star light, exact recurrence, around the crossover.
-#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
-fn crossover_star_exact(bencher: Bencher, n: f64) {
-    run(bencher, star(), exact(n));
-}
-
-/// Star light, Chebyshev tolerance 1e-3, around the crossover.
-#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
-fn crossover_star_chebyshev_1e3(bencher: Bencher, n: f64) {
-    run(bencher, star(), table(n, 1e-3));
-}
-
-/// Star light, Chebyshev tolerance 1e-6, around the crossover.
-#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
-fn crossover_star_chebyshev_1e6(bencher: Bencher, n: f64) {
-    run(bencher, star(), table(n, 1e-6));
-}
-
-/// Star light, Chebyshev tolerance 1e-9, around the crossover.
-#[divan::bench(args = CROSSOVER, sample_size = 256, sample_count = 100)]
-fn crossover_star_chebyshev_1e9(bencher: Bencher, n: f64) {
-    run(bencher, star(), table(n, 1e-9));
-}
+crossover_group!(
+    "Star light",
+    star,
+    crossover_star_exact,
+    crossover_star_chebyshev_1e3,
+    crossover_star_chebyshev_1e6,
+    crossover_star_chebyshev_1e9
+);
 
 fn table(n: f64, tolerance: f64) -> Kernel {
     Kernel::new(n, Method::Chebyshev { tolerance }).expect("valid kernel")

@@ -13,8 +13,8 @@
 use std::cell::Cell;
 
 use arealight::{
-    ConvexPolyhedron, CylinderLight, DVec3, DiskLight, Kernel, Method, PolygonLight, Resolution, ShadingPoint,
-    ShapeLight, SphereLight,
+    ConvexPolyhedron, CylinderLight, DVec3, DiskLight, Kernel, Method, PolygonLight, Resolution,
+    ShadingPoint, ShapeLight, SphereLight,
 };
 use divan::{black_box, Bencher};
 
@@ -195,4 +195,25 @@ fn edge_counts() {
             );
         }
     }
+}
+
+/// A regular octagon of circumradius 0.3 at height 2 facing down: the
+/// polygon a curved light becomes at the fewest adaptive segments (8), so
+/// the part of a shape's cost that is the kernel's.
+#[divan::bench(args = EXPONENTS, sample_size = 256, sample_count = 100)]
+fn octagon_light(bencher: Bencher, n: f64) {
+    let octagon = (0..8)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / 8.0;
+            DVec3::new(0.3 * a.cos(), -0.3 * a.sin(), 2.0)
+        })
+        .collect::<Vec<_>>();
+    let light = PolygonLight::new(octagon).expect("valid light");
+    let (kernel, points) = (kernel(n), points());
+    let next = Cell::new(0usize);
+    bencher.bench_local(|| {
+        let i = next.get();
+        next.set((i + 1) % POINTS);
+        black_box(kernel.shade(black_box(&light), black_box(&points[i])))
+    });
 }

@@ -3,7 +3,10 @@
 //! must give the outer polygon's values minus the hole's, wherever the hole
 //! lies: around the mirror direction, across the horizon, beside it.
 
+mod common;
+
 use arealight::{DVec3, Kernel, Method, PolygonLight, Region, ShadingPoint};
+use common::view_for_mirror;
 
 /// Counter-clockwise seen from below (the front faces −z), at height 2.
 fn rectangle(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<DVec3> {
@@ -25,8 +28,8 @@ fn reversed(mut v: Vec<DVec3>) -> Vec<DVec3> {
 fn points(hole_centre: DVec3) -> Vec<(&'static str, ShadingPoint)> {
     let p = DVec3::new(0.1, -0.05, 0.0);
     let to_hole = (hole_centre - p).normalize();
-    // E = 2 (N·E_r) N − E_r puts the mirror direction on E_r = to_hole.
-    let view = 2.0 * to_hole.z * DVec3::Z - to_hole;
+    // The mirror direction on E_r = to_hole.
+    let view = view_for_mirror(DVec3::Z, to_hole);
     // A normal whose horizon plane passes through the hole's centre.
     let d = hole_centre - p;
     let tilted = DVec3::new(-d.z, 0.0, d.x).normalize();

@@ -12,7 +12,7 @@ use arealight::{
     ConvexPolyhedron, CylinderLight, DVec3, DiskLight, Kernel, Method, PolygonLight, Resolution,
     ShadingPoint, ShapeLight, SphereLight,
 };
-use common::{checked, Config3, Factor};
+use common::{checked, point, view_for_mirror, Config3, Factor};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -149,16 +149,6 @@ fn cylinder_cubature(
         total += disk_cubature(point, p0, -axis, radius, factor);
     }
     total
-}
-
-fn point(p: DVec3, n: DVec3, view: DVec3) -> ShadingPoint {
-    ShadingPoint::new(p, n, view).unwrap()
-}
-
-/// A view direction whose mirror direction about `n` is `mirror`.
-fn view_for_mirror(n: DVec3, mirror: DVec3) -> DVec3 {
-    let n = n.normalize();
-    2.0 * n.dot(mirror) * n - mirror
 }
 
 fn random_unit(rng: &mut Pcg64) -> DVec3 {

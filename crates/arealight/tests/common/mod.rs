@@ -21,6 +21,23 @@ use proptest::test_runner::{Config, RngSeed};
 use quadrature::double_exponential;
 
 // ---------------------------------------------------------------------------
+// Shading points
+// ---------------------------------------------------------------------------
+
+/// A shading point from a position, normal and view direction that the
+/// test knows to be valid.
+pub fn point(p: DVec3, n: DVec3, view: DVec3) -> ShadingPoint {
+    ShadingPoint::new(p, n, view).unwrap()
+}
+
+/// A view direction whose mirror direction about `n` is `mirror`:
+/// `E = 2 (N·E_r) N − E_r`.
+pub fn view_for_mirror(n: DVec3, mirror: DVec3) -> DVec3 {
+    let n = n.normalize();
+    2.0 * n.dot(mirror) * n - mirror
+}
+
+// ---------------------------------------------------------------------------
 // Reference integrator
 // ---------------------------------------------------------------------------
 
