@@ -352,7 +352,7 @@ fn sphere_specular_against_a_fine_polygon_in_exact_mode() {
 }
 
 #[test]
-fn sphere_error_against_segment_count_has_order_two_or_more() {
+fn sphere_error_against_segment_count_has_the_bounds_order() {
     // Fixed K, one clipped configuration with E_r near the silhouette:
     // measure |error| for K = 8 … 1024 against cubature and fit the order.
     let (center, radius, at) = clipped_sphere_cases(1, 3).remove(0);
@@ -375,8 +375,29 @@ fn sphere_error_against_segment_count_has_order_two_or_more() {
         }
         let (first, last) = (rows[0], rows[rows.len() - 1]);
         let order = (first.1 / last.1).ln() / (last.0 / first.0).ln();
-        println!("{factor:?}: error against K {rows:?}; observed order {order:.2}");
+        // Least-squares slope of log error against log K over K = 16 … 128,
+        // clear of the smallest K and of the cubature's floor at K = 256:
+        // S jumps at the horizon (third order, the bound's), D only kinks
+        // (fourth order; the bound keeps the third for both).
+        let fit: Vec<(f64, f64)> = rows[1..5].iter().map(|&(k, e)| (k.ln(), e.ln())).collect();
+        let (mx, my) = fit
+            .iter()
+            .fold((0.0, 0.0), |(a, b), &(x, y)| (a + x / 4.0, b + y / 4.0));
+        let (sxy, sxx) = fit.iter().fold((0.0, 0.0), |(a, b), &(x, y)| {
+            (a + (x - mx) * (y - my), b + (x - mx) * (x - mx))
+        });
+        let fitted = -sxy / sxx;
+        println!(
+            "{factor:?}: error against K {rows:?}; observed order {order:.2} (K 8…256), \
+             {fitted:.2} (least squares, K 16…128)"
+        );
         assert!(order >= 2.5, "{factor:?}: order {order}");
+        match factor {
+            Factor::Diffuse => assert!(fitted >= 3.5, "D: fitted order {fitted}"),
+            Factor::Specular { .. } => {
+                assert!((2.5..=3.8).contains(&fitted), "S: fitted order {fitted}")
+            }
+        }
     }
 }
 

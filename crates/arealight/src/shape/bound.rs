@@ -229,11 +229,13 @@ impl PlanarBound {
 
 /// The thin region between the curve C and its polygon, for the terms of
 /// second order: the polygon lies within `offset` (η, an angle on the
-/// sphere, a length on a plane) of C, which has length `length` and
-/// geodesic curvature `curvature`.
+/// sphere, a length on a plane) of C, with mean square offset
+/// `mean_square` (⟨η²⟩ along C), and C has length `length` and geodesic
+/// curvature `curvature`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Sliver {
     pub offset: f64,
+    pub mean_square: f64,
     pub length: f64,
     pub curvature: f64,
 }
@@ -241,18 +243,20 @@ pub(crate) struct Sliver {
 impl Sliver {
     /// What the first-order term leaves out, `∫ (f − f|_C)` over the
     /// region between C and the polygon, for an integrand whose smooth part
-    /// changes by at most `slope · η` (and by no more than `spread`) across
-    /// it and which jumps by `jumps` in all where a curve of curvature 0
-    /// (the horizon) crosses C: a band of width η along C gives
-    /// `η L min(slope η / 2, spread)`, and near each crossing the horizon
-    /// stays within η of C along at most `2 √(2η/κ)` (its tangency), so
-    /// the jumps add at most `jumps · η · min(2 √(2η/κ), L)`.
+    /// has slope at most `slope` (and changes by no more than `spread`)
+    /// across it and which jumps by `jumps` in all where a curve of
+    /// curvature 0 (the horizon) crosses C. Across the band at s,
+    /// `|∫₀^η (f(t) − f(0)) dt| ≤ min(slope η²/2, spread |η|)`, so along C
+    /// it is at most `L min(slope ⟨η²⟩/2, spread √⟨η²⟩)`; near each crossing
+    /// the horizon stays within η of C along at most `2 √(2η/κ)` (its
+    /// tangency), so the jumps add at most `jumps · η · min(2 √(2η/κ), L)`.
     #[inline]
     pub fn second_order(&self, slope: f64, spread: f64, jumps: f64) -> f64 {
-        let eta = self.offset;
-        let band = eta * self.length * (0.5 * slope * eta).min(spread);
-        let along = (2.0 * (2.0 * eta / self.curvature).sqrt()).min(self.length);
+        let ms = self.mean_square;
+        let band = self.length * (0.5 * slope * ms).min(spread * ms.sqrt());
         let crossings = if jumps > 0.0 {
+            let eta = self.offset;
+            let along = (2.0 * (2.0 * eta / self.curvature).sqrt()).min(self.length);
             jumps * eta * along
         } else {
             0.0

@@ -252,8 +252,10 @@ impl CylinderLight {
         };
         let bound = |m: u32| {
             let step = span / m as f64;
+            let a = big_r * step * step;
             let sliver = Sliver {
-                offset: big_r * step * step / 6.0,
+                offset: a / 6.0,
+                mean_square: a * a / ARC_MEAN_SQUARE_DIVISOR,
                 length: span * big_r,
                 curvature: 1.0 / r,
             };
@@ -318,6 +320,12 @@ impl CylinderLight {
 /// ‖Δ₁‖∞ / (r R Δ³) tends to 1/20.3 from below as m grows.
 const ARC_OFFSET_DIVISOR: f64 = 20.0;
 
+/// `(R Δ²)² / ARC_MEAN_SQUARE_DIVISOR` bounds the mean square radial
+/// offset ⟨(ρ − r)²⟩ of a fan polyline over its arc, and `R Δ² / 6` its
+/// largest: measured 1/274 and 0.165 at the fewest segments (m = 2), 1/708
+/// and 0.087 for many (`arc_offset_meets_its_bound`).
+const ARC_MEAN_SQUARE_DIVISOR: f64 = 250.0;
+
 /// One end circle as the loop passes it.
 struct Rim {
     center: DVec3,
@@ -358,7 +366,7 @@ mod tests {
         // polyline, side by side by the trapezoidal rule, ρ(φ) where the
         // ray at azimuth φ meets the side's chord.
         let r = 0.3;
-        let mut worst: f64 = 0.0;
+        let (mut worst, mut radial): (f64, f64) = (0.0, 0.0);
         for &m in &[2u32, 3, 4, 8, 32, 200] {
             for &span in &[0.5, 2.0, 5.0] {
                 let step = span / m as f64;
@@ -366,6 +374,7 @@ mod tests {
                 let radius = |i: u32| if i == 0 || i == m { r } else { big_r };
                 let samples = 400;
                 let (mut run, mut largest) = (0.0f64, 0.0f64);
+                let (mut eta_max, mut square) = (0.0f64, 0.0f64);
                 for i in 0..m {
                     let a = DVec3::new(radius(i), 0.0, 0.0);
                     let b = DVec3::new(radius(i + 1) * step.cos(), radius(i + 1) * step.sin(), 0.0);
@@ -379,6 +388,12 @@ mod tests {
                     for j in 0..samples {
                         run += 0.5 * step / samples as f64 * (offset(j) + offset(j + 1));
                         largest = largest.max(run.abs());
+                        // Radial offset at the middle of the sample.
+                        let phi = step * (j as f64 + 0.5) / samples as f64;
+                        let (s, c) = phi.sin_cos();
+                        let eta = (a.x * d.y - a.y * d.x) / (c * d.y - s * d.x) - r;
+                        eta_max = eta_max.max(eta.abs());
+                        square += eta * eta / (m * samples) as f64;
                     }
                 }
                 let bound = r * big_r * step.powi(3) / ARC_OFFSET_DIVISOR;
@@ -389,9 +404,18 @@ mod tests {
                 let ratio = largest / bound;
                 assert!(ratio <= 1.0, "m {m}, span {span}: {ratio}");
                 worst = worst.max(ratio);
+                let a = big_r * step * step;
+                let r1 = eta_max / (a / 6.0);
+                let r2 = square / (a * a / ARC_MEAN_SQUARE_DIVISOR);
+                assert!(
+                    r1 <= 1.0 && r2 <= 1.0,
+                    "m {m}, span {span}: η {r1}, ⟨η²⟩ {r2}"
+                );
+                radial = radial.max(r1).max(r2);
             }
         }
-        println!("arcs: measured offset / bound at most {worst:.3}");
+        println!("arcs: measured offset / bound at most {worst:.3}, radial {radial:.3}");
+        assert!(radial > 0.9, "radial bounds looser than measured: {radial}");
         assert!(worst > 0.95, "bound looser than derived: {worst}");
     }
 

@@ -184,8 +184,10 @@ impl Circle {
         };
         let bound = |k: u32| {
             let e = PI / k as f64;
+            let a = outer * e * e;
             let sliver = Sliver {
-                offset: outer * e * e / 3.0 * (1.0 + e),
+                offset: a / 3.0 * (1.0 + e),
+                mean_square: a * a / 45.0 * (1.0 + e),
                 length: TAU * outer,
                 curvature: 1.0 / r,
             };
@@ -245,6 +247,34 @@ mod tests {
         }
         println!("disk: measured offset / bound at most {worst:.3}");
         assert!(worst > 0.9, "bound looser than derived: {worst}");
+    }
+
+    #[test]
+    fn radial_offset_meets_its_bounds() {
+        // η = ρ − r over one side: its largest value and mean square
+        // against the sliver of `Circle::segments` (with R₈ ≥ R).
+        let mut worst: f64 = 0.0;
+        let r = 0.7;
+        let outer = r * equal_area_scale(MIN_ADAPTIVE_SEGMENTS);
+        for &k in &[8u32, 12, 16, 64, 256] {
+            let eps = PI / k as f64;
+            let big_r = r * equal_area_scale(k);
+            let m = 4000;
+            let (mut largest, mut square) = (0.0f64, 0.0);
+            for i in 0..m {
+                let x = -eps + 2.0 * eps * (i as f64 + 0.5) / m as f64;
+                let eta = big_r * eps.cos() / x.cos() - r;
+                largest = largest.max(eta.abs());
+                square += eta * eta / m as f64;
+            }
+            let a = outer * eps * eps;
+            let r1 = largest / (a / 3.0 * (1.0 + eps));
+            let r2 = square / (a * a / 45.0 * (1.0 + eps));
+            assert!(r1 <= 1.0 && r2 <= 1.0, "K {k}: {r1}, {r2}");
+            worst = worst.max(r1).max(r2);
+        }
+        println!("disk: radial offset / bound at most {worst:.3}");
+        assert!(worst > 0.6, "bound looser than derived: {worst}");
     }
 
     #[test]

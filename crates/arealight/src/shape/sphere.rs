@@ -199,8 +199,10 @@ impl Cap {
         let quartic = PI * sin.powi(4) * cos_a0 / 45.0;
         let bound = |k: u32| {
             let e = PI / k as f64;
+            let a = sin * cos_a0 * e * e;
             let sliver = Sliver {
-                offset: sin * cos_a0 * e * e / 3.0 * (1.0 + e),
+                offset: a / 3.0 * (1.0 + e),
+                mean_square: a * a / 45.0 * (1.0 + e),
                 length: TAU * sin,
                 curvature: self.cos / sin,
             };
@@ -408,6 +410,37 @@ mod tests {
             .map(drift)
             .fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
         0.5 * (hi - lo) + 0.25 * k as f64 * side.abs()
+    }
+
+    #[test]
+    fn radial_offset_meets_its_bounds() {
+        // η = ψ − γ over one side: its largest value and mean square
+        // against the sliver of `Cap::segments`.
+        let mut worst: f64 = 0.0;
+        for &gamma in &[0.01f64, 0.3, 1.0, 1.4, 1.55] {
+            let c = (PI / MIN_ADAPTIVE_SEGMENTS as f64).cos();
+            let alpha0 = (gamma.tan() * c).atan();
+            for &k in &[8u32, 12, 16, 64, 256] {
+                let eps = PI / k as f64;
+                let beta = matched_circumradius(gamma, k);
+                let tan_alpha = beta.tan() * eps.cos();
+                let m = 4000;
+                let (mut largest, mut square) = (0.0f64, 0.0);
+                for i in 0..m {
+                    let x = -eps + 2.0 * eps * (i as f64 + 0.5) / m as f64;
+                    let eta = (tan_alpha / x.cos()).atan() - gamma;
+                    largest = largest.max(eta.abs());
+                    square += eta * eta / m as f64;
+                }
+                let a = gamma.sin() * alpha0.cos() * eps * eps;
+                let r1 = largest / (a / 3.0 * (1.0 + eps));
+                let r2 = square / (a * a / 45.0 * (1.0 + eps));
+                assert!(r1 <= 1.0 && r2 <= 1.0, "γ {gamma}, K {k}: {r1}, {r2}");
+                worst = worst.max(r1).max(r2);
+            }
+        }
+        println!("sphere: radial offset / bound at most {worst:.3}");
+        assert!(worst > 0.7, "bound looser than derived: {worst}");
     }
 
     #[test]
