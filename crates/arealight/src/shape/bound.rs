@@ -46,11 +46,14 @@
 //! when it is inside both hemispheres): both integrands are then linear in
 //! u, and the moment is matched.
 //!
-//! What the first-order term leaves out (terms in δ², the curvature of the
-//! horizon near a crossing, the departure of δ from its parabola) is
-//! O(ε⁴) relative to it and covered by [`SAFETY`]; `shape_bounds` in the
-//! tests measures the ratio of the true error (against cubature) to the
-//! tolerance over random configurations and asserts it stays ≤ 1.
+//! What the first-order term leaves out is added explicitly ([`Sliver`]:
+//! the integrand's change across the thin region between C and the
+//! polygon, the horizon crossing it; the sphere's excess solid angle in
+//! `sphere.rs`), and the count makes [`SAFETY`] times the sum at most the
+//! tolerance. `shape_bounds_hold_over_random_configurations` in
+//! `tests/shapes.rs` measures the true error (against cubature) over random
+//! configurations and asserts it stays within the tolerance; how the bound
+//! was made, its interval and the measured ratios: `docs/shape-bounds.md`.
 
 use std::f64::consts::{PI, TAU};
 
@@ -59,12 +62,13 @@ use glam::DVec3;
 use super::resolution::MAX_SEGMENTS;
 use crate::geometry::angle_between;
 
-/// Factor between the first-order error bound and the tolerance it is
-/// held to: the segment count makes `SAFETY · ‖Δ₁‖∞ · TV ≤ tolerance`. It
-/// covers the terms the first-order bound leaves out, all O(ε²) relative
-/// to it; over the random configurations of `tests/shapes.rs`
+/// Factor between the error bound and the tolerance it is held to: the
+/// segment count makes `SAFETY · bound ≤ tolerance`. It covers what the
+/// bound's terms leave out (third order in δ, the departure of each
+/// construction's offset from its measured constants); over the random
+/// configurations of `tests/shapes.rs`
 /// (`shape_bounds_hold_over_random_configurations`) the true error stays
-/// below the tolerance by the margin reported there (`docs/shape-bounds.md`).
+/// below the tolerance by the margin reported in `docs/shape-bounds.md`.
 pub(crate) const SAFETY: f64 = 2.0;
 
 /// What the polygon must be accurate for at one shading point.

@@ -161,6 +161,12 @@ impl Cap {
     /// exactly) oscillates by at most TV/2. Measured, X/4 ≤ 0.11 ‖Δ₁‖∞ at
     /// K = 8, falling as 1/K; `offset_meets_its_bound` re-measures both.
     ///
+    /// The excess X itself, `π sin⁴γ cos α₀ ε⁴ (1 + ε) / 45` to leading
+    /// order (zero moment: `∫ (sin²ψ − sin²γ) dφ = 0` leaves
+    /// `X = ∫ η² sin²γ / (2 cos γ) dφ`, with `⟨η²⟩ = sin²γ cos²γ ε⁴/45`),
+    /// also enters times the integrand's peak (a constant integrand sees
+    /// it whole), and the band and horizon terms of `Sliver` are added.
+    ///
     /// The traces' ranges are taken over the strip between the K = 8
     /// polygon's in- and circumradius, where every K ≥ 8 polygon lies; e·u
     /// has one maximum along a circle. D is exact when the strip lies
@@ -384,10 +390,11 @@ mod tests {
         assert!(most <= 8, "the secant steps stall: {most} evaluations");
     }
 
-    /// `‖Δ₁‖∞ + X/4` of the matched K-gon, measured by the trapezoidal
+    /// `‖Δ₁‖∞` and the excess solid angle X of the matched K-gon, measured
+    /// by the trapezoidal
     /// rule over one side (the offset in solid angle per unit azimuth,
     /// `cos γ − cos ψ`), against the bound of `Cap::segments`.
-    fn measured_offset(gamma: f64, k: u32) -> f64 {
+    fn measured_offset(gamma: f64, k: u32) -> (f64, f64) {
         let eps = PI / k as f64;
         let beta = matched_circumradius(gamma, k);
         let tan_alpha = beta.tan() * eps.cos();
@@ -409,7 +416,7 @@ mod tests {
         let (lo, hi) = (0..=m)
             .map(drift)
             .fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
-        0.5 * (hi - lo) + 0.25 * k as f64 * side.abs()
+        (0.5 * (hi - lo), k as f64 * side)
     }
 
     #[test]
@@ -445,7 +452,7 @@ mod tests {
 
     #[test]
     fn offset_meets_its_bound() {
-        let mut worst: f64 = 0.0;
+        let (mut worst, mut worst_x): (f64, f64) = (0.0, 0.0);
         for &gamma in &[0.01f64, 0.3, 1.0, 1.4, 1.55] {
             let c = (PI / MIN_ADAPTIVE_SEGMENTS as f64).cos();
             let alpha0 = (gamma.tan() * c).atan();
@@ -453,13 +460,25 @@ mod tests {
                 let eps = PI / k as f64;
                 let leading =
                     gamma.sin().powi(2) * alpha0.cos() * eps.powi(3) / (9.0 * 3f64.sqrt());
-                let ratio = measured_offset(gamma, k) / (leading * (1.0 + 0.5 * eps));
+                let (half_range, excess) = measured_offset(gamma, k);
+                let ratio = (half_range + 0.25 * excess.abs()) / (leading * (1.0 + 0.5 * eps));
                 assert!(ratio <= 1.0, "γ {gamma}, K {k}: {ratio}");
                 worst = worst.max(ratio);
+                let x_bound = PI * gamma.sin().powi(4) * alpha0.cos() * eps.powi(4) / 45.0;
+                // Resolvable above the rounding of cos γ − cos ψ only.
+                if x_bound > 1e-9 * gamma.sin().powi(2) {
+                    let x_ratio = excess / (x_bound * (1.0 + eps));
+                    assert!(
+                        (0.0..=1.0).contains(&x_ratio),
+                        "γ {gamma}, K {k}: X {x_ratio}"
+                    );
+                    worst_x = worst_x.max(x_ratio);
+                }
             }
         }
-        println!("sphere: measured offset / bound at most {worst:.3}");
+        println!("sphere: measured offset / bound at most {worst:.3}, excess X {worst_x:.3}");
         assert!(worst > 0.9, "bound looser than derived: {worst}");
+        assert!(worst_x > 0.5, "excess bound looser than derived: {worst_x}");
     }
 
     #[test]
