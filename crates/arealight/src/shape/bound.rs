@@ -130,6 +130,10 @@ pub(crate) struct Trace {
     pub slope: f64,
     /// Local maxima of the smooth part along the curve.
     pub maxima: f64,
+    /// A bound on the total variation of the smooth part's derivative along
+    /// the curve (kinks included), for the fourth-order route
+    /// `‖Δ₂‖∞ · TV(f′)`; infinite where none is derived (planar curves).
+    pub bend: f64,
 }
 
 impl Trace {
@@ -151,6 +155,7 @@ pub(crate) fn diffuse_trace(normal: AngleRange, maxima: f64) -> Trace {
         jumps: 0.0,
         slope: if hi > 0.0 { 1.0 / PI } else { 0.0 },
         maxima,
+        bend: f64::INFINITY,
     }
 }
 
@@ -172,6 +177,7 @@ pub(crate) fn specular_trace(normal: AngleRange, mirror: AngleRange, n: f64, max
         jumps: scale * jumps,
         slope: scale * lobe_slope(mirror, n),
         maxima,
+        bend: f64::INFINITY,
     }
 }
 
@@ -325,7 +331,7 @@ pub(crate) fn cos_plus(t: f64) -> f64 {
 /// `x^n` for x > 0, else 0 (also for n = 0: the lobe is zero behind E_r's
 /// plane).
 #[inline]
-fn power_plus(x: f64, n: f64) -> f64 {
+pub(crate) fn power_plus(x: f64, n: f64) -> f64 {
     if x <= 0.0 {
         0.0
     } else {

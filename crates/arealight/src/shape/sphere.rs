@@ -19,7 +19,8 @@ use std::f64::consts::{PI, TAU};
 use glam::DVec3;
 
 use super::bound::{
-    diffuse_trace, least_count, specular_trace, step_for_cubic, AngleRange, Demand, Sliver, SAFETY,
+    diffuse_trace, least_count, power_plus, specular_trace, step_for_cubic, AngleRange, Demand,
+    Sliver, Trace, SAFETY,
 };
 use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
 use super::{check_positive, check_vector, ring, Outline};
@@ -177,11 +178,14 @@ impl Cap {
         let c = (PI / MIN_ADAPTIVE_SEGMENTS as f64).cos();
         let tan = self.sin / self.cos;
         let (outer, inner) = ((tan / c).atan(), (tan * c).atan());
-        let normal = AngleRange::of_annulus(angle_between(point.normal(), self.axis), inner, outer);
-        let mirror = AngleRange::of_annulus(angle_between(point.mirror(), self.axis), inner, outer);
+        let theta_n = angle_between(point.normal(), self.axis);
+        let theta_e = angle_between(point.mirror(), self.axis);
+        let normal = AngleRange::of_annulus(theta_n, inner, outer);
+        let mirror = AngleRange::of_annulus(theta_e, inner, outer);
         let above = normal.far <= PI / 2.0;
         // D: the lit part's trace max(0, N·u) or the unlit part's
-        // max(0, −N·u), whichever is smaller.
+        // max(0, −N·u), whichever is smaller; either bends by at most
+        // 6 sin θ_N / π along the circle (curvature and the two kinks).
         let diffuse = (!above).then(|| {
             let lit = diffuse_trace(normal, 1.0);
             let flipped = AngleRange {
@@ -189,19 +193,26 @@ impl Cap {
                 far: PI - normal.near,
             };
             let unlit = diffuse_trace(flipped, 1.0);
-            if lit.peak <= unlit.peak {
-                lit
-            } else {
-                unlit
+            let trace = if lit.peak <= unlit.peak { lit } else { unlit };
+            Trace {
+                bend: 6.0 * theta_n.sin() / PI,
+                ..trace
             }
         });
         let n = demand.exponent;
         let linear = n == 1.0 && above && mirror.far <= PI / 2.0;
-        let specular = (demand.specular && !linear).then(|| specular_trace(normal, mirror, n, 1.0));
+        let specular = (demand.specular && !linear).then(|| {
+            let trace = specular_trace(normal, mirror, n, 1.0);
+            Trace {
+                bend: specular_bend(normal, mirror, theta_e, n),
+                ..trace
+            }
+        });
         let traces = [diffuse, specular];
         let traces = traces.iter().flatten();
         let (sin, cos_a0) = (self.sin, inner.cos());
         let cubic = sin * sin * cos_a0 / (9.0 * 3f64.sqrt());
+        let smooth = sin.powi(3) * cos_a0 / 48.0;
         let quartic = PI * sin.powi(4) * cos_a0 / 45.0;
         let bound = |k: u32| {
             let e = PI / k as f64;
@@ -212,17 +223,26 @@ impl Cap {
                 length: TAU * sin,
                 curvature: self.cos / sin,
             };
+            let (delta_1, delta_2) = (
+                cubic * e.powi(3) * (1.0 + 0.5 * e),
+                smooth * e.powi(4) * (1.0 + e),
+            );
             traces.clone().fold(0.0f64, |worst, t| {
-                let first = cubic * e.powi(3) * (1.0 + 0.5 * e) * t.variation();
+                let lobe = (delta_1 * 2.0 * t.maxima * t.rise).min(delta_2 * t.bend);
+                let first = lobe + delta_1 * t.jumps;
                 let excess = quartic * e.powi(4) * (1.0 + e) * t.peak;
                 let second = sliver.second_order(t.slope, t.rise, t.jumps);
                 worst.max(first + excess + second)
             })
         };
         let limit = tolerance / SAFETY;
+        // A lower estimate: the least K of either route's own term.
         let start = || {
-            let variation = traces.clone().fold(0.0f64, |v, t| v.max(t.variation()));
-            PI / step_for_cubic(limit / (cubic * variation))
+            traces.clone().fold(0.0f64, |k, t| {
+                let cubic_route = PI / step_for_cubic(limit / (cubic * t.variation()));
+                let quartic_route = PI * (smooth * t.bend / limit).powf(0.25);
+                k.max(cubic_route.min(quartic_route))
+            })
         };
         least_count(MIN_ADAPTIVE_SEGMENTS, limit, start, bound)
     }
@@ -246,6 +266,29 @@ impl Cap {
         vertices.extend(ring(0.0, step, k).map(|(c, s)| center + rho * (c * e1 + s * e2)));
         -self.axis
     }
+}
+
+/// A bound on the total variation, along the cap's circle (arc length on
+/// the unit sphere), of the derivative of S's smooth part
+/// `c h(w)`, `h = w₊ⁿ`, `w = E_r·u = a + b cos φ`, c = (n+1)/2π: with
+/// `|w′| ≤ sin θ_E` and `∫|w″| ds = 4 sin θ_E`, w monotone on each half,
+/// `∫|(c h)″| ≤ c sin θ_E (2 (h′(w_hi) − h′(w_lo)) + 4 h′(w_hi))`, and the
+/// lit arc's two ends add `2 c sin θ_E h′(w_hi)`: at most
+/// `8 c n sin θ_E w_hi^{n−1}`. Infinite for 0 < n < 1 (h′ unbounded at
+/// E_r's plane) and for n = 0 when E_r's plane crosses the strip (a step).
+fn specular_bend(normal: AngleRange, mirror: AngleRange, theta_e: f64, n: f64) -> f64 {
+    if normal.near >= PI / 2.0 || mirror.near >= PI / 2.0 {
+        return 0.0;
+    }
+    if n < 1.0 {
+        return if n == 0.0 && mirror.far < PI / 2.0 {
+            0.0
+        } else {
+            f64::INFINITY
+        };
+    }
+    let w_hi = mirror.near.cos();
+    (n + 1.0) / TAU * 8.0 * n * theta_e.sin() * power_plus(w_hi, n - 1.0)
 }
 
 /// First axial moment `∫ a·u dω` of the regular spherical K-gon with
@@ -417,6 +460,107 @@ mod tests {
             .map(drift)
             .fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
         (0.5 * (hi - lo), k as f64 * side)
+    }
+
+    /// `‖Δ₂‖∞` of the matched K-gon: the half range over one side of the
+    /// running integral, in arc length `sin γ · φ`, of Δ₁ less its mean.
+    fn measured_second_offset(gamma: f64, k: u32) -> f64 {
+        let eps = PI / k as f64;
+        let beta = matched_circumradius(gamma, k);
+        let tan_alpha = beta.tan() * eps.cos();
+        let m = 20_000;
+        let h = 2.0 * eps / m as f64;
+        let offset = |i: usize| {
+            let x = -eps + 2.0 * eps * i as f64 / m as f64;
+            gamma.cos() - (tan_alpha / x.cos()).atan().cos()
+        };
+        let mut delta_1 = vec![0.0];
+        for i in 0..m {
+            let last = delta_1[i];
+            delta_1.push(last + 0.5 * h * (offset(i) + offset(i + 1)));
+        }
+        let side = delta_1[m];
+        let drift: Vec<f64> = (0..=m)
+            .map(|i| delta_1[i] - side * i as f64 / m as f64)
+            .collect();
+        let mean = drift.iter().sum::<f64>() / (m + 1) as f64;
+        let (mut run, mut lo, mut hi) = (0.0f64, 0.0f64, 0.0f64);
+        for i in 0..m {
+            run += 0.5 * h * gamma.sin() * (drift[i] + drift[i + 1] - 2.0 * mean);
+            lo = lo.min(run);
+            hi = hi.max(run);
+        }
+        0.5 * (hi - lo)
+    }
+
+    #[test]
+    fn specular_bend_bounds_the_lobes_bending_along_circles() {
+        // Along random circles of directions: the total variation of the
+        // derivative (in arc length) of c·max(0, E_r·u)ⁿ plus twice its
+        // largest slope (the lit arc's ends), sampled finely, against
+        // `specular_bend`.
+        let mut worst: f64 = 0.0;
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut uniform = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..300 {
+            let axis = DVec3::new(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5).normalize();
+            let mirror = DVec3::new(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5).normalize();
+            let gamma = 0.02 + 1.4 * uniform();
+            let n = [1.0, 2.0, 5.0, 40.0, 700.0][case % 5];
+            let (e1, e2) = axis.any_orthonormal_pair();
+            let m = 40_000;
+            let ds = TAU * gamma.sin() / m as f64;
+            let g = |i: usize| {
+                let phi = TAU * i as f64 / m as f64;
+                let u = gamma.cos() * axis + gamma.sin() * (phi.cos() * e1 + phi.sin() * e2);
+                (n + 1.0) / TAU * power_plus(mirror.dot(u), n)
+            };
+            let slopes: Vec<f64> = (0..m).map(|i| (g(i + 1) - g(i)) / ds).collect();
+            let variation: f64 = (0..m)
+                .map(|i| (slopes[(i + 1) % m] - slopes[i]).abs())
+                .sum();
+            let steepest = slopes.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+            let measured = variation + 2.0 * steepest;
+            let theta_e = angle_between(mirror, axis);
+            let range = AngleRange::of_annulus(theta_e, gamma, gamma);
+            let lit = AngleRange {
+                near: 0.0,
+                far: 0.1,
+            };
+            let bound = specular_bend(lit, range, theta_e, n);
+            assert!(
+                measured <= bound * (1.0 + 1e-6) + 1e-9,
+                "case {case}: {measured} > {bound}"
+            );
+            if bound > 0.0 {
+                worst = worst.max(measured / bound);
+            }
+        }
+        println!("sphere: lobe bending / bound at most {worst:.3}");
+        assert!(worst > 0.2, "bound looser than derived: {worst}");
+    }
+
+    #[test]
+    fn second_offset_meets_its_bound() {
+        let mut worst: f64 = 0.0;
+        for &gamma in &[0.01f64, 0.3, 1.0, 1.4, 1.55] {
+            let c = (PI / MIN_ADAPTIVE_SEGMENTS as f64).cos();
+            let alpha0 = (gamma.tan() * c).atan();
+            for &k in &[8u32, 12, 16, 64, 256] {
+                let eps = PI / k as f64;
+                let bound = gamma.sin().powi(3) * alpha0.cos() * eps.powi(4) * (1.0 + eps) / 48.0;
+                let ratio = measured_second_offset(gamma, k) / bound;
+                assert!(ratio <= 1.0, "γ {gamma}, K {k}: {ratio}");
+                worst = worst.max(ratio);
+            }
+        }
+        println!("sphere: measured second offset / bound at most {worst:.3}");
+        assert!(worst > 0.8, "bound looser than derived: {worst}");
     }
 
     #[test]
