@@ -132,8 +132,12 @@ pub(crate) struct Trace {
     pub maxima: f64,
     /// A bound on the total variation of the smooth part's derivative along
     /// the curve (kinks included), for the fourth-order route
-    /// `‖Δ₂‖∞ · TV(f′)`; infinite where none is derived (planar curves).
+    /// `‖Δ₂‖∞ · TV(f′)` on a circle of directions; infinite where none is
+    /// derived (planar curves use `hess`).
     pub bend: f64,
+    /// The largest Hessian norm of the smooth part on the unit sphere (per
+    /// radian²; infinite where unbounded).
+    pub hess: f64,
 }
 
 impl Trace {
@@ -156,6 +160,8 @@ pub(crate) fn diffuse_trace(normal: AngleRange, maxima: f64) -> Trace {
         slope: if hi > 0.0 { 1.0 / PI } else { 0.0 },
         maxima,
         bend: f64::INFINITY,
+        // N·u restricted to the sphere: ∇² = −(N·u) I.
+        hess: hi / PI,
     }
 }
 
@@ -178,6 +184,7 @@ pub(crate) fn specular_trace(normal: AngleRange, mirror: AngleRange, n: f64, max
         slope: scale * lobe_slope(mirror, n),
         maxima,
         bend: f64::INFINITY,
+        hess: scale * lobe_hess(mirror, n),
     }
 }
 
@@ -205,6 +212,38 @@ fn lobe_slope(mirror: AngleRange, n: f64) -> f64 {
     n * t.cos().powf(n - 1.0) * t.sin()
 }
 
+/// `max |∇² wⁿ|` on the unit sphere over the range, w = E_r·u: with
+/// `|∇w| ≤ 1`, `|∇²w| = |w| ≤ 1`, at most `n (n−1) w^{n−2} + n w^{n−1}`,
+/// largest at the nearest w for n ≥ 2 and at the farthest for 1 < n < 2
+/// (infinite there when the range reaches E_r's plane); infinite for
+/// 0 < n < 1, zero for n = 0 inside E_r's hemisphere.
+#[inline]
+fn lobe_hess(mirror: AngleRange, n: f64) -> f64 {
+    if mirror.near >= PI / 2.0 {
+        return 0.0;
+    }
+    let w_hi = mirror.near.cos();
+    let w_lo = cos_plus(mirror.far);
+    if n == 0.0 {
+        return if w_lo > 0.0 { 0.0 } else { f64::INFINITY };
+    }
+    if n < 1.0 {
+        return f64::INFINITY;
+    }
+    let bend = if n >= 2.0 {
+        n * (n - 1.0) * w_hi.powf(n - 2.0)
+    } else if n > 1.0 {
+        if w_lo > 0.0 {
+            n * (n - 1.0) * w_lo.powf(n - 2.0)
+        } else {
+            f64::INFINITY
+        }
+    } else {
+        0.0
+    };
+    bend + n * w_hi.powf(n - 1.0)
+}
+
 /// `TV(f J) ≤ max f · TV(J) + max J · TV(f)` along a planar curve on which
 /// J, between `j_min` and `j_max`, has one maximum and one minimum.
 #[inline]
@@ -224,17 +263,57 @@ pub(crate) struct PlanarBound {
 
 impl PlanarBound {
     /// The error bound for one integrand on a planar curve: the first-order
-    /// `‖Δ₁‖∞ · TV(f J)` (`offset` = ‖Δ₁‖∞) and the sliver's second-order
-    /// terms for f J, whose spatial slope is at most
-    /// `|∇f| J + f |∇J| ≤ (slope_f + 3 f) J_max / d_min` (an angle moves by
-    /// at most 1/d per unit length) and which changes by at most its peak.
+    /// term and the sliver's second-order terms for f J, whose spatial
+    /// slope is at most `|∇f| J + f |∇J| ≤ (slope_f + 3 f) J_max / d_min`
+    /// (an angle moves by at most 1/d per unit length) and which changes
+    /// by at most its peak. The first-order term is `‖Δ₁‖∞ · TV(f J)`
+    /// (`delta_1` = ‖Δ₁‖∞), its smooth part also bounded, when `second` is
+    /// given, by the fourth-order route [`PlanarBound::smooth_route`].
     #[inline]
-    pub fn error(&self, trace: &Trace, offset: f64, sliver: &Sliver) -> f64 {
-        let first = offset * planar_variation(*trace, self.j_min, self.j_max);
+    pub fn error(
+        &self,
+        trace: &Trace,
+        delta_1: f64,
+        second: Option<SmoothRoute>,
+        sliver: &Sliver,
+    ) -> f64 {
+        let jumps = delta_1 * trace.jumps * self.j_max;
+        let smooth = delta_1
+            * (trace.peak * 2.0 * (self.j_max - self.j_min)
+                + self.j_max * 2.0 * trace.maxima * trace.rise);
+        let smooth = match second {
+            Some(route) => smooth.min(self.smooth_route(trace, route)),
+            None => smooth,
+        };
         let slope = (trace.slope + 3.0 * trace.peak) * self.j_max / self.d_min;
         let second = sliver.second_order(slope, trace.peak * self.j_max, trace.jumps * self.j_max);
-        first + second
+        jumps + smooth + second
     }
+
+    /// `‖Δ₂‖∞ · TV((f J)′)` along a circle of radius r (arc length s):
+    /// integrating by parts on the lit arc, `TV ≤ L max |g″| + 2 max |g′|`
+    /// for g = f J. With v = x − P (|v′| = 1, |v″| = 1/r), `|u′| ≤ 1/d`,
+    /// `|u″| ≤ 2/(r d) + 5/d²`, `|d″| ≤ 1/d + 1/r`, so `|J′| ≤ 3J/d`,
+    /// `|J″| ≤ 15 J/d² + 3 J/(r d)` and
+    /// `|g″| ≤ J/d² (hess + 11 slope + 15 f) + J/(r d) (2 slope + 3 f)`,
+    /// `|g′| ≤ (slope + 3 f) J / d`, at J_max and d_min.
+    #[inline]
+    pub fn smooth_route(&self, trace: &Trace, route: SmoothRoute) -> f64 {
+        let (d, r) = (self.d_min, route.radius);
+        let (f, slope) = (trace.peak, trace.slope);
+        let g2 = self.j_max / (d * d) * (trace.hess + 11.0 * slope + 15.0 * f)
+            + self.j_max / (r * d) * (2.0 * slope + 3.0 * f);
+        let g1 = (slope + 3.0 * f) * self.j_max / d;
+        route.delta_2 * (TAU * r * g2 + 2.0 * g1)
+    }
+}
+
+/// The fourth-order route's data for a planar circle: `‖Δ₂‖∞` and the
+/// circle's radius.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SmoothRoute {
+    pub delta_2: f64,
+    pub radius: f64,
 }
 
 /// The thin region between the curve C and its polygon, for the terms of
@@ -428,6 +507,97 @@ mod tests {
         }
         println!("S trace: largest variation / bound {worst:.3}");
         assert!(worst > 0.2, "bound is looser than derived: {worst}");
+    }
+
+    #[test]
+    fn smooth_route_bounds_the_bending_along_planar_circles() {
+        // g = f J along random planar circles seen from P = 0, f D's
+        // max(0, N·u)/π (kinked at the horizon) or S's smooth part
+        // c max(0, E_r·u)ⁿ: TV(g′) + 2 max |g′| sampled finely, against
+        // `PlanarBound::smooth_route` with ‖Δ₂‖∞ = 1.
+        let mut worst: f64 = 0.0;
+        let mut state = 0x5851_f42d_4c95_7f2du64;
+        let mut uniform = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..300 {
+            let mut unit = |_: ()| {
+                let v = DVec3::new(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5);
+                (v.normalize(), uniform())
+            };
+            let ((normal, _), (mirror, _), (axis, _)) = (unit(()), unit(()), unit(()));
+            let (direction, a) = unit(());
+            let (_, b) = unit(());
+            let center = (0.3 + 2.0 * a) * direction;
+            let radius = (0.05 + 0.9 * b) * center.length();
+            let height = center.dot(axis).abs();
+            if height < 0.05 * center.length() {
+                continue;
+            }
+            let n = [1.0, 2.0, 6.0, 50.0, 600.0][case % 5];
+            let diffuse = case % 2 == 0;
+            let (e1, e2) = axis.any_orthonormal_pair();
+            let m = 40_000;
+            let ds = TAU * radius / m as f64;
+            let at = |i: usize| {
+                let phi = TAU * i as f64 / m as f64;
+                center + radius * (phi.cos() * e1 + phi.sin() * e2)
+            };
+            let g = |i: usize| {
+                let x = at(i);
+                let d = x.length();
+                let u = x / d;
+                let f = if diffuse {
+                    normal.dot(u).max(0.0) / PI
+                } else {
+                    (n + 1.0) / TAU * power_plus(mirror.dot(u), n)
+                };
+                f * height / (d * d * d)
+            };
+            let slopes: Vec<f64> = (0..m).map(|i| (g(i + 1) - g(i)) / ds).collect();
+            let variation: f64 = (0..m)
+                .map(|i| (slopes[(i + 1) % m] - slopes[i]).abs())
+                .sum();
+            let steepest = slopes.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+            let measured = variation + 2.0 * steepest;
+            let (d_min, d_max) = (0..m)
+                .map(|i| at(i).length())
+                .fold((f64::MAX, 0.0f64), |(lo, hi), d| (lo.min(d), hi.max(d)));
+            let planar = PlanarBound {
+                j_min: height / d_max.powi(3),
+                j_max: height / d_min.powi(3),
+                d_min,
+            };
+            let nr = AngleRange::to_ball(normal, DVec3::ZERO, center, radius);
+            let mr = AngleRange::to_ball(mirror, DVec3::ZERO, center, radius);
+            let trace = if diffuse {
+                diffuse_trace(nr, 2.0)
+            } else {
+                // The smooth part, without the horizon's cut.
+                let all = AngleRange {
+                    near: 0.0,
+                    far: 0.0,
+                };
+                specular_trace(all, mr, n, 2.0)
+            };
+            let route = SmoothRoute {
+                delta_2: 1.0,
+                radius,
+            };
+            let bound = planar.smooth_route(&trace, route);
+            assert!(
+                measured <= bound * (1.0 + 1e-6) + 1e-9,
+                "case {case}: {measured} > {bound}"
+            );
+            if bound > 0.0 {
+                worst = worst.max(measured / bound);
+            }
+        }
+        println!("planar circles: bending / smooth route at most {worst:.3}");
+        assert!(worst > 0.01, "bound looser than derived: {worst}");
     }
 
     #[test]

@@ -260,7 +260,7 @@ impl CylinderLight {
                 curvature: 1.0 / r,
             };
             traces.clone().fold(0.0f64, |worst, t| {
-                worst.max(planar.error(t, cubic * step.powi(3), &sliver))
+                worst.max(planar.error(t, cubic * step.powi(3), None, &sliver))
             })
         };
         let limit = tolerance / SAFETY;

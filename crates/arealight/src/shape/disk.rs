@@ -14,7 +14,7 @@ use glam::DVec3;
 
 use super::bound::{
     diffuse_trace, least_count, planar_variation, specular_trace, step_for_cubic, AngleRange,
-    Demand, PlanarBound, Sliver, SAFETY,
+    Demand, PlanarBound, Sliver, SmoothRoute, SAFETY,
 };
 use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
 use super::{check_positive, check_unit, check_vector, ring, Outline};
@@ -177,6 +177,7 @@ impl Circle {
         let traces = [Some(diffuse), specular];
         let traces = traces.iter().flatten();
         let cubic = r * outer / (9.0 * 3f64.sqrt());
+        let smooth = r * r * outer / 48.0;
         let planar = PlanarBound {
             j_min,
             j_max,
@@ -192,15 +193,27 @@ impl Circle {
                 curvature: 1.0 / r,
             };
             traces.clone().fold(0.0f64, |worst, t| {
-                worst.max(planar.error(t, cubic * e.powi(3) * (1.0 + 0.5 * e), &sliver))
+                let route = SmoothRoute {
+                    delta_2: smooth * e.powi(4) * (1.0 + e),
+                    radius: r,
+                };
+                let delta_1 = cubic * e.powi(3) * (1.0 + 0.5 * e);
+                worst.max(planar.error(t, delta_1, Some(route), &sliver))
             })
         };
         let limit = tolerance / SAFETY;
+        // A lower estimate: the least K of either route's own term.
         let start = || {
-            let variation = traces
-                .clone()
-                .fold(0.0f64, |v, t| v.max(planar_variation(*t, j_min, j_max)));
-            PI / step_for_cubic(limit / (cubic * variation))
+            traces.clone().fold(0.0f64, |k, t| {
+                let cubic_route =
+                    PI / step_for_cubic(limit / (cubic * planar_variation(*t, j_min, j_max)));
+                let unit = SmoothRoute {
+                    delta_2: smooth,
+                    radius: r,
+                };
+                let quartic_route = PI * (planar.smooth_route(t, unit) / limit).powf(0.25);
+                k.max(cubic_route.min(quartic_route))
+            })
         };
         least_count(MIN_ADAPTIVE_SEGMENTS, limit, start, bound)
     }
@@ -275,6 +288,45 @@ mod tests {
         }
         println!("disk: radial offset / bound at most {worst:.3}");
         assert!(worst > 0.6, "bound looser than derived: {worst}");
+    }
+
+    #[test]
+    fn second_offset_meets_its_bound() {
+        // ‖Δ₂‖∞: the half range over one side of the running integral, in
+        // arc length r φ, of Δ₁ (the area offset's running integral, whose
+        // side total is zero) less its mean, against r² R₈ ε⁴ (1 + ε) / 48.
+        let mut worst: f64 = 0.0;
+        let r = 0.7;
+        let outer = r * equal_area_scale(MIN_ADAPTIVE_SEGMENTS);
+        for &k in &[8u32, 12, 16, 64, 256] {
+            let eps = PI / k as f64;
+            let big_r = r * equal_area_scale(k);
+            let m = 20_000;
+            let h = 2.0 * eps / m as f64;
+            let offset = |i: usize| {
+                let x = -eps + 2.0 * eps * i as f64 / m as f64;
+                let rho = big_r * eps.cos() / x.cos();
+                0.5 * (rho * rho - r * r)
+            };
+            let mut delta_1 = vec![0.0];
+            for i in 0..m {
+                let last = delta_1[i];
+                delta_1.push(last + 0.5 * h * (offset(i) + offset(i + 1)));
+            }
+            let mean = delta_1.iter().sum::<f64>() / (m + 1) as f64;
+            let (mut run, mut lo, mut hi) = (0.0f64, 0.0f64, 0.0f64);
+            for i in 0..m {
+                run += 0.5 * h * r * (delta_1[i] + delta_1[i + 1] - 2.0 * mean);
+                lo = lo.min(run);
+                hi = hi.max(run);
+            }
+            let bound = r * r * outer * eps.powi(4) * (1.0 + eps) / 48.0;
+            let ratio = 0.5 * (hi - lo) / bound;
+            assert!(ratio <= 1.0, "K {k}: {ratio}");
+            worst = worst.max(ratio);
+        }
+        println!("disk: measured second offset / bound at most {worst:.3}");
+        assert!(worst > 0.8, "bound looser than derived: {worst}");
     }
 
     #[test]
