@@ -60,7 +60,7 @@ use std::f64::consts::{PI, TAU};
 use glam::DVec3;
 
 use super::resolution::MAX_SEGMENTS;
-use crate::geometry::angle_between;
+use crate::geometry::safe_sqrt;
 
 /// Factor between the error bound and the tolerance it is held to: the
 /// segment count makes `SAFETY · bound ≤ tolerance`. It covers what the
@@ -81,28 +81,37 @@ pub(crate) struct Demand {
 }
 
 /// The angular distances from a unit vector e to the nearest and the
-/// farthest direction of a set of directions holding the curve.
+/// farthest direction of a set of directions holding the curve, as their
+/// cosines (what the traces need; no inverse trigonometry per point).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct AngleRange {
-    pub near: f64,
-    pub far: f64,
+    /// cos of the nearest angular distance (1 when e is in the set).
+    pub cos_near: f64,
+    /// cos of the farthest (−1 when −e is in the set).
+    pub cos_far: f64,
 }
 
 impl AngleRange {
     /// Directions from `p` into the ball of radius `radius` around
-    /// `center` (every direction when P is in it).
+    /// `center` (every direction when P is in it): with θ the angle to the
+    /// centre and h its half-angle, `cos(θ ∓ h)` by the sum formulas,
+    /// clamped at θ ≤ h (1) and θ + h ≥ π (−1).
     #[inline]
     pub fn to_ball(e: DVec3, p: DVec3, center: DVec3, radius: f64) -> Self {
         let v = center - p;
         let d = v.length();
         if d <= radius {
-            return Self { near: 0.0, far: PI };
+            return Self {
+                cos_near: 1.0,
+                cos_far: -1.0,
+            };
         }
-        let theta = angle_between(e, v);
-        let half = (radius / d).asin();
+        let (c, s) = (e.dot(v) / d, (e.cross(v).length() / d).min(1.0));
+        let sh = radius / d;
+        let ch = safe_sqrt((1.0 - sh) * (1.0 + sh));
         Self {
-            near: (theta - half).max(0.0),
-            far: (theta + half).min(PI),
+            cos_near: if c >= ch { 1.0 } else { c * ch + s * sh },
+            cos_far: if c <= -ch { -1.0 } else { c * ch - s * sh },
         }
     }
 
@@ -111,8 +120,17 @@ impl AngleRange {
     #[inline]
     pub fn of_annulus(theta: f64, inner: f64, outer: f64) -> Self {
         Self {
-            near: (theta - outer).max(inner - theta).max(0.0),
-            far: (theta + outer).min(PI),
+            cos_near: (theta - outer).max(inner - theta).max(0.0).cos(),
+            cos_far: (theta + outer).min(PI).cos(),
+        }
+    }
+
+    /// The same set seen from −e.
+    #[inline]
+    pub fn flipped(self) -> Self {
+        Self {
+            cos_near: -self.cos_far,
+            cos_far: -self.cos_near,
         }
     }
 }
@@ -152,7 +170,7 @@ impl Trace {
 /// `maxima` local maxima: no jump (the horizon is a kink), slope ≤ 1/π.
 #[inline]
 pub(crate) fn diffuse_trace(normal: AngleRange, maxima: f64) -> Trace {
-    let (hi, lo) = (cos_plus(normal.near), cos_plus(normal.far));
+    let (hi, lo) = (normal.cos_near.max(0.0), normal.cos_far.max(0.0));
     Trace {
         peak: hi / PI,
         rise: (hi - lo) / PI,
@@ -170,13 +188,13 @@ pub(crate) fn diffuse_trace(normal: AngleRange, maxima: f64) -> Trace {
 /// lobe's rise and, when the horizon may cross the curve, two jumps.
 #[inline]
 pub(crate) fn specular_trace(normal: AngleRange, mirror: AngleRange, n: f64, maxima: f64) -> Trace {
-    if normal.near >= PI / 2.0 {
+    if normal.cos_near <= 0.0 {
         return Trace::default();
     }
     let scale = (n + 1.0) / TAU;
-    let hi = power_plus(cos_plus(mirror.near), n);
-    let lo = power_plus(cos_plus(mirror.far), n);
-    let jumps = if normal.far > PI / 2.0 { 2.0 * hi } else { 0.0 };
+    let hi = power_plus(mirror.cos_near, n);
+    let lo = power_plus(mirror.cos_far, n);
+    let jumps = if normal.cos_far < 0.0 { 2.0 * hi } else { 0.0 };
     Trace {
         peak: scale * hi,
         rise: scale * (hi - lo),
@@ -193,23 +211,20 @@ pub(crate) fn specular_trace(normal: AngleRange, mirror: AngleRange, n: f64, max
 /// range reaches E_r's plane (the lobe's edge is then a cusp or a step).
 #[inline]
 fn lobe_slope(mirror: AngleRange, n: f64) -> f64 {
-    if mirror.near >= PI / 2.0 {
+    if mirror.cos_near <= 0.0 {
         return 0.0;
     }
     if n < 1.0 {
-        return if n == 0.0 && mirror.far < PI / 2.0 {
+        return if n == 0.0 && mirror.cos_far > 0.0 {
             0.0
         } else {
             f64::INFINITY
         };
     }
-    let peak_at = if n > 1.0 {
-        (1.0 / (n - 1.0).sqrt()).atan()
-    } else {
-        PI / 2.0
-    };
-    let t = peak_at.clamp(mirror.near, mirror.far.min(PI / 2.0));
-    n * t.cos().powf(n - 1.0) * t.sin()
+    // cos t* = sqrt((n−1)/n); t* = π/2 for n = 1.
+    let peak_at = ((n - 1.0) / n).sqrt();
+    let c = peak_at.clamp(mirror.cos_far.max(0.0), mirror.cos_near);
+    n * c.powf(n - 1.0) * safe_sqrt((1.0 - c) * (1.0 + c))
 }
 
 /// `max |∇² wⁿ|` on the unit sphere over the range, w = E_r·u: with
@@ -219,11 +234,11 @@ fn lobe_slope(mirror: AngleRange, n: f64) -> f64 {
 /// 0 < n < 1, zero for n = 0 inside E_r's hemisphere.
 #[inline]
 fn lobe_hess(mirror: AngleRange, n: f64) -> f64 {
-    if mirror.near >= PI / 2.0 {
+    if mirror.cos_near <= 0.0 {
         return 0.0;
     }
-    let w_hi = mirror.near.cos();
-    let w_lo = cos_plus(mirror.far);
+    let w_hi = mirror.cos_near;
+    let w_lo = mirror.cos_far.max(0.0);
     if n == 0.0 {
         return if w_lo > 0.0 { 0.0 } else { f64::INFINITY };
     }
@@ -397,16 +412,6 @@ pub(crate) fn least_count(
     k
 }
 
-/// `max(0, cos t)` for t ≥ 0.
-#[inline]
-pub(crate) fn cos_plus(t: f64) -> f64 {
-    if t >= PI / 2.0 {
-        0.0
-    } else {
-        t.cos()
-    }
-}
-
 /// `x^n` for x > 0, else 0 (also for n = 0: the lobe is zero behind E_r's
 /// plane).
 #[inline]
@@ -578,8 +583,8 @@ mod tests {
             } else {
                 // The smooth part, without the horizon's cut.
                 let all = AngleRange {
-                    near: 0.0,
-                    far: 0.0,
+                    cos_near: 1.0,
+                    cos_far: 1.0,
                 };
                 specular_trace(all, mr, n, 2.0)
             };

@@ -182,17 +182,13 @@ impl Cap {
         let theta_e = angle_between(point.mirror(), self.axis);
         let normal = AngleRange::of_annulus(theta_n, inner, outer);
         let mirror = AngleRange::of_annulus(theta_e, inner, outer);
-        let above = normal.far <= PI / 2.0;
+        let above = normal.cos_far >= 0.0;
         // D: the lit part's trace max(0, N·u) or the unlit part's
         // max(0, −N·u), whichever is smaller; either bends by at most
         // 6 sin θ_N / π along the circle (curvature and the two kinks).
         let diffuse = (!above).then(|| {
             let lit = diffuse_trace(normal, 1.0);
-            let flipped = AngleRange {
-                near: PI - normal.far,
-                far: PI - normal.near,
-            };
-            let unlit = diffuse_trace(flipped, 1.0);
+            let unlit = diffuse_trace(normal.flipped(), 1.0);
             let trace = if lit.peak <= unlit.peak { lit } else { unlit };
             Trace {
                 bend: 6.0 * theta_n.sin() / PI,
@@ -200,7 +196,7 @@ impl Cap {
             }
         });
         let n = demand.exponent;
-        let linear = n == 1.0 && above && mirror.far <= PI / 2.0;
+        let linear = n == 1.0 && above && mirror.cos_far >= 0.0;
         let specular = (demand.specular && !linear).then(|| {
             let trace = specular_trace(normal, mirror, n, 1.0);
             Trace {
@@ -277,17 +273,17 @@ impl Cap {
 /// `8 c n sin θ_E w_hi^{n−1}`. Infinite for 0 < n < 1 (h′ unbounded at
 /// E_r's plane) and for n = 0 when E_r's plane crosses the strip (a step).
 fn specular_bend(normal: AngleRange, mirror: AngleRange, theta_e: f64, n: f64) -> f64 {
-    if normal.near >= PI / 2.0 || mirror.near >= PI / 2.0 {
+    if normal.cos_near <= 0.0 || mirror.cos_near <= 0.0 {
         return 0.0;
     }
     if n < 1.0 {
-        return if n == 0.0 && mirror.far < PI / 2.0 {
+        return if n == 0.0 && mirror.cos_far > 0.0 {
             0.0
         } else {
             f64::INFINITY
         };
     }
-    let w_hi = mirror.near.cos();
+    let w_hi = mirror.cos_near;
     (n + 1.0) / TAU * 8.0 * n * theta_e.sin() * power_plus(w_hi, n - 1.0)
 }
 
@@ -529,8 +525,8 @@ mod tests {
             let theta_e = angle_between(mirror, axis);
             let range = AngleRange::of_annulus(theta_e, gamma, gamma);
             let lit = AngleRange {
-                near: 0.0,
-                far: 0.1,
+                cos_near: 1.0,
+                cos_far: 0.1f64.cos(),
             };
             let bound = specular_bend(lit, range, theta_e, n);
             assert!(
