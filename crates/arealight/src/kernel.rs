@@ -122,13 +122,7 @@ impl Kernel {
     /// [`Kernel::shade`] for a region: not generic, so it is compiled (and
     /// optimised) once, in this crate.
     fn shade_region(&self, region: &Region, point: &ShadingPoint) -> Shading {
-        match &self.evaluator {
-            Evaluator::Points { count } => points::shade(region, point, self.exponent, *count),
-            Evaluator::MonteCarlo { samples, seed } => {
-                montecarlo::shade(region, point, self.exponent, *samples, *seed)
-            }
-            _ => self.shade_analytic_contours(Contours::Region(region), point),
-        }
+        self.shade_contours(Contours::Region(region), point)
     }
 
     /// D and S over one contour the crate built itself (a shape light's
@@ -143,24 +137,22 @@ impl Kernel {
         vertices: &[glam::DVec3],
         point: &ShadingPoint,
     ) -> Shading {
-        match &self.evaluator {
-            Evaluator::Points { .. } | Evaluator::MonteCarlo { .. } => self.shade_region(
-                &Region::from_trusted(normal, vec![vertices.to_vec()]),
-                point,
-            ),
-            _ => self.shade_analytic_contours(Contours::Single { normal, vertices }, point),
-        }
+        self.shade_contours(Contours::Single { normal, vertices }, point)
     }
 
-    /// The closed-form evaluators (Chebyshev, exact) over contours.
-    fn shade_analytic_contours(&self, contours: Contours<'_>, point: &ShadingPoint) -> Shading {
+    /// Every evaluator over contours; the sampling baselines on their
+    /// region (made for a single contour).
+    fn shade_contours(&self, contours: Contours<'_>, point: &ShadingPoint) -> Shading {
         match &self.evaluator {
             Evaluator::Chebyshev(tables) => self.shade_chebyshev(tables, contours, point),
             Evaluator::Exact { n } => shade_analytic(contours, point, &mut 0, |lobe, w| {
                 exact::specular_sum(lobe, w, *n)
             }),
-            Evaluator::Points { .. } | Evaluator::MonteCarlo { .. } => {
-                unreachable!("sampling evaluators take a region")
+            Evaluator::Points { count } => {
+                points::shade(&contours.region(), point, self.exponent, *count)
+            }
+            Evaluator::MonteCarlo { samples, seed } => {
+                montecarlo::shade(&contours.region(), point, self.exponent, *samples, *seed)
             }
         }
     }
@@ -185,6 +177,16 @@ impl<'a> Contours<'a> {
         match self {
             Contours::Region(region) => region.signed_distance(point),
             Contours::Single { normal, vertices } => (point - vertices[0]).dot(normal),
+        }
+    }
+
+    /// The region itself, or one made of the single contour.
+    fn region(self) -> std::borrow::Cow<'a, Region> {
+        match self {
+            Contours::Region(region) => std::borrow::Cow::Borrowed(region),
+            Contours::Single { normal, vertices } => {
+                std::borrow::Cow::Owned(Region::from_trusted(normal, vec![vertices.to_vec()]))
+            }
         }
     }
 
