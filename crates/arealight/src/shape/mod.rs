@@ -38,6 +38,8 @@ mod polyhedron;
 mod resolution;
 mod sphere;
 
+use std::cell::RefCell;
+
 use glam::DVec3;
 
 use crate::error::{Error, Result};
@@ -110,14 +112,27 @@ impl ShapeLight {
             specular: true,
             whole: true,
         };
-        if let ShapeLight::Mesh(_) = self {
-            return self
-                .shade_occluded(kernel, point, &[])
-                .map_or_else(|_| unreachable_occluders(), |report| report.shading);
-        }
-        match self.outline(point, demand) {
-            Some(outline) => shade_outline(kernel, outline, point),
+        let shade = |outline: Option<DVec3>, vertices: &[DVec3]| match outline {
+            Some(normal) => kernel.shade_contour(normal, vertices, point),
             None => Shading::default(),
+        };
+        match self {
+            ShapeLight::Polyhedron(_) => match self.outline(point, demand) {
+                Some(outline) => shade_outline(kernel, outline, point),
+                None => Shading::default(),
+            },
+            ShapeLight::Mesh(_) => self
+                .shade_occluded(kernel, point, &[])
+                .map_or_else(|_| unreachable_occluders(), |report| report.shading),
+            ShapeLight::Sphere(sphere) => {
+                with_outline_scratch(|v| shade(sphere.outline_into(point, demand, v), v))
+            }
+            ShapeLight::Disk(disk) => {
+                with_outline_scratch(|v| shade(disk.outline_into(point, demand, v), v))
+            }
+            ShapeLight::Cylinder(tube) => {
+                with_outline_scratch(|v| shade(tube.outline_into(point, demand, v), v))
+            }
         }
     }
 
@@ -129,14 +144,28 @@ impl ShapeLight {
             specular: false,
             whole: true,
         };
-        if let ShapeLight::Mesh(_) = self {
-            return self
+        let diffuse = |outline: Option<DVec3>, vertices: &[DVec3]| {
+            outline.map_or(0.0, |normal| {
+                crate::kernel::diffuse_contour(normal, vertices, point)
+            })
+        };
+        match self {
+            ShapeLight::Polyhedron(_) => self.outline(point, demand).map_or(0.0, |outline| {
+                crate::kernel::diffuse(&outline.region(), point)
+            }),
+            ShapeLight::Mesh(_) => self
                 .diffuse_occluded(point, &[])
-                .map_or_else(|_| unreachable_occluders().diffuse, |r| r.shading.diffuse);
+                .map_or_else(|_| unreachable_occluders().diffuse, |r| r.shading.diffuse),
+            ShapeLight::Sphere(sphere) => {
+                with_outline_scratch(|v| diffuse(sphere.outline_into(point, demand, v), v))
+            }
+            ShapeLight::Disk(disk) => {
+                with_outline_scratch(|v| diffuse(disk.outline_into(point, demand, v), v))
+            }
+            ShapeLight::Cylinder(tube) => {
+                with_outline_scratch(|v| diffuse(tube.outline_into(point, demand, v), v))
+            }
         }
-        self.outline(point, demand).map_or(0.0, |outline| {
-            crate::kernel::diffuse(&outline.region(), point)
-        })
     }
 
     /// The region `point` sees the light as, polygonised for D and for S
@@ -191,6 +220,33 @@ impl ShapeLight {
 fn unreachable_occluders() -> Shading {
     debug_assert!(false, "a mesh light's own faces were refused as occluders");
     Shading::default()
+}
+
+thread_local! {
+    /// Each thread's vertex buffer for the curved shapes' outlines, reused
+    /// from point to point: shading allocates only when an outline
+    /// outgrows every earlier one on the thread.
+    static OUTLINE_SCRATCH: RefCell<Vec<DVec3>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Capacity (vertices) the outline buffer keeps between points; a rare
+/// outline near [`MAX_SEGMENTS`] per curve does not pin ~1 MB per thread.
+const SCRATCH_KEPT: usize = 4096;
+
+/// Runs `f` with this thread's outline buffer (a fresh one if it is in use
+/// further up the stack).
+fn with_outline_scratch<R>(f: impl FnOnce(&mut Vec<DVec3>) -> R) -> R {
+    OUTLINE_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut vertices) => {
+            let out = f(&mut vertices);
+            if vertices.capacity() > SCRATCH_KEPT {
+                vertices.clear();
+                vertices.shrink_to(SCRATCH_KEPT);
+            }
+            out
+        }
+        Err(_) => f(&mut Vec::new()),
+    })
 }
 
 /// D and S over an outline, as a region.
