@@ -176,7 +176,10 @@ fn cylinder_tol_1e4(bencher: Bencher, n: f64) {
 }
 
 /// The mean outline edge count per point for each shape at n = 16 and
-/// 256: what the cost grows with (printed once, before the timings).
+/// 256: what the cost grows with (printed once, before the timings); and
+/// the edges of the pieces an occluder clips (`ShapeLight::pieces`, whose
+/// curved polygons meet the tolerance without cancellation), for the
+/// same points.
 #[divan::bench(sample_count = 1, sample_size = 1)]
 fn edge_counts() {
     let points = points();
@@ -189,9 +192,16 @@ fn edge_counts() {
             ("cylinder 1e-4", cylinder()),
         ] {
             let total: usize = points.iter().map(|p| light.edge_count(p, n)).sum();
+            let clipped: usize = points
+                .iter()
+                .flat_map(|p| light.pieces(p, Some(n)))
+                .map(|piece| piece.region.edge_count())
+                .sum();
             eprintln!(
-                "n = {n}: {name}: {:.1} outline edges per point on average",
-                total as f64 / points.len() as f64
+                "n = {n}: {name}: {:.1} outline edges per point on average, \
+                 {:.1} in the pieces occluders clip",
+                total as f64 / points.len() as f64,
+                clipped as f64 / points.len() as f64
             );
         }
     }

@@ -1048,3 +1048,135 @@ fn a_moved_mesh_light_moves_its_light() {
     assert!(a.diffuse > 0.01);
     assert!((a.diffuse - b.diffuse).abs() < 1e-12 && (a.specular - b.specular).abs() < 1e-12);
 }
+
+/// A comb over the rim of `polygon` (a regular K-gon around a curved
+/// light's rim, as [`ShapeLight::region`] gives it): one thin quad (two
+/// triangles) per side, hiding the azimuths within `ε/√3` of the side's
+/// middle (ε = π/K) from well inside to well outside the rim, moved
+/// halfway towards P. Where the side runs inside the true rim (its middle)
+/// the gap is hidden both ways; near the vertices, where the polygon runs
+/// outside, it is left to count, so the sides' offsets no longer cancel.
+/// The comb's radial edges cross the rim 2K times.
+fn comb_over(polygon: &Region, p: DVec3) -> Vec<Occluder> {
+    let vertices: Vec<DVec3> = polygon.contours().next().unwrap().to_vec();
+    let k = vertices.len();
+    let centre = vertices.iter().copied().sum::<DVec3>() / k as f64;
+    let circumradius = (vertices[0] - centre).length();
+    let inradius = circumradius * (PI / k as f64).cos();
+    let half = PI / k as f64 / 3f64.sqrt();
+    let normal = polygon.normal();
+    let mut comb = Vec::new();
+    for i in 0..k {
+        let middle = 0.5 * (vertices[i] + vertices[(i + 1) % k]) - centre;
+        let m = middle.normalize();
+        let t = normal.cross(m);
+        let at = |rho: f64, x: f64| {
+            let x = centre + rho * (x.cos() * m + x.sin() * t);
+            p + 0.5 * (x - p)
+        };
+        let (lo, hi) = (0.8 * inradius, 1.2 * circumradius);
+        let quad = [at(lo, -half), at(hi, -half), at(hi, half), at(lo, half)];
+        comb.push(Occluder::triangle([quad[0], quad[1], quad[2]]));
+        comb.push(Occluder::triangle([quad[0], quad[2], quad[3]]));
+    }
+    comb
+}
+
+// Once occluders clip a curved light's polygon, the visibility along the
+// rim jumps wherever an occluder's edge crosses it, so the cancellation
+// of the polygon's offset over each side, which the whole outline's bound
+// rests on (`bound.rs`), is lost. A comb aligned with the polygon the
+// whole outline's bound asks for keeps only the parts outside the rim:
+// that polygon, clipped, misses the tolerance (asserted, so the comb does
+// defeat the cancellation), and the clipped polygons' own bound meets it.
+// Reference: the same light and comb with a 16384-gon.
+#[test]
+fn combs_across_a_curved_rim_keep_the_tolerance() {
+    let tolerance = 1e-6;
+    let point = ShadingPoint::new(
+        DVec3::new(0.25, -0.15, 0.0),
+        DVec3::new(0.1, 0.05, 1.0),
+        DVec3::new(-0.05, 0.1, 1.0),
+    )
+    .unwrap();
+    type Make = fn(Resolution) -> ShapeLight;
+    let shapes: [(&str, Make); 2] = [
+        ("disk", |res| {
+            ShapeLight::Disk(
+                DiskLight::new(DVec3::new(0.0, 0.0, 2.0), -DVec3::Z, 0.6, res).unwrap(),
+            )
+        }),
+        ("sphere", |res| {
+            ShapeLight::Sphere(SphereLight::new(DVec3::new(0.1, 0.0, 2.5), 0.7, res).unwrap())
+        }),
+    ];
+    for (name, make) in shapes {
+        for exponent in [1.0, 64.0] {
+            let kernel = Kernel::new(exponent, Method::Exact).unwrap();
+            let adaptive = make(Resolution::Tolerance(tolerance));
+            let fine = make(Resolution::Segments(arealight::MAX_SEGMENTS));
+            let whole = adaptive.region(&point, exponent).unwrap();
+            let k_whole = whole.edge_count() as u32;
+            let comb = comb_over(&whole, point.position());
+            let got = adaptive.shade_occluded(&kernel, &point, &comb).unwrap();
+            let reference = fine.shade_occluded(&kernel, &point, &comb).unwrap();
+            let cancelling = make(Resolution::Segments(k_whole))
+                .shade_occluded(&kernel, &point, &comb)
+                .unwrap();
+            assert!(
+                got.partial > 0 && reference.partial > 0,
+                "{name}: comb missed"
+            );
+            let k_clipped: usize = adaptive
+                .pieces(&point, Some(exponent))
+                .iter()
+                .map(|piece| piece.region.edge_count())
+                .sum();
+            let error = |s: Shading| {
+                (s.diffuse - reference.shading.diffuse)
+                    .abs()
+                    .max((s.specular - reference.shading.specular).abs())
+            };
+            println!(
+                "{name}, n = {exponent}: whole K {k_whole}, clipped by the comb {:.2e}; \
+                 clipped bound K {k_clipped}, {:.2e} (D {:.6}, S {:.6})",
+                error(cancelling.shading),
+                error(got.shading),
+                reference.shading.diffuse,
+                reference.shading.specular
+            );
+            assert!(
+                error(cancelling.shading) > tolerance,
+                "{name}, n = {exponent}: the comb does not defeat the cancellation \
+                 ({:.2e} at K {k_whole})",
+                error(cancelling.shading)
+            );
+            // The comb aligned with the clipped polygon itself: the case
+            // the strip bound is made for.
+            let pieces = adaptive.pieces(&point, Some(exponent));
+            let own = comb_over(&pieces[0].region, point.position());
+            let got_own = adaptive.shade_occluded(&kernel, &point, &own).unwrap();
+            let reference_own = fine.shade_occluded(&kernel, &point, &own).unwrap();
+            assert!(got_own.partial > 0, "{name}: own comb missed");
+            let own_error = (got_own.shading.diffuse - reference_own.shading.diffuse)
+                .abs()
+                .max((got_own.shading.specular - reference_own.shading.specular).abs());
+            println!("  comb on the clipped polygon: {own_error:.2e}");
+            for (what, a, b) in [
+                ("D", got.shading.diffuse, reference.shading.diffuse),
+                ("S", got.shading.specular, reference.shading.specular),
+                ("D", got_own.shading.diffuse, reference_own.shading.diffuse),
+                (
+                    "S",
+                    got_own.shading.specular,
+                    reference_own.shading.specular,
+                ),
+            ] {
+                assert!(
+                    (a - b).abs() <= tolerance,
+                    "{name} (n = {exponent}): {what} {a} against {b}"
+                );
+            }
+        }
+    }
+}

@@ -42,9 +42,9 @@
 //! D's trace has no jump (a kink at the horizon), so its true error is of
 //! fourth order where S's is of third; the bound keeps the third-order
 //! term for both, so for D alone it is one order pessimistic. The sphere's
-//! D is exact when the polygon is wholly above the horizon (and S at n = 1
-//! when it is inside both hemispheres): both integrands are then linear in
-//! u, and the moment is matched.
+//! D is exact when the whole polygon is integrated and lies wholly above
+//! the horizon (and S at n = 1 when it is inside both hemispheres): both
+//! integrands are then linear in u, and the moment is matched.
 //!
 //! What the first-order term leaves out is added explicitly ([`Sliver`]:
 //! the integrand's change across the thin region between C and the
@@ -54,6 +54,32 @@
 //! `tests/shapes.rs` measures the true error (against cubature) over random
 //! configurations and asserts it stays within the tolerance; how the bound
 //! was made, its interval and the measured ratios: `docs/shape-bounds.md`.
+//!
+//! **Clipped polygons** ([`Demand::whole`] false: occluders may cut the
+//! polygon, `occluded.rs`). The integrand is then `f χ_V`, χ_V the
+//! visibility of each direction, whose trace along C jumps wherever an
+//! occluder's edge crosses C — any number of times, so `TV_C(f J χ_V)` has
+//! no bound from the light and the point alone, and the cancellation of δ
+//! over a side is lost (a comb of occluders can keep exactly the sides'
+//! outward halves). What holds whatever χ_V is the strip bound: the error
+//! is `∫_Σ (±) f χ_V dω` over the symmetric difference Σ of polygon and
+//! true region, so
+//!
+//! ```text
+//!   |ε| ≤ max_Σ (f J) · |Σ|,   |Σ| = ∫ |ρ² − r²| / 2 dφ ≤ R ∫ |η| dφ ≤ R Φ √⟨η²⟩
+//! ```
+//!
+//! on a plane (ρ(φ) the polygon's radius at azimuth φ, η = ρ − r, R the
+//! largest radius, Φ the azimuth span; on the sphere `|cos γ − cos ψ| ≤
+//! sin β₀ |ψ − γ|` gives the same with R = sin β₀ and J = 1), with the
+//! maximum taken over the annulus that holds every polygon, where the
+//! traces' ranges already are ([`clipped_error`]). This is not a first-
+//! order estimate: the maximum over Σ covers the integrand's change across
+//! it and the horizon crossing it, and |Σ| holds the sphere's excess solid
+//! angle, so no [`Sliver`] terms are added. It is second order in the
+//! side's angle (K grows as `tolerance^{-1/2}` instead of `^{-1/3}`), and
+//! no case is exact (the sphere's D above the horizon and S at n = 1 rest
+//! on the moment over the whole polygon).
 
 use std::f64::consts::{PI, TAU};
 
@@ -80,8 +106,20 @@ pub(crate) struct Demand {
     pub specular: bool,
     /// True when the polygon is integrated whole, so errors that cancel by
     /// its symmetry need no bound; false when occluders may clip it
-    /// (`occluded.rs`), where only the strip bound holds.
+    /// (`occluded.rs`), where only the strip bound [`clipped_error`] holds.
     pub whole: bool,
+}
+
+/// The error bound for a polygon that occluders may clip (see the module
+/// notes, "Clipped polygons"): `peak · reach · span · √⟨η²⟩`, with `peak`
+/// the largest f J over the annulus holding every polygon, `reach` the
+/// largest radius there (R on a plane, sin β₀ on the sphere), `span` the
+/// curve's azimuth span and `mean_square` the mean over azimuth of the
+/// squared radial offset η (an angle on the sphere, a length on a plane).
+/// `∫ |η| dφ ≤ span √⟨η²⟩` by Cauchy–Schwarz.
+#[inline]
+pub(crate) fn clipped_error(peak: f64, reach: f64, span: f64, mean_square: f64) -> f64 {
+    peak * reach * span * mean_square.sqrt()
 }
 
 /// The angular distances from a unit vector e to the nearest and the

@@ -17,8 +17,8 @@ use std::f64::consts::TAU;
 use glam::DVec3;
 
 use super::bound::{
-    diffuse_trace, least_count, planar_variation, specular_trace, step_for_cubic, AngleRange,
-    Demand, PlanarBound, Sliver, SAFETY,
+    clipped_error, diffuse_trace, least_count, planar_variation, specular_trace, step_for_cubic,
+    AngleRange, Demand, PlanarBound, Sliver, SAFETY,
 };
 use super::disk::Circle;
 use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
@@ -244,6 +244,10 @@ impl CylinderLight {
         });
         let traces = [Some(diffuse), specular];
         let traces = traces.iter().flatten();
+        if !demand.whole {
+            let peak = traces.fold(0.0f64, |p, t| p.max(t.peak)) * j_max;
+            return clipped_arc_segments(peak, big_r, span, least, tolerance);
+        }
         let cubic = r * big_r / ARC_OFFSET_DIVISOR;
         let planar = PlanarBound {
             j_min,
@@ -313,6 +317,26 @@ impl CylinderLight {
         }
         m
     }
+}
+
+/// The polyline count for one arc meeting `tolerance` when occluders may
+/// clip the pieces it bounds (`bound.rs`, "Clipped polygons"): the strip
+/// bound `max (f J) · R · span · √⟨η²⟩` with `⟨η²⟩ ≤ (R Δ²)² /`
+/// [`ARC_MEAN_SQUARE_DIVISOR`] (`arc_offset_meets_its_bound`), R the
+/// interior vertices' radius at the fewest segments `least` (the largest)
+/// and `peak` the largest f J over the ball of radius R. No cancellation
+/// is used: the running integral's vanishing at the arc's ends and the
+/// near arc's absence from the whole outline (strip and cap share it)
+/// both fail once occluders clip the pieces.
+fn clipped_arc_segments(peak: f64, big_r: f64, span: f64, least: u32, tolerance: f64) -> u32 {
+    let per_step = |step: f64| {
+        let a = big_r * step * step;
+        clipped_error(peak, big_r, span, a * a / ARC_MEAN_SQUARE_DIVISOR)
+    };
+    let limit = tolerance / SAFETY;
+    // The bound is per_step(1) Δ²: solved for m = span / Δ.
+    let start = || span * (per_step(1.0) / limit).sqrt();
+    least_count(least, limit, start, |m| per_step(span / m as f64))
 }
 
 /// `r R Δ³ / ARC_OFFSET_DIVISOR` bounds the running integral of a fan

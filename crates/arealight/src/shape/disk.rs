@@ -13,8 +13,8 @@ use std::f64::consts::{PI, TAU};
 use glam::DVec3;
 
 use super::bound::{
-    diffuse_trace, least_count, planar_variation, specular_trace, step_for_cubic, AngleRange,
-    Demand, PlanarBound, Sliver, SmoothRoute, SAFETY,
+    clipped_error, diffuse_trace, least_count, planar_variation, specular_trace, step_for_cubic,
+    AngleRange, Demand, PlanarBound, Sliver, SmoothRoute, SAFETY,
 };
 use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
 use super::{check_positive, check_unit, check_vector, ring, Outline};
@@ -176,6 +176,10 @@ impl Circle {
         });
         let traces = [Some(diffuse), specular];
         let traces = traces.iter().flatten();
+        if !demand.whole {
+            let peak = traces.fold(0.0f64, |p, t| p.max(t.peak)) * j_max;
+            return clipped_segments(peak, outer, tolerance);
+        }
         let cubic = r * outer / (9.0 * 3f64.sqrt());
         let smooth = r * r * outer / 48.0;
         let planar = PlanarBound {
@@ -217,6 +221,23 @@ impl Circle {
         };
         least_count(MIN_ADAPTIVE_SEGMENTS, limit, start, bound)
     }
+}
+
+/// The least K meeting `tolerance` when occluders may clip the polygon
+/// (`bound.rs`, "Clipped polygons"): the strip bound
+/// `max (f J) · R₈ · 2π √⟨η²⟩` with `⟨η²⟩ ≤ (R₈ ε²)² (1 + ε) / 45`
+/// (`radial_offset_meets_its_bounds`), `peak` the largest f J over the
+/// annulus `r cos(π/8) ≤ ρ ≤ R₈` (`outer` = R₈). No cancellation is used.
+fn clipped_segments(peak: f64, outer: f64, tolerance: f64) -> u32 {
+    let bound = |k: u32| {
+        let e = PI / k as f64;
+        let a = outer * e * e;
+        clipped_error(peak, outer, TAU, a * a / 45.0 * (1.0 + e))
+    };
+    let limit = tolerance / SAFETY;
+    // The bound at ε without its factor √(1 + ε), solved for K = π/ε.
+    let start = || PI * (clipped_error(peak, outer, TAU, outer * outer / 45.0) / limit).sqrt();
+    least_count(MIN_ADAPTIVE_SEGMENTS, limit, start, bound)
 }
 
 /// `R / r` for the regular K-gon of area πr²: `sqrt((2π/K) / sin(2π/K))`.

@@ -439,9 +439,15 @@ fn cylinder_pieces(tube: &CylinderLight, point: &ShadingPoint, demand: Demand) -
             far: tube.caps() && z < 0.0,
         },
     ];
+    // Each polyline's error is bounded on its own, so the tolerance is
+    // shared among all of them: the two near arcs (which, unlike the whole
+    // outline's, are borders of pieces here) and the far arc of a seen cap.
+    let arcs = 2 + rims.iter().filter(|rim| rim.far).count();
     let count = |rim: &Rim, span: f64| match tube.resolution() {
         Resolution::Segments(k) => arc_segments_fixed(k, span),
-        Resolution::Tolerance(t) => tube.arc_segments(point, rim, rho, span, demand, 0.5 * t),
+        Resolution::Tolerance(t) => {
+            tube.arc_segments(point, rim, rho, span, demand, t / arcs as f64)
+        }
     };
     let arc = |rim: &Rim, start: f64, direction: f64, span: f64| {
         let m = count(rim, span);

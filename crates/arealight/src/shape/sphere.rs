@@ -19,8 +19,8 @@ use std::f64::consts::{PI, TAU};
 use glam::DVec3;
 
 use super::bound::{
-    diffuse_trace, least_count, power_plus, specular_trace, step_for_cubic, AngleRange, Demand,
-    Sliver, Trace, SAFETY,
+    clipped_error, diffuse_trace, least_count, power_plus, specular_trace, step_for_cubic,
+    AngleRange, Demand, Sliver, Trace, SAFETY,
 };
 use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
 use super::{check_positive, check_vector, ring, Outline};
@@ -182,8 +182,10 @@ impl Cap {
         let theta_e = angle_between(point.mirror(), self.axis);
         let normal = AngleRange::of_annulus(theta_n, inner, outer);
         let mirror = AngleRange::of_annulus(theta_e, inner, outer);
-        // The exact cases rest on the polygon being integrated whole.
-        let above = normal.cos_far >= 0.0 && demand.whole;
+        if !demand.whole {
+            return self.clipped_segments(normal, mirror, inner, outer, demand, tolerance);
+        }
+        let above = normal.cos_far >= 0.0;
         // D: the lit part's trace max(0, N·u) or the unlit part's
         // max(0, −N·u), whichever is smaller; either bends by at most
         // 6 sin θ_N / π along the circle (curvature and the two kinks).
@@ -241,6 +243,42 @@ impl Cap {
                 k.max(cubic_route.min(quartic_route))
             })
         };
+        least_count(MIN_ADAPTIVE_SEGMENTS, limit, start, bound)
+    }
+
+    /// The least K meeting `tolerance` when occluders may clip the polygon
+    /// (`bound.rs`, "Clipped polygons"): the strip bound
+    /// `max f · sin β₀ · 2π √⟨η²⟩`, with `⟨η²⟩ ≤ (sin γ cos α₀ ε²)² (1 + ε) / 45`
+    /// (`radial_offset_meets_its_bounds`) and f's largest value over the
+    /// strip between the K = 8 polygon's in- and circumradius `[α₀, β₀]`
+    /// (`normal`, `mirror`: its angle ranges; `inner` = α₀, `outer` = β₀).
+    /// No exact case.
+    fn clipped_segments(
+        &self,
+        normal: AngleRange,
+        mirror: AngleRange,
+        inner: f64,
+        outer: f64,
+        demand: Demand,
+        tolerance: f64,
+    ) -> u32 {
+        let diffuse = diffuse_trace(normal, 1.0).peak;
+        let specular = if demand.specular {
+            specular_trace(normal, mirror, demand.exponent, 1.0).peak
+        } else {
+            0.0
+        };
+        let peak = diffuse.max(specular);
+        let (reach, sin_cos) = (outer.sin(), self.sin * inner.cos());
+        let bound = |k: u32| {
+            let e = PI / k as f64;
+            let a = sin_cos * e * e;
+            clipped_error(peak, reach, TAU, a * a / 45.0 * (1.0 + e))
+        };
+        let limit = tolerance / SAFETY;
+        // The bound at ε without its factor √(1 + ε), solved for K = π/ε.
+        let start =
+            || PI * (clipped_error(peak, reach, TAU, sin_cos * sin_cos / 45.0) / limit).sqrt();
         least_count(MIN_ADAPTIVE_SEGMENTS, limit, start, bound)
     }
 
