@@ -216,7 +216,19 @@ origin = [-0.2, 0.6, 0.2]\nedge_u = [0.4, 0.0, 0.0]\nedge_v = [0.0, 0.0, -0.4]\n
         let none = render(&scene, &unshadowed, &|_| {}).unwrap();
         (exact, none)
     };
-    for light in [SPHERE, quad, DISK, TUBE, BOX] {
+    // Exact mode integrates the pieces an occluder may clip, whose curved
+    // polygons are made for the tolerance without cancellation, `none` the
+    // whole outline: each within the light's tolerance t of its true D and
+    // S, so where the occluder hides nothing the two may differ by up to
+    // 2 t times the radiance (3; kd + ks = 1 on the grey floor).
+    let curved = |t: f64| 2.0 * 3.0 * t;
+    for (light, excess) in [
+        (SPHERE, curved(arealight::DEFAULT_SHAPE_TOLERANCE)),
+        (quad, 0.0),
+        (DISK, curved(1e-6)),
+        (TUBE, curved(1e-6)),
+        (BOX, 0.0),
+    ] {
         let (exact, none) = images(&with_occluder(light));
         let darker = exact
             .image
@@ -230,7 +242,7 @@ origin = [-0.2, 0.6, 0.2]\nedge_u = [0.4, 0.0, 0.0]\nedge_v = [0.0, 0.0, -0.4]\n
             .radiance
             .iter()
             .zip(&none.image.radiance)
-            .filter(|(a, b)| a[1] > b[1] * (1.0 + 1e-9) + 1e-12)
+            .filter(|(a, b)| a[1] > b[1] * (1.0 + 1e-9) + 1e-12 + excess as f32)
             .count();
         assert!(darker > 10, "{light}: the occluder casts no shadow");
         assert_eq!(brighter, 0, "{light}: shadows only take light away");
