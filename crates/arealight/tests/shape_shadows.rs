@@ -1180,3 +1180,66 @@ fn combs_across_a_curved_rim_keep_the_tolerance() {
         }
     }
 }
+
+// The shadow volume must hold every piece an occluder may clip, or an
+// occluder over a piece's edge would be left out (the fast path, the
+// renderer's BVH query): with a tolerance, the curved pieces' polygons
+// are made for clipping, and the volume must be built on those same
+// polygons, also for a cylinder whose end cap P sees (three arcs).
+#[test]
+fn shadow_volume_holds_every_piece() {
+    let lights = [
+        ShapeLight::Disk(
+            DiskLight::new(
+                DVec3::new(0.1, 0.0, 2.0),
+                DVec3::new(0.0, 0.2, -1.0),
+                0.5,
+                Resolution::Tolerance(1e-6),
+            )
+            .unwrap(),
+        ),
+        ShapeLight::Sphere(
+            SphereLight::new(DVec3::new(0.0, 0.3, 2.0), 0.4, Resolution::Tolerance(1e-6)).unwrap(),
+        ),
+        ShapeLight::Cylinder(
+            CylinderLight::new(
+                DVec3::new(-0.3, 0.0, 1.5),
+                DVec3::new(0.3, 0.1, 2.4),
+                0.2,
+                true,
+                Resolution::Tolerance(1e-6),
+            )
+            .unwrap(),
+        ),
+    ];
+    let mut checked = 0;
+    for light in &lights {
+        for (x, y) in [(0.0, 0.0), (0.7, -0.4), (-1.2, 0.5), (1.5, 1.5)] {
+            let point = ShadingPoint::new(DVec3::new(x, y, 0.0), DVec3::Z, DVec3::Z).unwrap();
+            for exponent in [None, Some(16.0), Some(500.0)] {
+                let volume = light.shadow_volume(&point, exponent);
+                let pieces = light.pieces(&point, exponent);
+                assert!(!volume.is_empty() && !pieces.is_empty());
+                for piece in &pieces {
+                    for contour in piece.region.contours() {
+                        for &v in contour {
+                            // The piece's vertex, seen from P, is inside.
+                            let u = point.position() + 0.5 * (v - point.position());
+                            let worst = volume
+                                .iter()
+                                .map(|h| h.distance(u))
+                                .fold(f64::INFINITY, f64::min);
+                            assert!(
+                                worst >= -1e-12,
+                                "{light:?} from {x}, {y}, n {exponent:?}: \
+                                 a piece's vertex is {worst:e} outside the volume"
+                            );
+                            checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 1000, "{checked}");
+}

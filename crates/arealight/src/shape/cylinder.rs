@@ -162,9 +162,14 @@ impl CylinderLight {
             };
             let m = match self.resolution {
                 Resolution::Segments(k) => arc_segments_fixed(k, span),
-                Resolution::Tolerance(t) => {
-                    self.arc_segments(point, rim, rho, span, demand, 0.5 * t)
-                }
+                Resolution::Tolerance(t) => self.arc_segments(
+                    point,
+                    rim,
+                    rho,
+                    span,
+                    demand,
+                    arc_tolerance(t, demand, &rims),
+                ),
             };
             let big_r = fan_radius(r, span / m as f64, m);
             let step = direction * span / m as f64;
@@ -357,6 +362,20 @@ pub(super) struct Rim {
     pub height: f64,
     /// True when the far arc is on the outline (this end's cap is seen).
     pub far: bool,
+}
+
+/// Each arc's share of the tolerance `t`, its error bounded on its own:
+/// half for the whole outline's two arcs; for pieces occluders may clip,
+/// a share for each of the two near arcs (borders between the strip and
+/// the caps there, not interior as in the whole outline) and for each seen
+/// cap's far arc, so the outline the shadow volume is built on has the
+/// pieces' very polylines.
+pub(super) fn arc_tolerance(t: f64, demand: Demand, rims: &[Rim]) -> f64 {
+    if demand.whole {
+        0.5 * t
+    } else {
+        t / (2 + rims.iter().filter(|rim| rim.far).count()) as f64
+    }
 }
 
 /// The fixed segment count for an arc: `k` per full circle, at least 2.

@@ -40,7 +40,7 @@ use glam::DVec3;
 use smallvec::SmallVec;
 
 use super::bound::Demand;
-use super::cylinder::{arc_segments_fixed, fan_radius, CylinderLight, Rim};
+use super::cylinder::{arc_segments_fixed, arc_tolerance, fan_radius, CylinderLight, Rim};
 use super::mesh::MeshLight;
 use super::polyhedron::ConvexPolyhedron;
 use super::resolution::Resolution;
@@ -439,14 +439,11 @@ fn cylinder_pieces(tube: &CylinderLight, point: &ShadingPoint, demand: Demand) -
             far: tube.caps() && z < 0.0,
         },
     ];
-    // Each polyline's error is bounded on its own, so the tolerance is
-    // shared among all of them: the two near arcs (which, unlike the whole
-    // outline's, are borders of pieces here) and the far arc of a seen cap.
-    let arcs = 2 + rims.iter().filter(|rim| rim.far).count();
     let count = |rim: &Rim, span: f64| match tube.resolution() {
         Resolution::Segments(k) => arc_segments_fixed(k, span),
         Resolution::Tolerance(t) => {
-            tube.arc_segments(point, rim, rho, span, demand, t / arcs as f64)
+            let share = arc_tolerance(t, demand, &rims);
+            tube.arc_segments(point, rim, rho, span, demand, share)
         }
     };
     let arc = |rim: &Rim, start: f64, direction: f64, span: f64| {
