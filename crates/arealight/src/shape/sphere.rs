@@ -174,6 +174,8 @@ impl Cap {
     /// wholly above the horizon; otherwise its error is also that of
     /// `max(0, −N·u)` (the two differ by N·u, integrated exactly), so the
     /// smaller trace counts. S at n = 1 inside both hemispheres is exact.
+    /// All of this holds for the whole polygon only: when occluders may clip
+    /// it, [`Self::clipped_segments`].
     fn segments(&self, point: &ShadingPoint, demand: Demand, tolerance: f64) -> u32 {
         let c = (PI / MIN_ADAPTIVE_SEGMENTS as f64).cos();
         let tan = self.sin / self.cos;
