@@ -16,9 +16,12 @@ use std::f64::consts::TAU;
 
 use glam::DVec3;
 
-use super::bound::{distance_to_ball, strip_coefficient, Demand};
+use super::bound::{
+    clipped_error, diffuse_trace, least_count, planar_variation, specular_trace, step_for_cubic,
+    AngleRange, Demand, PlanarBound, Sliver, SAFETY,
+};
 use super::disk::Circle;
-use super::resolution::{Resolution, MAX_SEGMENTS, MIN_ADAPTIVE_SEGMENTS};
+use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
 use super::{check_positive, check_vector, ring, Outline};
 use crate::error::{Error, Result};
 use crate::frame::ShadingPoint;
@@ -103,13 +106,27 @@ impl CylinderLight {
     /// The outline seen from `point`; `None` inside, or with only an
     /// unseen or absent cap in view.
     pub(crate) fn outline(&self, point: &ShadingPoint, demand: Demand) -> Option<Outline> {
+        let mut vertices = Vec::new();
+        let normal = self.outline_into(point, demand, &mut vertices)?;
+        Some(Outline::single(normal, vertices))
+    }
+
+    /// [`Self::outline`] written into `vertices` (cleared first), its
+    /// plane's front normal returned: no allocation once `vertices` has the
+    /// capacity.
+    pub(crate) fn outline_into(
+        &self,
+        point: &ShadingPoint,
+        demand: Demand,
+        vertices: &mut Vec<DVec3>,
+    ) -> Option<DVec3> {
         let p = point.position();
         let z = (p - self.p0).dot(self.axis);
         let radial = (p - self.p0) - z * self.axis;
         let rho = radial.length();
         let r = self.radius;
         if rho <= r {
-            return self.cap_outline(point, demand, z);
+            return self.cap_outline(point, demand, z, vertices);
         }
         let e1 = radial / rho;
         let e2 = self.axis.cross(e1);
@@ -131,7 +148,7 @@ impl CylinderLight {
         ];
         // Right line up, top arc from +φ_t leftwards, left line down,
         // bottom arc from −φ_t rightwards: counter-clockwise seen from P.
-        let mut vertices = Vec::new();
+        vertices.clear();
         for (index, rim) in rims.iter().enumerate() {
             let near_span = 2.0 * phi_t;
             let span = if rim.far { TAU - near_span } else { near_span };
@@ -145,9 +162,14 @@ impl CylinderLight {
             };
             let m = match self.resolution {
                 Resolution::Segments(k) => arc_segments_fixed(k, span),
-                Resolution::Tolerance(t) => {
-                    self.arc_segments(point, rim, rho, span, demand, 0.5 * t)
-                }
+                Resolution::Tolerance(t) => self.arc_segments(
+                    point,
+                    rim,
+                    rho,
+                    span,
+                    demand,
+                    arc_tolerance(t, demand, &rims),
+                ),
             };
             let big_r = fan_radius(r, span / m as f64, m);
             let step = direction * span / m as f64;
@@ -162,7 +184,13 @@ impl CylinderLight {
 
     /// Only a cap can be seen (ρ ≤ r): the cap beyond which P lies, if
     /// the cylinder has caps.
-    fn cap_outline(&self, point: &ShadingPoint, demand: Demand, z: f64) -> Option<Outline> {
+    fn cap_outline(
+        &self,
+        point: &ShadingPoint,
+        demand: Demand,
+        z: f64,
+        vertices: &mut Vec<DVec3>,
+    ) -> Option<DVec3> {
         if !self.caps {
             return None;
         }
@@ -173,20 +201,28 @@ impl CylinderLight {
         } else {
             return None;
         };
-        circle.outline(point, demand, self.resolution)
+        circle.outline_into(point, demand, self.resolution, vertices)
     }
 
-    /// The polyline count for one arc meeting `tolerance`.
+    /// The polyline count for one arc meeting `tolerance` (`bound.rs`).
     ///
-    /// The polyline stays in the annulus sector between radii `r cos(Δ/2)`
-    /// (the chords' midpoints) and R (the interior vertices), Δ = span/m,
-    /// at distance ≥ `d = sqrt(h² + max(0, ρ − R)²)` from P. Swept by arcs
-    /// of radius s, whose projections are convex curves no longer than
-    /// `span R / d`, it is at most `(R − r cos(Δ/2)) / d` wide in angle,
-    /// so the error is at most that width times G (`bound.rs`), the lobes'
-    /// distances taken to the ball of radius R around the end's centre.
-    /// Start from the width's leading term `(5/24) r Δ²` and refine.
-    fn arc_segments(
+    /// The fan of m segments (step Δ = span/m) has the sector's area, so
+    /// the area offset `(ρ² − r²)/2` per unit azimuth integrates to zero
+    /// over the arc, and its running integral vanishes at both ends (the
+    /// tangent points); in between it drifts through the two end segments,
+    /// whose chords start on the circle, and oscillates over each side:
+    ///
+    /// ```text
+    ///   ‖Δ₁‖∞ ≤ r R Δ³ / 20
+    /// ```
+    ///
+    /// (measured 1/20.3 for many segments, less for few:
+    /// `arc_offset_meets_its_bound`), R the interior vertices' radius at
+    /// the fewest segments (the largest). J = |h| / d³ over the arc, h the
+    /// height of P over this end's plane, is unimodal; the traces' ranges
+    /// are taken over the ball of radius R around the end's centre, two
+    /// maxima each (the arc is part of a conic seen from P).
+    pub(super) fn arc_segments(
         &self,
         point: &ShadingPoint,
         rim: &Rim,
@@ -198,27 +234,52 @@ impl CylinderLight {
         let p = point.position();
         let r = self.radius;
         let least = arc_segments_fixed(MIN_ADAPTIVE_SEGMENTS, span);
-        let error = |m: u32| {
-            let step = span / m as f64;
-            let big_r = fan_radius(r, step, m);
-            let d = rim.height.hypot((rho - big_r).max(0.0));
-            let g = strip_coefficient(
-                span * big_r / d,
-                distance_to_ball(point.normal(), p, rim.center, big_r),
-                distance_to_ball(point.mirror(), p, rim.center, big_r),
-                false,
-                demand,
-            );
-            (g * (big_r - r * (0.5 * step).cos()) / d, g, d)
-        };
-        let (_, g, d) = error(least);
-        let delta = (tolerance * d / (g * r * 5.0 / 24.0)).sqrt();
-        let mut m = ((span / delta).ceil().min(MAX_SEGMENTS as f64) as u32).max(least);
-        // A NaN bound (P on the rim) counts as not met.
-        while m < MAX_SEGMENTS && nan_or_above(error(m).0, tolerance) {
-            m = (m + m / 4 + 1).min(MAX_SEGMENTS);
+        let big_r = fan_radius(r, span / least as f64, least);
+        let h = rim.height.abs();
+        // Plain square roots: hypot's overflow care costs and is not needed here.
+        let gap = (rho - big_r).max(0.0);
+        let d_min = (h * h + gap * gap).sqrt();
+        let d_max = (h * h + (rho + big_r) * (rho + big_r)).sqrt();
+        let (j_min, j_max) = (h / d_max.powi(3), h / d_min.powi(3));
+        let normal = AngleRange::to_ball(point.normal(), p, rim.center, big_r);
+        let diffuse = diffuse_trace(normal, 2.0);
+        let specular = demand.specular.then(|| {
+            let mirror = AngleRange::to_ball(point.mirror(), p, rim.center, big_r);
+            specular_trace(normal, mirror, demand.exponent, 2.0)
+        });
+        let traces = [Some(diffuse), specular];
+        let traces = traces.iter().flatten();
+        if !demand.whole {
+            let peak = traces.fold(0.0f64, |p, t| p.max(t.peak)) * j_max;
+            return clipped_arc_segments(peak, big_r, span, least, tolerance);
         }
-        m
+        let cubic = r * big_r / ARC_OFFSET_DIVISOR;
+        let planar = PlanarBound {
+            j_min,
+            j_max,
+            d_min,
+        };
+        let bound = |m: u32| {
+            let step = span / m as f64;
+            let a = big_r * step * step;
+            let sliver = Sliver {
+                offset: a / 6.0,
+                mean_square: a * a / ARC_MEAN_SQUARE_DIVISOR,
+                length: span * big_r,
+                curvature: 1.0 / r,
+            };
+            traces.clone().fold(0.0f64, |worst, t| {
+                worst.max(planar.error(t, cubic * step.powi(3), None, &sliver))
+            })
+        };
+        let limit = tolerance / SAFETY;
+        let start = || {
+            let variation = traces
+                .clone()
+                .fold(0.0f64, |v, t| v.max(planar_variation(*t, j_min, j_max)));
+            span / step_for_cubic(limit / (cubic * variation))
+        };
+        least_count(least, limit, start, bound)
     }
 
     /// The loop projected from P onto the plane that separates P from the
@@ -227,7 +288,7 @@ impl CylinderLight {
     /// the loop lies in the plane's back half-space, at least that far
     /// along its normal from P, so the central projection moves it towards P
     /// and keeps it finite.
-    fn project(&self, p: DVec3, z: f64, rho: f64, e1: DVec3, vertices: Vec<DVec3>) -> Outline {
+    fn project(&self, p: DVec3, z: f64, rho: f64, e1: DVec3, vertices: &mut [DVec3]) -> DVec3 {
         let candidates = [
             (e1, rho - self.radius),
             (self.axis, z - self.length),
@@ -243,46 +304,82 @@ impl CylinderLight {
             .iter()
             .map(|&x| (p - x).dot(m))
             .fold(f64::INFINITY, f64::min);
-        let vertices = if depth > 0.0 {
-            vertices
-                .iter()
-                .map(|&x| p + (x - p) * (depth / (p - x).dot(m)))
-                .collect()
+        if depth > 0.0 {
+            for x in vertices.iter_mut() {
+                *x = p + (*x - p) * (depth / (p - *x).dot(m));
+            }
         } else {
             // P within the arcs' outward bulge (≲ rΔ²/12 of the surface):
             // no plane through the loop's vertices separates them from P.
             // Fall back to the true circle's points, radially pulled in.
             let depth = (rho - self.radius).max(f64::MIN_POSITIVE);
-            vertices
-                .iter()
-                .map(|&x| {
-                    let along = self.p0 + (x - self.p0).dot(self.axis) * self.axis;
-                    let radial = x - along;
-                    let on = along + radial * (self.radius / radial.length());
-                    p + (on - p) * (depth / (p - on).dot(m).max(depth))
-                })
-                .collect()
-        };
-        Outline::single(m, vertices)
+            for x in vertices.iter_mut() {
+                let along = self.p0 + (*x - self.p0).dot(self.axis) * self.axis;
+                let radial = *x - along;
+                let on = along + radial * (self.radius / radial.length());
+                *x = p + (on - p) * (depth / (p - on).dot(m).max(depth));
+            }
+        }
+        m
     }
 }
 
-/// `x > limit`, or x is NaN.
-fn nan_or_above(x: f64, limit: f64) -> bool {
-    x.is_nan() || x > limit
+/// The polyline count for one arc meeting `tolerance` when occluders may
+/// clip the pieces it bounds (`bound.rs`, "Clipped polygons"): the strip
+/// bound `max (f J) · R · span · √⟨η²⟩` with `⟨η²⟩ ≤ (R Δ²)² /`
+/// [`ARC_MEAN_SQUARE_DIVISOR`] (`arc_offset_meets_its_bound`), R the
+/// interior vertices' radius at the fewest segments `least` (the largest)
+/// and `peak` the largest f J over the ball of radius R. No cancellation
+/// is used: the running integral's vanishing at the arc's ends and the
+/// near arc's absence from the whole outline (strip and cap share it)
+/// both fail once occluders clip the pieces.
+fn clipped_arc_segments(peak: f64, big_r: f64, span: f64, least: u32, tolerance: f64) -> u32 {
+    let per_step = |step: f64| {
+        let a = big_r * step * step;
+        clipped_error(peak, big_r, span, a * a / ARC_MEAN_SQUARE_DIVISOR)
+    };
+    let limit = tolerance / SAFETY;
+    // The bound is per_step(1) Δ²: solved for m = span / Δ.
+    let start = || span * (per_step(1.0) / limit).sqrt();
+    least_count(least, limit, start, |m| per_step(span / m as f64))
 }
 
+/// `r R Δ³ / ARC_OFFSET_DIVISOR` bounds the running integral of a fan
+/// polyline's area offset (`CylinderLight::arc_segments`); measured
+/// ‖Δ₁‖∞ / (r R Δ³) tends to 1/20.3 from below as m grows.
+const ARC_OFFSET_DIVISOR: f64 = 20.0;
+
+/// `(R Δ²)² / ARC_MEAN_SQUARE_DIVISOR` bounds the mean square radial
+/// offset ⟨(ρ − r)²⟩ of a fan polyline over its arc, and `R Δ² / 6` its
+/// largest: measured 1/274 and 0.165 at the fewest segments (m = 2), 1/708
+/// and 0.087 for many (`arc_offset_meets_its_bound`).
+const ARC_MEAN_SQUARE_DIVISOR: f64 = 250.0;
+
 /// One end circle as the loop passes it.
-struct Rim {
-    center: DVec3,
+pub(super) struct Rim {
+    pub center: DVec3,
     /// Axial distance of P beyond this end's plane (signed).
-    height: f64,
+    pub height: f64,
     /// True when the far arc is on the outline (this end's cap is seen).
-    far: bool,
+    pub far: bool,
+}
+
+/// Each arc's share of the tolerance `t`, its error bounded on its own:
+/// half for the whole outline's two arcs; for pieces occluders may clip,
+/// a share for each of the two near arcs (borders between the strip and
+/// the caps there, not interior as in the whole outline) and for each seen
+/// cap's far arc, so the outline the shadow volume is built on has the
+/// pieces' very polylines.
+pub(super) fn arc_tolerance(t: f64, demand: Demand, rims: &[Rim]) -> f64 {
+    if demand.whole {
+        0.5 * t
+    } else {
+        t / (2 + rims.iter().filter(|rim| rim.far).count()) as f64
+    }
 }
 
 /// The fixed segment count for an arc: `k` per full circle, at least 2.
-fn arc_segments_fixed(k: u32, span: f64) -> u32 {
+pub(super) fn arc_segments_fixed(k: u32, span: f64) -> u32 {
     ((k as f64 * span / TAU).ceil() as u32).max(2)
 }
 
@@ -290,7 +387,7 @@ fn arc_segments_fixed(k: u32, span: f64) -> u32 {
 /// arc (step Δ) whose end points lie on the circle of radius r, such that
 /// the fan from the centre has the sector's area: two end triangles
 /// `r R sin Δ / 2` and m − 2 interior ones `R² sin Δ / 2` sum to `r² m Δ / 2`.
-fn fan_radius(r: f64, step: f64, m: u32) -> f64 {
+pub(super) fn fan_radius(r: f64, step: f64, m: u32) -> f64 {
     let s = step.sin();
     if m <= 2 {
         return r * step / s;
@@ -305,6 +402,65 @@ fn fan_radius(r: f64, step: f64, m: u32) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn arc_offset_meets_its_bound() {
+        // The running integral of (ρ² − r²)/2 per unit azimuth along the
+        // polyline, side by side by the trapezoidal rule, ρ(φ) where the
+        // ray at azimuth φ meets the side's chord.
+        let r = 0.3;
+        let (mut worst, mut radial): (f64, f64) = (0.0, 0.0);
+        for &m in &[2u32, 3, 4, 8, 32, 200] {
+            for &span in &[0.5, 2.0, 5.0] {
+                let step = span / m as f64;
+                let big_r = fan_radius(r, step, m);
+                let radius = |i: u32| if i == 0 || i == m { r } else { big_r };
+                let samples = 400;
+                let (mut run, mut largest) = (0.0f64, 0.0f64);
+                let (mut eta_max, mut square) = (0.0f64, 0.0f64);
+                for i in 0..m {
+                    let a = DVec3::new(radius(i), 0.0, 0.0);
+                    let b = DVec3::new(radius(i + 1) * step.cos(), radius(i + 1) * step.sin(), 0.0);
+                    let d = b - a;
+                    let offset = |j: u32| {
+                        let phi = step * j as f64 / samples as f64;
+                        let (s, c) = phi.sin_cos();
+                        let t = (a.x * d.y - a.y * d.x) / (c * d.y - s * d.x);
+                        0.5 * (t * t - r * r)
+                    };
+                    for j in 0..samples {
+                        run += 0.5 * step / samples as f64 * (offset(j) + offset(j + 1));
+                        largest = largest.max(run.abs());
+                        // Radial offset at the middle of the sample.
+                        let phi = step * (j as f64 + 0.5) / samples as f64;
+                        let (s, c) = phi.sin_cos();
+                        let eta = (a.x * d.y - a.y * d.x) / (c * d.y - s * d.x) - r;
+                        eta_max = eta_max.max(eta.abs());
+                        square += eta * eta / (m * samples) as f64;
+                    }
+                }
+                let bound = r * big_r * step.powi(3) / ARC_OFFSET_DIVISOR;
+                assert!(
+                    run.abs() < 1e-2 * bound,
+                    "m {m}, span {span}: total {run:e}"
+                );
+                let ratio = largest / bound;
+                assert!(ratio <= 1.0, "m {m}, span {span}: {ratio}");
+                worst = worst.max(ratio);
+                let a = big_r * step * step;
+                let r1 = eta_max / (a / 6.0);
+                let r2 = square / (a * a / ARC_MEAN_SQUARE_DIVISOR);
+                assert!(
+                    r1 <= 1.0 && r2 <= 1.0,
+                    "m {m}, span {span}: η {r1}, ⟨η²⟩ {r2}"
+                );
+                radial = radial.max(r1).max(r2);
+            }
+        }
+        println!("arcs: measured offset / bound at most {worst:.3}, radial {radial:.3}");
+        assert!(radial > 0.9, "radial bounds looser than measured: {radial}");
+        assert!(worst > 0.95, "bound looser than derived: {worst}");
+    }
 
     #[test]
     fn fan_has_the_sectors_area() {

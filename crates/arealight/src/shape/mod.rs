@@ -1,5 +1,6 @@
 //! Light shapes beyond the planar polygon (Tanaka–Takahashi 1991, §4.5):
-//! convex polyhedra by their silhouette, and spheres, disks and cylinders
+//! convex polyhedra by their silhouette, other meshes face by face, and
+//! spheres, disks and cylinders
 //! by polygonising, per shading point, the outline P actually sees.
 //!
 //! A Lambertian emitter of uniform radiance L contributes to P exactly what
@@ -9,6 +10,12 @@
 //! central projection from P is that region of directions — exactly for a
 //! convex polyhedron, within a tested error bound for the curved ones
 //! ([`Resolution`]) — and the kernel integrates it as it does a polygon.
+//!
+//! With occluders ([`ShapeLight::shade_occluded`]) the light is split into
+//! [`ShapePiece`]s, each on a plane beyond which lies only what is behind
+//! its emitting surface, and each piece is clipped by the exact visibility
+//! step. Meshes that are not convex or not closed ([`MeshLight`]) are
+//! always shaded that way, face by face with self-occlusion.
 //!
 //! ```
 //! use arealight::{DVec3, Kernel, Method, Resolution, ShadingPoint, ShapeLight, SphereLight};
@@ -25,9 +32,13 @@
 mod bound;
 mod cylinder;
 mod disk;
+mod mesh;
+mod occluded;
 mod polyhedron;
 mod resolution;
 mod sphere;
+
+use std::cell::RefCell;
 
 use glam::DVec3;
 
@@ -41,6 +52,8 @@ use bound::Demand;
 
 pub use cylinder::CylinderLight;
 pub use disk::DiskLight;
+pub use mesh::MeshLight;
+pub use occluded::{OccludedShading, ShapePiece};
 pub use polyhedron::{ConvexPolyhedron, CONVEXITY_TOLERANCE};
 pub use resolution::{
     Resolution, DEFAULT_SHAPE_TOLERANCE, MAX_SEGMENTS, MAX_SHAPE_TOLERANCE, MIN_ADAPTIVE_SEGMENTS,
@@ -60,6 +73,9 @@ pub enum ShapeLight {
     Disk(DiskLight),
     /// A cylinder (tube), with or without emitting end caps.
     Cylinder(CylinderLight),
+    /// A polyhedral mesh that is not convex or not closed: exact, face by
+    /// face with self-occlusion (`occluded.rs`).
+    Mesh(MeshLight),
 }
 
 /// The planar region that P sees a shape as, for one shading point:
@@ -94,10 +110,29 @@ impl ShapeLight {
         let demand = Demand {
             exponent: kernel.exponent(),
             specular: true,
+            whole: true,
         };
-        match self.outline(point, demand) {
-            Some(outline) => shade_outline(kernel, outline, point),
+        let shade = |outline: Option<DVec3>, vertices: &[DVec3]| match outline {
+            Some(normal) => kernel.shade_contour(normal, vertices, point),
             None => Shading::default(),
+        };
+        match self {
+            ShapeLight::Polyhedron(_) => match self.outline(point, demand) {
+                Some(outline) => shade_outline(kernel, outline, point),
+                None => Shading::default(),
+            },
+            ShapeLight::Mesh(_) => self
+                .shade_occluded(kernel, point, &[])
+                .map_or_else(|_| unreachable_occluders(), |report| report.shading),
+            ShapeLight::Sphere(sphere) => {
+                with_outline_scratch(|v| shade(sphere.outline_into(point, demand, v), v))
+            }
+            ShapeLight::Disk(disk) => {
+                with_outline_scratch(|v| shade(disk.outline_into(point, demand, v), v))
+            }
+            ShapeLight::Cylinder(tube) => {
+                with_outline_scratch(|v| shade(tube.outline_into(point, demand, v), v))
+            }
         }
     }
 
@@ -107,10 +142,30 @@ impl ShapeLight {
         let demand = Demand {
             exponent: 1.0,
             specular: false,
+            whole: true,
         };
-        self.outline(point, demand).map_or(0.0, |outline| {
-            crate::kernel::diffuse(&outline.region(), point)
-        })
+        let diffuse = |outline: Option<DVec3>, vertices: &[DVec3]| {
+            outline.map_or(0.0, |normal| {
+                crate::kernel::diffuse_contour(normal, vertices, point)
+            })
+        };
+        match self {
+            ShapeLight::Polyhedron(_) => self.outline(point, demand).map_or(0.0, |outline| {
+                crate::kernel::diffuse(&outline.region(), point)
+            }),
+            ShapeLight::Mesh(_) => self
+                .diffuse_occluded(point, &[])
+                .map_or_else(|_| unreachable_occluders().diffuse, |r| r.shading.diffuse),
+            ShapeLight::Sphere(sphere) => {
+                with_outline_scratch(|v| diffuse(sphere.outline_into(point, demand, v), v))
+            }
+            ShapeLight::Disk(disk) => {
+                with_outline_scratch(|v| diffuse(disk.outline_into(point, demand, v), v))
+            }
+            ShapeLight::Cylinder(tube) => {
+                with_outline_scratch(|v| diffuse(tube.outline_into(point, demand, v), v))
+            }
+        }
     }
 
     /// The region `point` sees the light as, polygonised for D and for S
@@ -118,11 +173,14 @@ impl ShapeLight {
     /// (for the shadow code, which clips it against occluders). `None` when
     /// P is inside the light or sees none of its emitting side. Its plane
     /// is the one P's view of the outline was projected onto, not
-    /// necessarily a plane of the light.
+    /// necessarily a plane of the light. Always `None` for a
+    /// [`ShapeLight::Mesh`], whose faces may overlap as seen from P: see
+    /// [`Self::pieces`].
     pub fn region(&self, point: &ShadingPoint, exponent: f64) -> Option<Region> {
         let demand = Demand {
             exponent,
             specular: true,
+            whole: true,
         };
         self.outline(point, demand).map(Outline::region)
     }
@@ -134,7 +192,14 @@ impl ShapeLight {
         let demand = Demand {
             exponent,
             specular: true,
+            whole: true,
         };
+        if let ShapeLight::Mesh(mesh) = self {
+            return mesh
+                .front_faces(point.position())
+                .map(|(_, r)| r.edge_count())
+                .sum();
+        }
         self.outline(point, demand)
             .map_or(0, |o| o.contours.iter().map(Vec::len).sum())
     }
@@ -145,8 +210,43 @@ impl ShapeLight {
             ShapeLight::Sphere(sphere) => sphere.outline(point, demand),
             ShapeLight::Disk(disk) => disk.outline(point, demand),
             ShapeLight::Cylinder(tube) => tube.outline(point, demand),
+            ShapeLight::Mesh(_) => None,
         }
     }
+}
+
+/// The mesh's own triangles are validated finite and linked within their
+/// list, so its self-occlusion query cannot fail.
+fn unreachable_occluders() -> Shading {
+    debug_assert!(false, "a mesh light's own faces were refused as occluders");
+    Shading::default()
+}
+
+thread_local! {
+    /// Each thread's vertex buffer for the curved shapes' outlines, reused
+    /// from point to point: shading allocates only when an outline
+    /// outgrows every earlier one on the thread.
+    static OUTLINE_SCRATCH: RefCell<Vec<DVec3>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Capacity (vertices) the outline buffer keeps between points; a rare
+/// outline near [`MAX_SEGMENTS`] per curve does not pin ~1 MB per thread.
+const SCRATCH_KEPT: usize = 4096;
+
+/// Runs `f` with this thread's outline buffer (a fresh one if it is in use
+/// further up the stack).
+fn with_outline_scratch<R>(f: impl FnOnce(&mut Vec<DVec3>) -> R) -> R {
+    OUTLINE_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut vertices) => {
+            let out = f(&mut vertices);
+            if vertices.capacity() > SCRATCH_KEPT {
+                vertices.clear();
+                vertices.shrink_to(SCRATCH_KEPT);
+            }
+            out
+        }
+        Err(_) => f(&mut Vec::new()),
+    })
 }
 
 /// D and S over an outline, as a region.
