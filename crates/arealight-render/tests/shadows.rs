@@ -1,6 +1,8 @@
 //! Shadows in the renderer: exact shadows against shadow rays at random
 //! points of the shadowed scenes, determinism, and bad input.
 
+mod common;
+
 use std::path::Path;
 
 use arealight::Method;
@@ -91,28 +93,12 @@ fn exact_shadows_agree_with_many_shadow_rays_at_random_points() {
                     .iter()
                     .map(|r| r.light_factors(&point, light).unwrap())
                     .collect();
-                for (what, exact_value, values) in [
-                    (
-                        "D",
-                        want.diffuse,
-                        estimates.iter().map(|s| s.diffuse).collect::<Vec<_>>(),
-                    ),
-                    (
-                        "S",
-                        want.specular,
-                        estimates.iter().map(|s| s.specular).collect(),
-                    ),
-                ] {
-                    let n = values.len() as f64;
-                    let mean = values.iter().sum::<f64>() / n;
-                    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
-                    let se = (var / n).sqrt();
-                    assert!(
-                        (exact_value - mean).abs() <= 5.0 * se + 1e-9,
-                        "{name}, light {light}, P = {:?}: {what} exact {exact_value}, rays {mean} ± {se}",
-                        point.position
-                    );
-                }
+                common::assert_within_five_standard_errors(
+                    want,
+                    &estimates,
+                    1e-9,
+                    &format!("{name}, light {light}, P = {:?}", point.position),
+                );
                 compared += 1;
             }
         }

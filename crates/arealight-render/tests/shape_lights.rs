@@ -2,6 +2,8 @@
 //! errors that name the light and the key, seen by camera rays, never
 //! occluding, and shaded as the library shades them.
 
+mod common;
+
 use std::path::Path;
 
 use arealight::{Kernel, Method, ShadingPoint};
@@ -323,28 +325,12 @@ origin = [-0.3, 0.7, 0.3]\nedge_u = [0.35, 0.05, 0.0]\nedge_v = [0.0, 0.0, -0.45
                 .iter()
                 .map(|r| r.shape_light_factors(&point, 0).unwrap())
                 .collect();
-            for (what, value, values) in [
-                (
-                    "D",
-                    want.diffuse,
-                    estimates.iter().map(|s| s.diffuse).collect::<Vec<_>>(),
-                ),
-                (
-                    "S",
-                    want.specular,
-                    estimates.iter().map(|s| s.specular).collect(),
-                ),
-            ] {
-                let n = values.len() as f64;
-                let mean = values.iter().sum::<f64>() / n;
-                let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
-                let se = (var / n).sqrt();
-                assert!(
-                    (value - mean).abs() <= 5.0 * se + 2e-6,
-                    "{light}\nP = {:?}: {what} exact {value}, rays {mean} ± {se}",
-                    point.position
-                );
-            }
+            common::assert_within_five_standard_errors(
+                want,
+                &estimates,
+                2e-6,
+                &format!("{light}\nP = {:?}", point.position),
+            );
         }
         assert!(
             dark >= 12 && lit >= 6,

@@ -657,7 +657,9 @@ fn bounding_box(points: &[DVec2]) -> (DVec2, DVec2) {
     (lo, hi)
 }
 
-fn check_occluders(occluders: &[Occluder]) -> Result<()> {
+/// Finite corners and neighbours in range: the checks every visibility
+/// entry point makes, also when a fast path skips the rest.
+pub(crate) fn check_occluders(occluders: &[Occluder]) -> Result<()> {
     for (t, occluder) in occluders.iter().enumerate() {
         if let Some(k) = occluder.vertices.iter().position(|v| !v.is_finite()) {
             return Err(Error::NonFinite {

@@ -46,12 +46,13 @@ use super::polyhedron::ConvexPolyhedron;
 use super::resolution::Resolution;
 use super::sphere::SphereLight;
 use super::{ring, Outline, ShapeLight};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::frame::ShadingPoint;
 use crate::geometry::safe_sqrt;
 use crate::kernel::{diffuse, Kernel};
 use crate::region::Region;
 use crate::shading::Shading;
+use crate::visibility::check_occluders;
 use crate::visibility::{shadow_pyramid, visible_region, HalfSpace, Occluder, Visibility};
 
 /// One part of a shape light as a point sees it: a region on a plane
@@ -321,34 +322,6 @@ impl ShapePiece {
 fn add(sum: &mut Shading, s: Shading) {
     sum.diffuse += s.diffuse;
     sum.specular += s.specular;
-}
-
-/// The checks of [`crate::visible_region`], made also when the fast path
-/// skips it: finite corners, neighbours in range.
-fn check_occluders(occluders: &[Occluder]) -> Result<()> {
-    for (t, occluder) in occluders.iter().enumerate() {
-        if let Some(k) = occluder.vertices.iter().position(|v| !v.is_finite()) {
-            return Err(Error::NonFinite {
-                what: "occluder corner",
-                index: 3 * t + k,
-                value: occluder.vertices[k].to_array(),
-            });
-        }
-        if let Some(&Some(j)) = occluder
-            .neighbours
-            .iter()
-            .find(|j| j.is_some_and(|j| j as usize >= occluders.len()))
-        {
-            return Err(Error::InvalidParameter {
-                what: "occluder neighbour",
-                reason: format!(
-                    "triangle {t} names neighbour {j}, but there are only {} occluders",
-                    occluders.len()
-                ),
-            });
-        }
-    }
-    Ok(())
 }
 
 /// Each front face of a convex polyhedron in its own plane.
