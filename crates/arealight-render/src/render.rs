@@ -253,9 +253,9 @@ pub struct Renderer<'s> {
 /// conservative candidate query per light group (exact shadows).
 const TILE: u32 = 8;
 
-/// A tile whose shared volume meets more triangles than this shades its
-/// points with their own queries, without first checking the shared list
-/// (with so many, some point is almost surely shadowed).
+/// A tile whose shared volume meets more triangles than this does not
+/// first check whether its points are fully lit (with so many, some point
+/// is almost surely shadowed): each filters the list with its own pyramid.
 const TILE_LIST_LIMIT: usize = 64;
 
 /// What a tile's shared query found for one light group.
@@ -265,8 +265,9 @@ enum TileGroup {
     /// tile: a point for which each is its own triangle or seen edge-on is
     /// fully lit, with no query of its own.
     Few(Vec<u32>),
-    /// Too many: every point queries on its own.
-    Many,
+    /// Too many to check first: every point filters them with its own
+    /// pyramid (the same as the list it would find on its own).
+    Many(Vec<u32>),
 }
 
 /// The shared candidate queries of one tile, per light group.
@@ -577,14 +578,17 @@ impl<'s> Renderer<'s> {
         let mut out: LightShadings =
             SmallVec::from_elem((Shading::default(), Reach::Unshadowed), lights.len());
         for (g, group) in self.light_groups.iter().enumerate() {
+            let among = tile.map(|t| match &t.groups[g] {
+                TileGroup::Few(ids) | TileGroup::Many(ids) => ids.as_slice(),
+            });
             let lit = tile.is_some_and(|t| match &t.groups[g] {
                 TileGroup::Few(ids) if ids.is_empty() => true,
                 TileGroup::Few(ids) => casters.hide_nothing(ids, point.position(), receiver),
-                TileGroup::Many => false,
+                TileGroup::Many(_) => false,
             });
             let visibilities = match lit {
                 true => None,
-                false => self.group_visibility(casters, group, point, receiver),
+                false => self.group_visibility(casters, group, point, receiver, among),
             };
             for (k, &l) in group.iter().enumerate() {
                 let region = lights[l].polygon.region();
@@ -599,13 +603,16 @@ impl<'s> Renderer<'s> {
     }
 
     /// What `point` sees of each light of the coplanar `group`; `None`
-    /// when no occluder meets the group's shadow pyramid.
+    /// when no occluder meets the group's shadow pyramid. `among`: the
+    /// candidates of the point's tile for the group, filtered instead of
+    /// a BVH query when known.
     fn group_visibility(
         &self,
         casters: &ShadowCasters,
         group: &[usize],
         point: &ShadingPoint,
         receiver: Option<u32>,
+        among: Option<&[u32]>,
     ) -> Option<Vec<Visibility>> {
         let regions: SmallVec<[&Region; 8]> = group
             .iter()
@@ -617,7 +624,13 @@ impl<'s> Renderer<'s> {
             if planes.is_empty() {
                 return None;
             }
-            casters.candidates(&planes, point.position(), receiver, &mut scratch.ids);
+            let apex = point.position();
+            match among {
+                Some(among) => {
+                    casters.candidates_among(&planes, apex, receiver, among, &mut scratch.ids)
+                }
+                None => casters.candidates(&planes, apex, receiver, &mut scratch.ids),
+            }
             if scratch.ids.is_empty() {
                 return None;
             }
@@ -662,7 +675,7 @@ impl<'s> Renderer<'s> {
                 ids.retain(|&id| !casters.edge_on_from_all(id, &points));
                 match ids.len() <= TILE_LIST_LIMIT {
                     true => TileGroup::Few(ids),
-                    false => TileGroup::Many,
+                    false => TileGroup::Many(ids),
                 }
             })
             .collect();

@@ -181,6 +181,9 @@ pub struct ShadowCasters {
     primitives: Vec<[Vec3A; 3]>,
     /// Global id of each BVH primitive.
     ids: Vec<u32>,
+    /// f32 corners by global id (the same values as `primitives`), for
+    /// filtering a list of ids with the BVH's own leaf test.
+    by_id: Vec<[Vec3A; 3]>,
     /// Padding of the f32 pyramid test: rounding of `m·x` at the scene's size.
     pad: f32,
     /// Shadow rays start this far along their direction (scene-relative).
@@ -271,8 +274,10 @@ impl ShadowCasters {
             (Some(bvh), primitives, ids)
         };
         let solids = find_solids(&mut casters);
+        let by_id = triangles.iter().map(|t| [t.v0, t.v1, t.v2]).collect();
         Ok(Self {
             solids,
+            by_id,
             casters,
             first,
             bvh,
@@ -306,6 +311,28 @@ impl ShadowCasters {
                 out.push(id);
             }
         });
+    }
+
+    /// [`ShadowCasters::candidates`] taken from `among` (ids in BVH order,
+    /// found by [`ShadowCasters::volume_candidates`] for a volume that
+    /// contains `planes`'s, less triangles seen edge-on from `apex`)
+    /// instead of a BVH query: the same leaf test on each, so the same ids
+    /// in the same order.
+    pub fn candidates_among(
+        &self,
+        planes: &[HalfSpace],
+        apex: DVec3,
+        skip: Option<u32>,
+        among: &[u32],
+        out: &mut Vec<u32>,
+    ) {
+        out.clear();
+        let planes = self.padded(planes);
+        out.extend(among.iter().copied().filter(|&id| {
+            Some(id) != skip
+                && !misses(&planes, &self.by_id[id as usize])
+                && !self.hides_nothing_from(id, apex)
+        }));
     }
 
     /// The ids of every triangle that may meet the convex volume `planes`
@@ -353,16 +380,7 @@ impl ShadowCasters {
         let Some(bvh) = &self.bvh else {
             return;
         };
-        let planes: smallvec::SmallVec<[(Vec3A, f32); 12]> = planes
-            .iter()
-            .map(|p| {
-                let n = p.normal;
-                (
-                    Vec3A::new(n.x as f32, n.y as f32, n.z as f32),
-                    p.offset as f32 + self.pad,
-                )
-            })
-            .collect();
+        let planes = self.padded(planes);
         let outside = |lo: Vec3A, hi: Vec3A| {
             planes.iter().any(|&(m, c)| {
                 // The box corner farthest along m.
@@ -379,15 +397,25 @@ impl ShadowCasters {
             child_mask(node, state.oct_inv4, &outside),
             {
                 let primitive = state.primitive_id as usize;
-                let [a, b, c] = self.primitives[primitive];
-                let all_outside = planes
-                    .iter()
-                    .any(|&(m, d)| m.dot(a) + d < 0.0 && m.dot(b) + d < 0.0 && m.dot(c) + d < 0.0);
-                if !all_outside {
+                if !misses(&planes, &self.primitives[primitive]) {
                     found(self.ids[primitive]);
                 }
             }
         );
+    }
+
+    /// The planes in f32, each moved out by the padding.
+    fn padded(&self, planes: &[HalfSpace]) -> PaddedPlanes {
+        planes
+            .iter()
+            .map(|p| {
+                let n = p.normal;
+                (
+                    Vec3A::new(n.x as f32, n.y as f32, n.z as f32),
+                    p.offset as f32 + self.pad,
+                )
+            })
+            .collect()
     }
 
     /// The occluders for the candidate ids (distinct), their
@@ -458,6 +486,18 @@ impl ShadowCasters {
         );
         hit
     }
+}
+
+/// Planes `m·x + c ≥ 0` in f32, padded ([`ShadowCasters::padded`]).
+type PaddedPlanes = smallvec::SmallVec<[(Vec3A, f32); 12]>;
+
+/// The leaf test of the pyramid queries: whether the triangle's corners
+/// all lie outside one of the padded `planes`.
+#[inline]
+fn misses(planes: &PaddedPlanes, [a, b, c]: &[Vec3A; 3]) -> bool {
+    planes
+        .iter()
+        .any(|&(m, d)| m.dot(*a) + d < 0.0 && m.dot(*b) + d < 0.0 && m.dot(*c) + d < 0.0)
 }
 
 /// Marks the casters that bound solids (closed, consistently oriented
