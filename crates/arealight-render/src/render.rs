@@ -19,8 +19,8 @@
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 use arealight::{
-    coplanar_groups, shade_with_visibility, shadow_pyramid_coplanar, shared_shadow_volume,
-    visible_regions_coplanar, Kernel, Method, Region, Shading, ShadingPoint, Visibility,
+    coplanar_groups, shade_with_visibility, shared_shadow_volume, CoplanarPyramid, Kernel, Method,
+    Region, Shading, ShadingPoint, Visibility,
 };
 use glam::{DVec3, Vec3A};
 use rayon::prelude::*;
@@ -620,22 +620,31 @@ impl<'s> Renderer<'s> {
             .collect();
         SCRATCH.with(|scratch| {
             let scratch = &mut *scratch.borrow_mut();
-            let planes = shadow_pyramid_coplanar(&regions, point);
+            let pyramid = match CoplanarPyramid::new(&regions, point) {
+                Ok(pyramid) => pyramid,
+                Err(error) => {
+                    // The groups are coplanar by construction
+                    // (`coplanar_groups`): this cannot happen.
+                    log::error!("shadow pyramid failed: {error}");
+                    return None;
+                }
+            };
+            let planes = pyramid.planes();
             if planes.is_empty() {
                 return None;
             }
             let apex = point.position();
             match among {
                 Some(among) => {
-                    casters.candidates_among(&planes, apex, receiver, among, &mut scratch.ids)
+                    casters.candidates_among(planes, apex, receiver, among, &mut scratch.ids)
                 }
-                None => casters.candidates(&planes, apex, receiver, &mut scratch.ids),
+                None => casters.candidates(planes, apex, receiver, &mut scratch.ids),
             }
             if scratch.ids.is_empty() {
                 return None;
             }
             casters.occluders(&scratch.ids, &mut scratch.occluders);
-            match visible_regions_coplanar(&regions, point, &scratch.occluders) {
+            match pyramid.visible(&scratch.occluders) {
                 Ok(report) => Some(report.visibilities),
                 Err(error) => {
                     // Scene triangles are validated finite and linked

@@ -116,9 +116,9 @@ pub use triangulate::Triangle;
 pub use visibility::{
     coplanar_groups, diffuse_visibility, seen_edge_on, shadow_pyramid, shadow_pyramid_coplanar,
     shared_shadow_volume, visible_region, visible_region_with_stats, visible_regions_coplanar,
-    weld_triangles, CoplanarReport, HalfSpace, Occluder, Visibility, VisibilityReport,
-    VisibilityStats, COPLANAR_TOLERANCE, COVER_TOLERANCE, NEAR_APEX, ON_LIGHT_PLANE,
-    PLANE_THROUGH_APEX,
+    weld_triangles, CoplanarPyramid, CoplanarReport, HalfSpace, Occluder, Visibility,
+    VisibilityReport, VisibilityStats, COPLANAR_TOLERANCE, COVER_TOLERANCE, NEAR_APEX,
+    ON_LIGHT_PLANE, PLANE_THROUGH_APEX,
 };
 
 pub use glam::DVec3;

@@ -329,23 +329,57 @@ pub fn shadow_pyramid_coplanar(lights: &[&Region], point: &ShadingPoint) -> Vec<
 }
 
 fn pyramid_planes(lights: &[&Region], point: &ShadingPoint) -> Vec<HalfSpace> {
-    let Some(frame) = lights.first().and_then(|l| PlaneFrame::new(l, point)) else {
-        return Vec::new();
-    };
-    let cut: Vec<Vec<DVec2>> = lights
-        .iter()
-        .flat_map(|l| frame.horizon_cut(l, point))
-        .collect();
-    match Pyramid::new(&frame, &cut) {
-        Some(pyramid) => pyramid
-            .planes
-            .iter()
-            .map(|p| HalfSpace {
-                normal: p.m,
-                offset: p.c,
-            })
-            .collect(),
+    match Prepared::new(lights, point) {
+        Some(prepared) => prepared.half_spaces(),
         None => Vec::new(),
+    }
+}
+
+/// The shadow pyramid of one point for a coplanar group of lights (as
+/// grouped by [`coplanar_groups`]), built once for both the candidate
+/// query ([`CoplanarPyramid::planes`], as [`shadow_pyramid_coplanar`]) and
+/// the visibility step ([`CoplanarPyramid::visible`], as
+/// [`visible_regions_coplanar`]).
+pub struct CoplanarPyramid<'a> {
+    lights: &'a [&'a Region],
+    /// `None` when the point sees none of the lights.
+    prepared: Option<Prepared>,
+    planes: Vec<HalfSpace>,
+}
+
+impl<'a> CoplanarPyramid<'a> {
+    /// The pyramid of `point` for `lights`. Errors: [`Error::InvalidParameter`]
+    /// naming a light that is not coplanar with the first.
+    pub fn new(lights: &'a [&'a Region], point: &ShadingPoint) -> Result<Self> {
+        check_coplanar(lights)?;
+        let prepared = Prepared::new(lights, point);
+        let planes = prepared
+            .as_ref()
+            .map(Prepared::half_spaces)
+            .unwrap_or_default();
+        Ok(Self {
+            lights,
+            prepared,
+            planes,
+        })
+    }
+
+    /// The half-spaces whose intersection is the pyramid, what a candidate
+    /// occluder must meet ([`shadow_pyramid_coplanar`]'s); empty when the
+    /// point sees none of the lights.
+    pub fn planes(&self) -> &[HalfSpace] {
+        &self.planes
+    }
+
+    /// What the point sees of each light past `occluders`
+    /// ([`visible_regions_coplanar`], without building the pyramid
+    /// again). Errors: as [`visible_region`].
+    pub fn visible(&self, occluders: &[Occluder]) -> Result<CoplanarReport> {
+        check_occluders(occluders)?;
+        Ok(match &self.prepared {
+            Some(prepared) => prepared.visible(self.lights, occluders),
+            None => unoccluded(self.lights.len(), VisibilityStats::default()),
+        })
     }
 }
 
@@ -514,15 +548,69 @@ pub fn visible_regions_coplanar(
     occluders: &[Occluder],
 ) -> Result<CoplanarReport> {
     check_occluders(occluders)?;
-    if let Some(i) = lights.iter().position(|l| !coplanar(lights[0], l)) {
-        return Err(Error::InvalidParameter {
+    check_coplanar(lights)?;
+    Ok(visible_in_plane(lights, point, occluders))
+}
+
+/// An [`Error::InvalidParameter`] naming the first light that is not
+/// coplanar with light 0.
+fn check_coplanar(lights: &[&Region]) -> Result<()> {
+    match lights.iter().position(|l| !coplanar(lights[0], l)) {
+        Some(i) => Err(Error::InvalidParameter {
             what: "coplanar lights",
             reason: format!(
                 "light {i} is not in light 0's plane facing the same way (tolerance {COPLANAR_TOLERANCE:e})"
             ),
-        });
+        }),
+        None => Ok(()),
     }
-    Ok(visible_in_plane(lights, point, occluders))
+}
+
+/// Every light unoccluded.
+fn unoccluded(lights: usize, stats: VisibilityStats) -> CoplanarReport {
+    CoplanarReport {
+        visibilities: vec![Visibility::Unoccluded; lights],
+        stats,
+    }
+}
+
+/// Steps 1 and 2 for a coplanar group at one point: the frame, each
+/// light's horizon cut and the pyramid over all of them.
+struct Prepared {
+    frame: PlaneFrame,
+    /// Each light's cut contours.
+    cuts: Vec<Vec<Vec<DVec2>>>,
+    /// Every light's cut contours together.
+    all: Vec<Vec<DVec2>>,
+    pyramid: Pyramid,
+}
+
+impl Prepared {
+    /// `None` when the point sees none of the lights.
+    fn new(lights: &[&Region], point: &ShadingPoint) -> Option<Self> {
+        let frame = lights.first().and_then(|l| PlaneFrame::new(l, point))?;
+        let cuts: Vec<Vec<Vec<DVec2>>> =
+            lights.iter().map(|l| frame.horizon_cut(l, point)).collect();
+        let all: Vec<Vec<DVec2>> = cuts.iter().flatten().cloned().collect();
+        let pyramid = Pyramid::new(&frame, &all)?;
+        Some(Self {
+            frame,
+            cuts,
+            all,
+            pyramid,
+        })
+    }
+
+    fn half_spaces(&self) -> Vec<HalfSpace> {
+        self.pyramid
+            .planes
+            .iter()
+            .map(|p| HalfSpace {
+                normal: p.m,
+                offset: p.c,
+            })
+            .collect()
+    }
 }
 
 /// The shared steps for a coplanar group (validated by the callers).
@@ -531,67 +619,72 @@ fn visible_in_plane(
     point: &ShadingPoint,
     occluders: &[Occluder],
 ) -> CoplanarReport {
-    let unoccluded = |stats| CoplanarReport {
-        visibilities: vec![Visibility::Unoccluded; lights.len()],
-        stats,
-    };
-    let Some(frame) = lights.first().and_then(|l| PlaneFrame::new(l, point)) else {
-        return unoccluded(VisibilityStats::default());
-    };
     // Step 1 per light; the pyramid over all of them (step 2).
-    let cuts: Vec<Vec<Vec<DVec2>>> = lights.iter().map(|l| frame.horizon_cut(l, point)).collect();
-    let all: Vec<Vec<DVec2>> = cuts.iter().flatten().cloned().collect();
-    let Some(pyramid) = Pyramid::new(&frame, &all) else {
-        return unoccluded(VisibilityStats::default());
-    };
-    // Step 3, once.
-    let shadows = pyramid.shadows(&frame, occluders);
-    let mut stats = VisibilityStats {
-        candidates: shadows.candidates,
-        boolean_edges: 0,
-    };
-    if !shadows.covers && shadows.pieces.is_empty() {
-        return unoccluded(stats);
+    match Prepared::new(lights, point) {
+        Some(prepared) => prepared.visible(lights, occluders),
+        None => unoccluded(lights.len(), VisibilityStats::default()),
     }
-    // Which lights a shadow reaches: `None` for those that need a boolean.
-    let decided: Vec<Option<Visibility>> = cuts
-        .iter()
-        .map(|cut| {
-            let hull = match lights.len() {
-                1 => pyramid.hull.clone(),
-                _ => convex_hull(cut.iter().flatten().copied().collect()),
-            };
-            reach(&shadows, &hull, lights.len() > 1)
-        })
-        .collect();
-    let needing = decided.iter().filter(|d| d.is_none()).count();
-    if needing == 0 {
-        return CoplanarReport {
-            visibilities: decided.into_iter().flatten().collect(),
-            stats,
+}
+
+impl Prepared {
+    /// Steps 3 and 4 for the group's `lights` past `occluders` (checked).
+    fn visible(&self, lights: &[&Region], occluders: &[Occluder]) -> CoplanarReport {
+        let Prepared {
+            frame,
+            cuts,
+            all,
+            pyramid,
+        } = self;
+        let (frame, pyramid) = (frame, pyramid);
+        // Step 3, once.
+        let shadows = pyramid.shadows(&frame, occluders);
+        let mut stats = VisibilityStats {
+            candidates: shadows.candidates,
+            boolean_edges: 0,
         };
-    }
-    // Step 4: for one light, cut L − ∪ shadows; for several, the visible
-    // part V of all of them once, then V ∩ cut L per light (V has far
-    // fewer edges than the shadows).
-    let edges = shadow_edges(&shadows, occluders);
-    stats.boolean_edges = edges.len() as u32;
-    let visible_all = (needing > 1).then(|| contour_edges(&subtract(&pyramid, &all, &edges)));
-    let visibilities = decided
-        .into_iter()
-        .zip(&cuts)
-        .map(|(decided, cut)| match (decided, &visible_all) {
-            (Some(visibility), _) => visibility,
-            (None, None) => boolean_visibility(&frame, subtract(&pyramid, cut, &edges)),
-            (None, Some(visible)) => boolean_visibility(
-                &frame,
-                overlay(&pyramid, cut, visible, OverlayRule::Intersect),
-            ),
-        })
-        .collect();
-    CoplanarReport {
-        visibilities,
-        stats,
+        if !shadows.covers && shadows.pieces.is_empty() {
+            return unoccluded(lights.len(), stats);
+        }
+        // Which lights a shadow reaches: `None` for those that need a boolean.
+        let decided: Vec<Option<Visibility>> = cuts
+            .iter()
+            .map(|cut| {
+                let hull = match lights.len() {
+                    1 => pyramid.hull.clone(),
+                    _ => convex_hull(cut.iter().flatten().copied().collect()),
+                };
+                reach(&shadows, &hull, lights.len() > 1)
+            })
+            .collect();
+        let needing = decided.iter().filter(|d| d.is_none()).count();
+        if needing == 0 {
+            return CoplanarReport {
+                visibilities: decided.into_iter().flatten().collect(),
+                stats,
+            };
+        }
+        // Step 4: for one light, cut L − ∪ shadows; for several, the visible
+        // part V of all of them once, then V ∩ cut L per light (V has far
+        // fewer edges than the shadows).
+        let edges = shadow_edges(&shadows, occluders);
+        stats.boolean_edges = edges.len() as u32;
+        let visible_all = (needing > 1).then(|| contour_edges(&subtract(&pyramid, &all, &edges)));
+        let visibilities = decided
+            .into_iter()
+            .zip(cuts)
+            .map(|(decided, cut)| match (decided, &visible_all) {
+                (Some(visibility), _) => visibility,
+                (None, None) => boolean_visibility(&frame, subtract(&pyramid, cut, &edges)),
+                (None, Some(visible)) => boolean_visibility(
+                    &frame,
+                    overlay(&pyramid, cut, visible, OverlayRule::Intersect),
+                ),
+            })
+            .collect();
+        CoplanarReport {
+            visibilities,
+            stats,
+        }
     }
 }
 

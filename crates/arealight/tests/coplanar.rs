@@ -7,9 +7,9 @@
 //! ([`visible_region`]) or together ([`visible_regions_coplanar`]).
 
 use arealight::{
-    coplanar_groups, shadow_pyramid, shared_shadow_volume, visible_region,
-    visible_regions_coplanar, weld_triangles, DVec3, Error, Kernel, Method, PolygonLight, Region,
-    ShadingPoint, Visibility,
+    coplanar_groups, shadow_pyramid, shadow_pyramid_coplanar, shared_shadow_volume, visible_region,
+    visible_regions_coplanar, weld_triangles, CoplanarPyramid, DVec3, Error, Kernel, Method,
+    PolygonLight, Region, ShadingPoint, Visibility,
 };
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
@@ -89,6 +89,33 @@ fn coplanar_group_matches_each_light_alone() {
 }
 
 #[test]
+fn pyramid_built_once_gives_the_planes_and_visible_parts_of_the_separate_steps() {
+    let lights = flag();
+    let regions: Vec<&Region> = lights.iter().map(|l| l.region()).collect();
+    let mut rng = Pcg64Mcg::seed_from_u64(5);
+    let mut partial = 0;
+    for _ in 0..30 {
+        let occluders = weld_triangles(&wavy_sheet(&mut rng)).unwrap();
+        let p = DVec3::new(rng.gen_range(-0.5..0.5), rng.gen_range(-0.5..0.5), 0.0);
+        let normal = DVec3::new(rng.gen_range(-0.6..0.6), 0.0, 1.0);
+        let point = ShadingPoint::new(p, normal, DVec3::new(0.3, 0.2, 1.0)).unwrap();
+        let pyramid = CoplanarPyramid::new(&regions, &point).unwrap();
+        assert_eq!(pyramid.planes(), shadow_pyramid_coplanar(&regions, &point));
+        let once = pyramid.visible(&occluders).unwrap();
+        let separate = visible_regions_coplanar(&regions, &point, &occluders).unwrap();
+        assert_eq!(once, separate, "P = {p:?}");
+        partial += once.visibilities.iter().filter(|v| v.is_partial()).count();
+    }
+    assert!(partial >= 10, "only {partial} partial visibilities");
+    // Above the light's plane nothing is seen: no planes, all unoccluded.
+    let above = ShadingPoint::new(DVec3::new(0.0, 0.0, 3.0), DVec3::Z, DVec3::Z).unwrap();
+    let pyramid = CoplanarPyramid::new(&regions, &above).unwrap();
+    assert!(pyramid.planes().is_empty());
+    let report = pyramid.visible(&[]).unwrap();
+    assert_eq!(report.visibilities, vec![Visibility::Unoccluded; 3]);
+}
+
+#[test]
 fn lights_in_other_planes_or_facing_away_form_their_own_groups() {
     let lights = flag();
     let lifted = PolygonLight::new(
@@ -126,6 +153,11 @@ fn lights_in_other_planes_or_facing_away_form_their_own_groups() {
     );
     let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::Z).unwrap();
     let error = visible_regions_coplanar(&regions[..2], &point, &[]).unwrap_err();
+    assert!(
+        matches!(&error, Error::InvalidParameter { reason, .. } if reason.contains("light 1")),
+        "{error}"
+    );
+    let error = CoplanarPyramid::new(&regions[..2], &point).err().unwrap();
     assert!(
         matches!(&error, Error::InvalidParameter { reason, .. } if reason.contains("light 1")),
         "{error}"
