@@ -635,9 +635,8 @@ impl Prepared {
             all,
             pyramid,
         } = self;
-        let (frame, pyramid) = (frame, pyramid);
         // Step 3, once.
-        let shadows = pyramid.shadows(&frame, occluders);
+        let shadows = pyramid.shadows(frame, occluders);
         let mut stats = VisibilityStats {
             candidates: shadows.candidates,
             boolean_edges: 0,
@@ -668,16 +667,16 @@ impl Prepared {
         // fewer edges than the shadows).
         let edges = shadow_edges(&shadows, occluders);
         stats.boolean_edges = edges.len() as u32;
-        let visible_all = (needing > 1).then(|| contour_edges(&subtract(&pyramid, &all, &edges)));
+        let visible_all = (needing > 1).then(|| contour_edges(&subtract(pyramid, all, &edges)));
         let visibilities = decided
             .into_iter()
             .zip(cuts)
             .map(|(decided, cut)| match (decided, &visible_all) {
                 (Some(visibility), _) => visibility,
-                (None, None) => boolean_visibility(&frame, subtract(&pyramid, cut, &edges)),
+                (None, None) => boolean_visibility(frame, subtract(pyramid, cut, &edges)),
                 (None, Some(visible)) => boolean_visibility(
-                    &frame,
-                    overlay(&pyramid, cut, visible, OverlayRule::Intersect),
+                    frame,
+                    overlay(pyramid, cut, visible, OverlayRule::Intersect),
                 ),
             })
             .collect();
