@@ -12,8 +12,10 @@
 //! source). Each pixel is computed on its own and sums in a
 //! fixed order, so the image does not depend on the number of threads.
 //! With exact shadows the pixels go by 8 × 8 tiles whose points first share
-//! a conservative candidate query; it only spares points the queries that
-//! would find nothing, so every pixel is still what [`Renderer::pixel`]
+//! a conservative candidate query: it spares points the queries that would
+//! find nothing, and the others filter its list with their own pyramids
+//! (the same leaf test, so the same candidates in the same order) instead
+//! of querying the BVH; every pixel is still what [`Renderer::pixel`]
 //! gives. Coplanar polygon lights share one shadow projection per point.
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
