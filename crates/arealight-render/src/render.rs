@@ -11,15 +11,17 @@
 //! (the `shape_shadow` module for the shapes). Each pixel is computed on its own and sums in a
 //! fixed order, so the image does not depend on the number of threads.
 //! With exact shadows the pixels go by 8 × 8 tiles whose points first share
-//! a conservative candidate query; it only spares points the queries that
-//! would find nothing, so every pixel is still what [`Renderer::pixel`]
+//! a conservative candidate query: it spares points the queries that would
+//! find nothing, and the others filter its list with their own pyramids
+//! (the same leaf test, so the same candidates in the same order) instead
+//! of querying the BVH; every pixel is still what [`Renderer::pixel`]
 //! gives. Coplanar polygon lights share one shadow projection per point.
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 use arealight::{
-    coplanar_groups, shade_with_visibility, shadow_pyramid_coplanar, shared_shadow_volume,
-    visible_regions_coplanar, Kernel, Method, Region, Shading, ShadingPoint, Visibility,
+    coplanar_groups, shade_with_visibility, shared_shadow_volume, CoplanarPyramid, Kernel, Method,
+    Region, Shading, ShadingPoint, Visibility,
 };
 use glam::{DVec3, Vec3A};
 use rayon::prelude::*;
@@ -252,9 +254,9 @@ pub struct Renderer<'s> {
 /// conservative candidate query per light group (exact shadows).
 const TILE: u32 = 8;
 
-/// A tile whose shared volume meets more triangles than this shades its
-/// points with their own queries, without first checking the shared list
-/// (with so many, some point is almost surely shadowed).
+/// A tile whose shared volume meets more triangles than this does not
+/// first check whether its points are fully lit (with so many, some point
+/// is almost surely shadowed): each filters the list with its own pyramid.
 const TILE_LIST_LIMIT: usize = 64;
 
 /// What a tile's shared query found for one light group.
@@ -264,8 +266,9 @@ enum TileGroup {
     /// tile: a point for which each is its own triangle or seen edge-on is
     /// fully lit, with no query of its own.
     Few(Vec<u32>),
-    /// Too many: every point queries on its own.
-    Many,
+    /// Too many to check first: every point filters them with its own
+    /// pyramid (the same as the list it would find on its own).
+    Many(Vec<u32>),
 }
 
 /// The shared candidate queries of one tile, per light group.
@@ -580,14 +583,17 @@ impl<'s> Renderer<'s> {
         let mut out: LightShadings =
             SmallVec::from_elem((Shading::default(), Reach::Unshadowed), lights.len());
         for (g, group) in self.light_groups.iter().enumerate() {
+            let among = tile.map(|t| match &t.groups[g] {
+                TileGroup::Few(ids) | TileGroup::Many(ids) => ids.as_slice(),
+            });
             let lit = tile.is_some_and(|t| match &t.groups[g] {
                 TileGroup::Few(ids) if ids.is_empty() => true,
                 TileGroup::Few(ids) => casters.hide_nothing(ids, point.position(), receiver),
-                TileGroup::Many => false,
+                TileGroup::Many(_) => false,
             });
             let visibilities = match lit {
                 true => None,
-                false => self.group_visibility(casters, group, point, receiver),
+                false => self.group_visibility(casters, group, point, receiver, among),
             };
             for (k, &l) in group.iter().enumerate() {
                 let region = lights[l].polygon.region();
@@ -602,13 +608,16 @@ impl<'s> Renderer<'s> {
     }
 
     /// What `point` sees of each light of the coplanar `group`; `None`
-    /// when no occluder meets the group's shadow pyramid.
+    /// when no occluder meets the group's shadow pyramid. `among`: the
+    /// candidates of the point's tile for the group, filtered instead of
+    /// a BVH query when known.
     fn group_visibility(
         &self,
         casters: &ShadowCasters,
         group: &[usize],
         point: &ShadingPoint,
         receiver: Option<u32>,
+        among: Option<&[u32]>,
     ) -> Option<Vec<Visibility>> {
         let regions: SmallVec<[&Region; 8]> = group
             .iter()
@@ -616,16 +625,31 @@ impl<'s> Renderer<'s> {
             .collect();
         SCRATCH.with(|scratch| {
             let scratch = &mut *scratch.borrow_mut();
-            let planes = shadow_pyramid_coplanar(&regions, point);
+            let pyramid = match CoplanarPyramid::new(&regions, point) {
+                Ok(pyramid) => pyramid,
+                Err(error) => {
+                    // The groups are coplanar by construction
+                    // (`coplanar_groups`): this cannot happen.
+                    log::error!("shadow pyramid failed: {error}");
+                    return None;
+                }
+            };
+            let planes = pyramid.planes();
             if planes.is_empty() {
                 return None;
             }
-            casters.candidates(&planes, point.position(), receiver, &mut scratch.ids);
+            let apex = point.position();
+            match among {
+                Some(among) => {
+                    casters.candidates_among(planes, apex, receiver, among, &mut scratch.ids)
+                }
+                None => casters.candidates(planes, apex, receiver, &mut scratch.ids),
+            }
             if scratch.ids.is_empty() {
                 return None;
             }
             casters.occluders(&scratch.ids, &mut scratch.occluders);
-            match visible_regions_coplanar(&regions, point, &scratch.occluders) {
+            match pyramid.visible(&scratch.occluders) {
                 Ok(report) => Some(report.visibilities),
                 Err(error) => {
                     // Scene triangles are validated finite and linked
@@ -665,7 +689,7 @@ impl<'s> Renderer<'s> {
                 ids.retain(|&id| !casters.edge_on_from_all(id, &points));
                 match ids.len() <= TILE_LIST_LIMIT {
                     true => TileGroup::Few(ids),
-                    false => TileGroup::Many,
+                    false => TileGroup::Many(ids),
                 }
             })
             .collect();
