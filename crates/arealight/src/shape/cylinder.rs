@@ -22,7 +22,7 @@ use super::bound::{
 };
 use super::disk::Circle;
 use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
-use super::{check_positive, check_vector, ring, Outline};
+use super::{check_positive, check_vector, ring, Curved};
 use crate::error::{Error, Result};
 use crate::frame::ShadingPoint;
 use crate::geometry::safe_sqrt;
@@ -101,85 +101,6 @@ impl CylinderLight {
     /// How the end curves are polygonised.
     pub fn resolution(&self) -> Resolution {
         self.resolution
-    }
-
-    /// The outline seen from `point`; `None` inside, or with only an
-    /// unseen or absent cap in view.
-    pub(crate) fn outline(&self, point: &ShadingPoint, demand: Demand) -> Option<Outline> {
-        let mut vertices = Vec::new();
-        let normal = self.outline_into(point, demand, &mut vertices)?;
-        Some(Outline::single(normal, vertices))
-    }
-
-    /// [`Self::outline`] written into `vertices` (cleared first), its
-    /// plane's front normal returned: no allocation once `vertices` has the
-    /// capacity.
-    pub(crate) fn outline_into(
-        &self,
-        point: &ShadingPoint,
-        demand: Demand,
-        vertices: &mut Vec<DVec3>,
-    ) -> Option<DVec3> {
-        let p = point.position();
-        let z = (p - self.p0).dot(self.axis);
-        let radial = (p - self.p0) - z * self.axis;
-        let rho = radial.length();
-        let r = self.radius;
-        if rho <= r {
-            return self.cap_outline(point, demand, z, vertices);
-        }
-        let e1 = radial / rho;
-        let e2 = self.axis.cross(e1);
-        let (cos_t, sin_t) = (r / rho, safe_sqrt((rho - r) * (rho + r)) / rho);
-        let phi_t = sin_t.atan2(cos_t);
-        let far1 = self.caps && z > self.length;
-        let far0 = self.caps && z < 0.0;
-        let rims = [
-            Rim {
-                center: self.p1,
-                height: z - self.length,
-                far: far1,
-            },
-            Rim {
-                center: self.p0,
-                height: z,
-                far: far0,
-            },
-        ];
-        // Right line up, top arc from +φ_t leftwards, left line down,
-        // bottom arc from −φ_t rightwards: counter-clockwise seen from P.
-        vertices.clear();
-        for (index, rim) in rims.iter().enumerate() {
-            let near_span = 2.0 * phi_t;
-            let span = if rim.far { TAU - near_span } else { near_span };
-            // Top (index 0) runs from +φ_t, bottom from −φ_t; near arcs
-            // pass through φ = 0, far arcs through π.
-            let (start, direction) = match (index, rim.far) {
-                (0, false) => (phi_t, -1.0),
-                (0, true) => (phi_t, 1.0),
-                (_, false) => (-phi_t, 1.0),
-                (_, true) => (-phi_t, -1.0),
-            };
-            let m = match self.resolution {
-                Resolution::Segments(k) => arc_segments_fixed(k, span),
-                Resolution::Tolerance(t) => self.arc_segments(
-                    point,
-                    rim,
-                    rho,
-                    span,
-                    demand,
-                    arc_tolerance(t, demand, &rims),
-                ),
-            };
-            let big_r = fan_radius(r, span / m as f64, m);
-            let step = direction * span / m as f64;
-            for (i, (c, s)) in ring(start, step, m + 1).enumerate() {
-                // The end points are the tangent points, on the circle.
-                let radius = if i == 0 || i == m as usize { r } else { big_r };
-                vertices.push(rim.center + radius * (c * e1 + s * e2));
-            }
-        }
-        Some(self.project(p, z, rho, e1, vertices))
     }
 
     /// Only a cap can be seen (ρ ≤ r): the cap beyond which P lies, if
@@ -321,6 +242,78 @@ impl CylinderLight {
             }
         }
         m
+    }
+}
+
+impl Curved for CylinderLight {
+    /// The outline seen from `point`; `None` inside, or with only an
+    /// unseen or absent cap in view.
+    fn outline_into(
+        &self,
+        point: &ShadingPoint,
+        demand: Demand,
+        vertices: &mut Vec<DVec3>,
+    ) -> Option<DVec3> {
+        let p = point.position();
+        let z = (p - self.p0).dot(self.axis);
+        let radial = (p - self.p0) - z * self.axis;
+        let rho = radial.length();
+        let r = self.radius;
+        if rho <= r {
+            return self.cap_outline(point, demand, z, vertices);
+        }
+        let e1 = radial / rho;
+        let e2 = self.axis.cross(e1);
+        let (cos_t, sin_t) = (r / rho, safe_sqrt((rho - r) * (rho + r)) / rho);
+        let phi_t = sin_t.atan2(cos_t);
+        let far1 = self.caps && z > self.length;
+        let far0 = self.caps && z < 0.0;
+        let rims = [
+            Rim {
+                center: self.p1,
+                height: z - self.length,
+                far: far1,
+            },
+            Rim {
+                center: self.p0,
+                height: z,
+                far: far0,
+            },
+        ];
+        // Right line up, top arc from +φ_t leftwards, left line down,
+        // bottom arc from −φ_t rightwards: counter-clockwise seen from P.
+        vertices.clear();
+        for (index, rim) in rims.iter().enumerate() {
+            let near_span = 2.0 * phi_t;
+            let span = if rim.far { TAU - near_span } else { near_span };
+            // Top (index 0) runs from +φ_t, bottom from −φ_t; near arcs
+            // pass through φ = 0, far arcs through π.
+            let (start, direction) = match (index, rim.far) {
+                (0, false) => (phi_t, -1.0),
+                (0, true) => (phi_t, 1.0),
+                (_, false) => (-phi_t, 1.0),
+                (_, true) => (-phi_t, -1.0),
+            };
+            let m = match self.resolution {
+                Resolution::Segments(k) => arc_segments_fixed(k, span),
+                Resolution::Tolerance(t) => self.arc_segments(
+                    point,
+                    rim,
+                    rho,
+                    span,
+                    demand,
+                    arc_tolerance(t, demand, &rims),
+                ),
+            };
+            let big_r = fan_radius(r, span / m as f64, m);
+            let step = direction * span / m as f64;
+            for (i, (c, s)) in ring(start, step, m + 1).enumerate() {
+                // The end points are the tangent points, on the circle.
+                let radius = if i == 0 || i == m as usize { r } else { big_r };
+                vertices.push(rim.center + radius * (c * e1 + s * e2));
+            }
+        }
+        Some(self.project(p, z, rho, e1, vertices))
     }
 }
 

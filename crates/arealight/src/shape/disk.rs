@@ -17,7 +17,7 @@ use super::bound::{
     AngleRange, Demand, PlanarBound, Sliver, SmoothRoute, SAFETY,
 };
 use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
-use super::{check_positive, check_unit, check_vector, ring, Outline};
+use super::{check_positive, check_unit, check_vector, ring, Curved};
 use crate::error::Result;
 use crate::frame::ShadingPoint;
 
@@ -61,17 +61,11 @@ impl DiskLight {
     pub fn resolution(&self) -> Resolution {
         self.resolution
     }
+}
 
+impl Curved for DiskLight {
     /// The disk's polygon for `point`; `None` behind or on its plane.
-    pub(crate) fn outline(&self, point: &ShadingPoint, demand: Demand) -> Option<Outline> {
-        let mut vertices = Vec::new();
-        let normal = self.outline_into(point, demand, &mut vertices)?;
-        Some(Outline::single(normal, vertices))
-    }
-
-    /// [`Self::outline`] written into `vertices` (cleared first), its front
-    /// normal returned: no allocation once `vertices` has the capacity.
-    pub(crate) fn outline_into(
+    fn outline_into(
         &self,
         point: &ShadingPoint,
         demand: Demand,

@@ -102,6 +102,27 @@ impl Outline {
     }
 }
 
+/// A curved shape, polygonised per shading point (sphere, disk, cylinder).
+pub(crate) trait Curved {
+    /// The outline seen from `point`, polygonised for `demand`, written
+    /// into `vertices` (cleared first) with its plane's front normal
+    /// returned: no allocation once `vertices` has the capacity. `None`
+    /// when P sees none of the emitting side.
+    fn outline_into(
+        &self,
+        point: &ShadingPoint,
+        demand: Demand,
+        vertices: &mut Vec<DVec3>,
+    ) -> Option<DVec3>;
+
+    /// [`Curved::outline_into`] as an owned outline.
+    fn outline(&self, point: &ShadingPoint, demand: Demand) -> Option<Outline> {
+        let mut vertices = Vec::new();
+        let normal = self.outline_into(point, demand, &mut vertices)?;
+        Some(Outline::single(normal, vertices))
+    }
+}
+
 impl ShapeLight {
     /// D and S at `point` with `kernel`'s exponent and method; curved
     /// shapes are polygonised for that exponent (see [`Resolution`]). Zero
@@ -116,23 +137,17 @@ impl ShapeLight {
             Some(normal) => kernel.shade_contour(normal, vertices, point),
             None => Shading::default(),
         };
+        if let Some(curved) = self.curved() {
+            return with_outline_scratch(|v| shade(curved.outline_into(point, demand, v), v));
+        }
         match self {
-            ShapeLight::Polyhedron(_) => match self.outline(point, demand) {
-                Some(outline) => shade_outline(kernel, outline, point),
-                None => Shading::default(),
-            },
             ShapeLight::Mesh(_) => self
                 .shade_occluded(kernel, point, &[])
                 .map_or_else(|_| unreachable_occluders(), |report| report.shading),
-            ShapeLight::Sphere(sphere) => {
-                with_outline_scratch(|v| shade(sphere.outline_into(point, demand, v), v))
-            }
-            ShapeLight::Disk(disk) => {
-                with_outline_scratch(|v| shade(disk.outline_into(point, demand, v), v))
-            }
-            ShapeLight::Cylinder(tube) => {
-                with_outline_scratch(|v| shade(tube.outline_into(point, demand, v), v))
-            }
+            _ => match self.outline(point, demand) {
+                Some(outline) => shade_outline(kernel, outline, point),
+                None => Shading::default(),
+            },
         }
     }
 
@@ -149,22 +164,16 @@ impl ShapeLight {
                 crate::kernel::diffuse_contour(normal, vertices, point)
             })
         };
+        if let Some(curved) = self.curved() {
+            return with_outline_scratch(|v| diffuse(curved.outline_into(point, demand, v), v));
+        }
         match self {
-            ShapeLight::Polyhedron(_) => self.outline(point, demand).map_or(0.0, |outline| {
-                crate::kernel::diffuse(&outline.region(), point)
-            }),
             ShapeLight::Mesh(_) => self
                 .diffuse_occluded(point, &[])
                 .map_or_else(|_| unreachable_occluders().diffuse, |r| r.shading.diffuse),
-            ShapeLight::Sphere(sphere) => {
-                with_outline_scratch(|v| diffuse(sphere.outline_into(point, demand, v), v))
-            }
-            ShapeLight::Disk(disk) => {
-                with_outline_scratch(|v| diffuse(disk.outline_into(point, demand, v), v))
-            }
-            ShapeLight::Cylinder(tube) => {
-                with_outline_scratch(|v| diffuse(tube.outline_into(point, demand, v), v))
-            }
+            _ => self.outline(point, demand).map_or(0.0, |outline| {
+                crate::kernel::diffuse(&outline.region(), point)
+            }),
         }
     }
 
@@ -202,6 +211,16 @@ impl ShapeLight {
         }
         self.outline(point, demand)
             .map_or(0, |o| o.contours.iter().map(Vec::len).sum())
+    }
+
+    /// The curved shapes, as [`Curved`]; `None` for polyhedra and meshes.
+    fn curved(&self) -> Option<&dyn Curved> {
+        match self {
+            ShapeLight::Sphere(sphere) => Some(sphere),
+            ShapeLight::Disk(disk) => Some(disk),
+            ShapeLight::Cylinder(tube) => Some(tube),
+            ShapeLight::Polyhedron(_) | ShapeLight::Mesh(_) => None,
+        }
     }
 
     pub(crate) fn outline(&self, point: &ShadingPoint, demand: Demand) -> Option<Outline> {

@@ -45,6 +45,7 @@ use super::mesh::MeshLight;
 use super::polyhedron::ConvexPolyhedron;
 use super::resolution::Resolution;
 use super::sphere::SphereLight;
+use super::Curved;
 use super::{ring, Outline, ShapeLight};
 use crate::error::Result;
 use crate::frame::ShadingPoint;

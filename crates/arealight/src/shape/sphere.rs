@@ -23,7 +23,7 @@ use super::bound::{
     AngleRange, Demand, Sliver, Trace, SAFETY,
 };
 use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
-use super::{check_positive, check_vector, ring, Outline};
+use super::{check_positive, check_vector, ring, Curved};
 use crate::error::Result;
 use crate::frame::ShadingPoint;
 use crate::geometry::{angle_between, safe_sqrt};
@@ -69,18 +69,12 @@ impl SphereLight {
     pub fn resolution(&self) -> Resolution {
         self.resolution
     }
+}
 
+impl Curved for SphereLight {
     /// The cap seen from `point`: `None` when P is inside or on the sphere,
     /// or the cap lies wholly below P's horizon.
-    pub(crate) fn outline(&self, point: &ShadingPoint, demand: Demand) -> Option<Outline> {
-        let mut vertices = Vec::new();
-        let normal = self.outline_into(point, demand, &mut vertices)?;
-        Some(Outline::single(normal, vertices))
-    }
-
-    /// [`Self::outline`] written into `vertices` (cleared first), its front
-    /// normal returned: no allocation once `vertices` has the capacity.
-    pub(crate) fn outline_into(
+    fn outline_into(
         &self,
         point: &ShadingPoint,
         demand: Demand,
