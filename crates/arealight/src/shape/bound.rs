@@ -86,6 +86,7 @@ use std::f64::consts::{PI, TAU};
 use glam::DVec3;
 
 use super::resolution::MAX_SEGMENTS;
+use crate::frame::ShadingPoint;
 use crate::geometry::safe_sqrt;
 
 /// Factor between the error bound and the tolerance it is held to: the
@@ -306,6 +307,63 @@ fn lobe_hess(mirror: AngleRange, n: f64) -> f64 {
 #[inline]
 pub(crate) fn planar_variation(trace: Trace, j_min: f64, j_max: f64) -> f64 {
     trace.peak * 2.0 * (j_max - j_min) + j_max * trace.variation()
+}
+
+/// What the bounds need of a planar circle seen from P (a disk's rim, a
+/// cylinder's end arc): J's range and least distance over the annulus
+/// from `gap` to `reach` around the foot of P on the circle's plane, P at
+/// height `h` above it, and the traces of D's and S's integrands, their
+/// angular ranges taken over the ball of radius `ball` around `center`
+/// with two maxima each (the circle is a conic seen from P).
+pub(crate) struct PlanarRing {
+    pub planar: PlanarBound,
+    pub diffuse: Trace,
+    /// `None` when only D is wanted.
+    pub specular: Option<Trace>,
+}
+
+impl PlanarRing {
+    pub fn new(
+        point: &ShadingPoint,
+        demand: Demand,
+        center: DVec3,
+        ball: f64,
+        height: f64,
+        gap: f64,
+        reach: f64,
+    ) -> Self {
+        let h = height;
+        // Plain square roots: hypot's overflow care costs and is not needed here.
+        let d_min = (h * h + gap * gap).sqrt();
+        let d_max = (h * h + reach * reach).sqrt();
+        let planar = PlanarBound {
+            j_min: h / d_max.powi(3),
+            j_max: h / d_min.powi(3),
+            d_min,
+        };
+        let p = point.position();
+        let normal = AngleRange::to_ball(point.normal(), p, center, ball);
+        let specular = demand.specular.then(|| {
+            let mirror = AngleRange::to_ball(point.mirror(), p, center, ball);
+            specular_trace(normal, mirror, demand.exponent, 2.0)
+        });
+        Self {
+            planar,
+            diffuse: diffuse_trace(normal, 2.0),
+            specular,
+        }
+    }
+
+    /// The traces to bound: D's, and S's when wanted.
+    pub fn traces(&self) -> impl Iterator<Item = &Trace> + Clone {
+        std::iter::once(&self.diffuse).chain(self.specular.as_ref())
+    }
+
+    /// The largest integrand times the largest J: the peak of f J that the
+    /// bound for clipped polygons takes.
+    pub fn clipped_peak(&self) -> f64 {
+        self.traces().fold(0.0f64, |p, t| p.max(t.peak)) * self.planar.j_max
+    }
 }
 
 /// The solid angle per unit area `J = |h| / d³` over a planar curve seen

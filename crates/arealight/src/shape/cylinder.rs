@@ -17,8 +17,8 @@ use std::f64::consts::TAU;
 use glam::DVec3;
 
 use super::bound::{
-    clipped_error, diffuse_trace, least_count, planar_variation, specular_trace, step_for_cubic,
-    AngleRange, Demand, PlanarBound, Sliver, SAFETY,
+    clipped_error, least_count, planar_variation, step_for_cubic, Demand, PlanarRing, Sliver,
+    SAFETY,
 };
 use super::disk::Circle;
 use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
@@ -152,34 +152,26 @@ impl CylinderLight {
         demand: Demand,
         tolerance: f64,
     ) -> u32 {
-        let p = point.position();
         let r = self.radius;
         let least = arc_segments_fixed(MIN_ADAPTIVE_SEGMENTS, span);
         let big_r = fan_radius(r, span / least as f64, least);
-        let h = rim.height.abs();
-        // Plain square roots: hypot's overflow care costs and is not needed here.
         let gap = (rho - big_r).max(0.0);
-        let d_min = (h * h + gap * gap).sqrt();
-        let d_max = (h * h + (rho + big_r) * (rho + big_r)).sqrt();
-        let (j_min, j_max) = (h / d_max.powi(3), h / d_min.powi(3));
-        let normal = AngleRange::to_ball(point.normal(), p, rim.center, big_r);
-        let diffuse = diffuse_trace(normal, 2.0);
-        let specular = demand.specular.then(|| {
-            let mirror = AngleRange::to_ball(point.mirror(), p, rim.center, big_r);
-            specular_trace(normal, mirror, demand.exponent, 2.0)
-        });
-        let traces = [Some(diffuse), specular];
-        let traces = traces.iter().flatten();
+        let ring = PlanarRing::new(
+            point,
+            demand,
+            rim.center,
+            big_r,
+            rim.height.abs(),
+            gap,
+            rho + big_r,
+        );
+        let traces = ring.traces();
         if !demand.whole {
-            let peak = traces.fold(0.0f64, |p, t| p.max(t.peak)) * j_max;
-            return clipped_arc_segments(peak, big_r, span, least, tolerance);
+            return clipped_arc_segments(ring.clipped_peak(), big_r, span, least, tolerance);
         }
         let cubic = r * big_r / ARC_OFFSET_DIVISOR;
-        let planar = PlanarBound {
-            j_min,
-            j_max,
-            d_min,
-        };
+        let planar = ring.planar;
+        let (j_min, j_max) = (planar.j_min, planar.j_max);
         let bound = |m: u32| {
             let step = span / m as f64;
             let a = big_r * step * step;

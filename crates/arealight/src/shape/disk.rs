@@ -13,8 +13,8 @@ use std::f64::consts::{PI, TAU};
 use glam::DVec3;
 
 use super::bound::{
-    clipped_error, diffuse_trace, least_count, planar_variation, specular_trace, step_for_cubic,
-    AngleRange, Demand, PlanarBound, Sliver, SmoothRoute, SAFETY,
+    clipped_error, least_count, planar_variation, step_for_cubic, Demand, PlanarRing, Sliver,
+    SmoothRoute, SAFETY,
 };
 use super::resolution::{Resolution, MIN_ADAPTIVE_SEGMENTS};
 use super::{check_positive, check_unit, check_vector, ring, Curved};
@@ -158,29 +158,15 @@ impl Circle {
         let inner = r * (PI / MIN_ADAPTIVE_SEGMENTS as f64).cos();
         let radial = ((p - self.center) - h * self.normal).length();
         let gap = (inner - radial).max(radial - outer).max(0.0);
-        // Plain square roots: hypot's overflow care costs and is not needed here.
-        let d_min = (h * h + gap * gap).sqrt();
-        let d_max = (h * h + (radial + outer) * (radial + outer)).sqrt();
-        let (j_min, j_max) = (h / d_max.powi(3), h / d_min.powi(3));
-        let normal = AngleRange::to_ball(point.normal(), p, self.center, outer);
-        let diffuse = diffuse_trace(normal, 2.0);
-        let specular = demand.specular.then(|| {
-            let mirror = AngleRange::to_ball(point.mirror(), p, self.center, outer);
-            specular_trace(normal, mirror, demand.exponent, 2.0)
-        });
-        let traces = [Some(diffuse), specular];
-        let traces = traces.iter().flatten();
+        let ring = PlanarRing::new(point, demand, self.center, outer, h, gap, radial + outer);
+        let traces = ring.traces();
         if !demand.whole {
-            let peak = traces.fold(0.0f64, |p, t| p.max(t.peak)) * j_max;
-            return clipped_segments(peak, outer, tolerance);
+            return clipped_segments(ring.clipped_peak(), outer, tolerance);
         }
         let cubic = r * outer / (9.0 * 3f64.sqrt());
         let smooth = r * r * outer / 48.0;
-        let planar = PlanarBound {
-            j_min,
-            j_max,
-            d_min,
-        };
+        let planar = ring.planar;
+        let (j_min, j_max) = (planar.j_min, planar.j_max);
         let bound = |k: u32| {
             let e = PI / k as f64;
             let a = outer * e * e;
