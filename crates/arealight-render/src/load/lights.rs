@@ -18,8 +18,19 @@ use crate::primitives::{quad_outline, star_outline, StarShape};
 /// (that would allocate without bound), not a luminaire.
 pub const MAX_STAR_POINTS: u32 = 512;
 
+/// The keys every `[[lights]]` entry shares, checked.
+pub(super) struct LightKeys {
+    pub kind: LightKind,
+    pub radiance: DVec3,
+    pub name: String,
+    pub visible: bool,
+}
+
 impl Loader<'_> {
-    pub(super) fn light(&self, field: &str, def: &Spanned<LightDef>) -> Result<Light> {
+    /// The keys every light type shares, checked: its type, the fields
+    /// that type allows, a finite non-negative radiance, its name (the
+    /// field path when unnamed) and whether the camera sees it.
+    pub(super) fn light_keys(&self, field: &str, def: &Spanned<LightDef>) -> Result<LightKeys> {
         let l = def.get_ref();
         let kind = l.kind.as_ref().map_or(LightKind::Polygon, |k| *k.get_ref());
         self.check_fields(
@@ -36,6 +47,24 @@ impl Loader<'_> {
                 "radiance must not be negative",
             ));
         }
+        Ok(LightKeys {
+            kind,
+            radiance,
+            name: l
+                .name
+                .as_ref()
+                .map_or_else(|| field.to_string(), |n| n.get_ref().clone()),
+            visible: l.visible.unwrap_or(true),
+        })
+    }
+
+    pub(super) fn light(&self, field: &str, def: &Spanned<LightDef>) -> Result<Light> {
+        let LightKeys {
+            kind,
+            radiance,
+            name,
+            visible,
+        } = self.light_keys(field, def)?;
         let (vertices, span, vertex_field) = self.light_outline(field, def, kind)?;
         // The kernel validates the outline (finite, planar, non-zero
         // area, simple) and triangulates it once for ray casting and the
@@ -43,13 +72,10 @@ impl Loader<'_> {
         let polygon = PolygonLight::new(vertices)
             .map_err(|e| self.error(span, vertex_field, SceneErrorCause::Light(e)))?;
         Ok(Light {
-            name: l
-                .name
-                .as_ref()
-                .map_or_else(|| field.to_string(), |n| n.get_ref().clone()),
+            name,
             polygon,
             radiance,
-            visible: l.visible.unwrap_or(true),
+            visible,
         })
     }
 

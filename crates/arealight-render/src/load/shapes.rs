@@ -10,7 +10,7 @@ use arealight::{
 use glam::DVec3;
 use toml::Spanned;
 
-use super::lights::{allowed_light_fields, light_fields};
+use super::lights::LightKeys;
 use super::{Loader, Result};
 use crate::error::{GeometryError, SceneErrorCause};
 use crate::format::{LightDef, LightKind, Vec3};
@@ -19,33 +19,20 @@ use crate::shape_light::{DisplayMesh, ShapeLamp};
 
 impl Loader<'_> {
     pub(super) fn shape_light(&self, field: &str, def: &Spanned<LightDef>) -> Result<ShapeLamp> {
-        let l = def.get_ref();
-        let kind = l.kind.as_ref().map_or(LightKind::Polygon, |k| *k.get_ref());
+        let LightKeys {
+            kind,
+            radiance,
+            name,
+            visible,
+        } = self.light_keys(field, def)?;
         debug_assert!(kind.is_shape());
-        self.check_fields(
-            field,
-            &format!("{kind:?}").to_lowercase(),
-            &light_fields(l),
-            allowed_light_fields(kind),
-        )?;
-        let radiance = self.finite(&format!("{field}.radiance"), &l.radiance)?;
-        if radiance.min_element() < 0.0 {
-            return Err(self.invalid(
-                l.radiance.span(),
-                format!("{field}.radiance"),
-                "radiance must not be negative",
-            ));
-        }
         let shape = self.shape(field, def, kind)?;
         Ok(ShapeLamp {
-            name: l
-                .name
-                .as_ref()
-                .map_or_else(|| field.to_string(), |n| n.get_ref().clone()),
+            name,
             display: DisplayMesh::of(&shape),
             shape,
             radiance,
-            visible: l.visible.unwrap_or(true),
+            visible,
         })
     }
 
