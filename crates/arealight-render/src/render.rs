@@ -266,9 +266,17 @@ enum TileGroup {
     /// tile: a point for which each is its own triangle or seen edge-on is
     /// fully lit, with no query of its own.
     Few(Vec<u32>),
-    /// Too many to check first: every point filters them with its own
-    /// pyramid (the same as the list it would find on its own).
-    Many(Vec<u32>),
+    /// Too many to check first: every point filters `band` with its own
+    /// pyramid (the list it would find on its own, less the triangles
+    /// interior for the whole tile, see [`arealight::interior_occluders`]),
+    /// then lists `rim`, the interior ones next to the band, for its band
+    /// triangles to cancel their shared edges against.
+    Many {
+        /// The candidates each point filters and projects.
+        band: Vec<u32>,
+        /// Interior candidates next to a band triangle.
+        rim: Vec<u32>,
+    },
 }
 
 /// The shared candidate queries of one tile, per light group.
@@ -584,12 +592,13 @@ impl<'s> Renderer<'s> {
             SmallVec::from_elem((Shading::default(), Reach::Unshadowed), lights.len());
         for (g, group) in self.light_groups.iter().enumerate() {
             let among = tile.map(|t| match &t.groups[g] {
-                TileGroup::Few(ids) | TileGroup::Many(ids) => ids.as_slice(),
+                TileGroup::Few(ids) => (ids.as_slice(), &[][..]),
+                TileGroup::Many { band, rim } => (band.as_slice(), rim.as_slice()),
             });
             let lit = tile.is_some_and(|t| match &t.groups[g] {
                 TileGroup::Few(ids) if ids.is_empty() => true,
                 TileGroup::Few(ids) => casters.hide_nothing(ids, point.position(), receiver),
-                TileGroup::Many(_) => false,
+                TileGroup::Many { .. } => false,
             });
             let visibilities = match lit {
                 true => None,
@@ -610,14 +619,15 @@ impl<'s> Renderer<'s> {
     /// What `point` sees of each light of the coplanar `group`; `None`
     /// when no occluder meets the group's shadow pyramid. `among`: the
     /// candidates of the point's tile for the group, filtered instead of
-    /// a BVH query when known.
+    /// a BVH query when known, and the tile's interior rim (see
+    /// [`TileGroup::Many`]).
     fn group_visibility(
         &self,
         casters: &ShadowCasters,
         group: &[usize],
         point: &ShadingPoint,
         receiver: Option<u32>,
-        among: Option<&[u32]>,
+        among: Option<(&[u32], &[u32])>,
     ) -> Option<Vec<Visibility>> {
         let regions: SmallVec<[&Region; 8]> = group
             .iter()
@@ -640,16 +650,20 @@ impl<'s> Renderer<'s> {
             }
             let apex = point.position();
             match among {
-                Some(among) => {
-                    casters.candidates_among(planes, apex, receiver, among, &mut scratch.ids)
+                Some((band, _)) => {
+                    casters.candidates_among(planes, apex, receiver, band, &mut scratch.ids)
                 }
                 None => casters.candidates(planes, apex, receiver, &mut scratch.ids),
             }
+            let interior = scratch.ids.len();
+            scratch
+                .ids
+                .extend_from_slice(among.map_or(&[][..], |(_, rim)| rim));
             if scratch.ids.is_empty() {
                 return None;
             }
             casters.occluders(&scratch.ids, &mut scratch.occluders);
-            match pyramid.visible(&scratch.occluders) {
+            match pyramid.visible_with_interior(&scratch.occluders, interior) {
                 Ok(report) => Some(report.visibilities),
                 Err(error) => {
                     // Scene triangles are validated finite and linked
@@ -664,13 +678,17 @@ impl<'s> Renderer<'s> {
 
     /// The shared candidate queries of a tile whose camera rays saw `seen`.
     fn tile_shadows(&self, casters: &ShadowCasters, seen: &[Visible]) -> TileShadows {
-        let points: Vec<DVec3> = seen
+        let eye = self.scene.camera.position();
+        let surface: Vec<ShadingPoint> = seen
             .iter()
             .filter_map(|v| match v {
-                Visible::Surface(p) => Some(p.position),
+                Visible::Surface(p) => {
+                    ShadingPoint::new(p.position, p.normal, eye - p.position).ok()
+                }
                 _ => None,
             })
             .collect();
+        let points: Vec<DVec3> = surface.iter().map(ShadingPoint::position).collect();
         let groups = self
             .light_groups
             .iter()
@@ -689,7 +707,10 @@ impl<'s> Renderer<'s> {
                 ids.retain(|&id| !casters.edge_on_from_all(id, &points));
                 match ids.len() <= TILE_LIST_LIMIT {
                     true => TileGroup::Few(ids),
-                    false => TileGroup::Many(ids),
+                    false => {
+                        let (band, rim) = casters.split_interior(&regions, &surface, ids);
+                        TileGroup::Many { band, rim }
+                    }
                 }
             })
             .collect();

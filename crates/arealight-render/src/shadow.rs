@@ -367,6 +367,52 @@ impl ShadowCasters {
         !inside_box && solid.outward * (b - a).cross(c - a).dot(apex - a) < 0.0
     }
 
+    /// Splits a tile's candidate `ids` (in BVH order) into the band, which
+    /// each point of the tile filters and projects, and the rim: the
+    /// candidates interior for every point ([`arealight::interior_occluders`]
+    /// for the light group `lights`) next to a band triangle. Back faces of
+    /// solids, which points outside the solid cull, are never interior.
+    pub fn split_interior(
+        &self,
+        lights: &[&arealight::Region],
+        points: &[arealight::ShadingPoint],
+        ids: Vec<u32>,
+    ) -> (Vec<u32>, Vec<u32>) {
+        let mut occluders = Vec::new();
+        self.occluders(&ids, &mut occluders);
+        let Ok(mut interior) = arealight::interior_occluders(lights, points, &occluders) else {
+            return (ids, Vec::new());
+        };
+        let Some(probe) = points.first().map(|p| p.position()) else {
+            return (ids, Vec::new());
+        };
+        for (t, &id) in ids.iter().enumerate() {
+            let caster = &self.casters[id as usize];
+            if let (true, Some(solid)) = (interior[t], caster.solid) {
+                // Interior triangles face every point of the tile one way.
+                let [a, b, c] = caster.corners;
+                let outward = self.solids[solid as usize].outward;
+                interior[t] = outward * (b - a).cross(c - a).dot(probe - a) > 0.0;
+            }
+        }
+        // The rim: interior triangles with a band neighbour.
+        let rim: Vec<u32> = (0..ids.len())
+            .filter(|&t| {
+                interior[t]
+                    && occluders[t]
+                        .neighbours
+                        .iter()
+                        .any(|n| n.is_some_and(|j| !interior[j as usize]))
+            })
+            .map(|t| ids[t])
+            .collect();
+        let band = (0..ids.len())
+            .filter(|&t| !interior[t])
+            .map(|t| ids[t])
+            .collect();
+        (band, rim)
+    }
+
     /// Whether caster `id` is seen edge-on from every point of `points`
     /// (it hides nothing from any of them).
     pub fn edge_on_from_all(&self, id: u32, points: &[DVec3]) -> bool {

@@ -79,6 +79,7 @@ mod fastmath;
 mod frame;
 mod geometry;
 mod integrand;
+mod interior;
 mod kernel;
 mod light;
 mod lobe;
@@ -97,6 +98,7 @@ mod visibility;
 
 pub use error::{Error, Result};
 pub use frame::ShadingPoint;
+pub use interior::{interior_occluders, INTERIOR_MARGIN};
 pub use kernel::{diffuse, shade, Kernel};
 pub use light::PolygonLight;
 pub use lobe::{Coordinates, TableReport};

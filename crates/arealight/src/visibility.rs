@@ -375,9 +375,37 @@ impl<'a> CoplanarPyramid<'a> {
     /// ([`visible_regions_coplanar`], without building the pyramid
     /// again). Errors: as [`visible_region`].
     pub fn visible(&self, occluders: &[Occluder]) -> Result<CoplanarReport> {
+        self.visible_with_interior(occluders, occluders.len())
+    }
+
+    /// [`CoplanarPyramid::visible`] where the caller knows that every
+    /// occluder of `occluders[interior..]` is *interior* at this point, as
+    /// [`interior_occluders`] finds for a batch of points: it meets the
+    /// pyramid with no clip, and each of its edges is shared, run the other
+    /// way, with a neighbour that is also an unclipped candidate facing P
+    /// the same way. Such a triangle adds nothing to the shadow's boundary,
+    /// so it is not clipped or projected; it is listed only so that its
+    /// neighbours in `occluders[..interior]` can cancel their edges against
+    /// it. The result equals [`CoplanarPyramid::visible`] on the whole
+    /// list. Errors: as [`visible_region`], and
+    /// [`Error::InvalidParameter`] when `interior` exceeds the list.
+    pub fn visible_with_interior(
+        &self,
+        occluders: &[Occluder],
+        interior: usize,
+    ) -> Result<CoplanarReport> {
         check_occluders(occluders)?;
+        if interior > occluders.len() {
+            return Err(Error::InvalidParameter {
+                what: "interior",
+                reason: format!(
+                    "{interior} exceeds the number of occluders ({})",
+                    occluders.len()
+                ),
+            });
+        }
         Ok(match &self.prepared {
-            Some(prepared) => prepared.visible(self.lights, occluders),
+            Some(prepared) => prepared.visible(self.lights, occluders, interior),
             None => unoccluded(self.lights.len(), VisibilityStats::default()),
         })
     }
@@ -554,7 +582,7 @@ pub fn visible_regions_coplanar(
 
 /// An [`Error::InvalidParameter`] naming the first light that is not
 /// coplanar with light 0.
-fn check_coplanar(lights: &[&Region]) -> Result<()> {
+pub(crate) fn check_coplanar(lights: &[&Region]) -> Result<()> {
     match lights.iter().position(|l| !coplanar(lights[0], l)) {
         Some(i) => Err(Error::InvalidParameter {
             what: "coplanar lights",
@@ -621,22 +649,29 @@ fn visible_in_plane(
 ) -> CoplanarReport {
     // Step 1 per light; the pyramid over all of them (step 2).
     match Prepared::new(lights, point) {
-        Some(prepared) => prepared.visible(lights, occluders),
+        Some(prepared) => prepared.visible(lights, occluders, occluders.len()),
         None => unoccluded(lights.len(), VisibilityStats::default()),
     }
 }
 
 impl Prepared {
-    /// Steps 3 and 4 for the group's `lights` past `occluders` (checked).
-    fn visible(&self, lights: &[&Region], occluders: &[Occluder]) -> CoplanarReport {
+    /// Steps 3 and 4 for the group's `lights` past `occluders` (checked),
+    /// `occluders[interior..]` interior
+    /// ([`CoplanarPyramid::visible_with_interior`]).
+    fn visible(
+        &self,
+        lights: &[&Region],
+        occluders: &[Occluder],
+        interior: usize,
+    ) -> CoplanarReport {
         let Prepared {
             frame,
             cuts,
             all,
             pyramid,
         } = self;
-        // Step 3, once.
-        let shadows = pyramid.shadows(frame, occluders);
+        // Step 3, once; the shadows' boundary edges.
+        let shadows = pyramid.shadows(frame, occluders, interior);
         let mut stats = VisibilityStats {
             candidates: shadows.candidates,
             boolean_edges: 0,
@@ -644,6 +679,10 @@ impl Prepared {
         if !shadows.covers && shadows.pieces.is_empty() {
             return unoccluded(lights.len(), stats);
         }
+        let edges = match shadows.covers {
+            true => Vec::new(),
+            false => shadow_edges(&shadows, occluders),
+        };
         // Which lights a shadow reaches: `None` for those that need a boolean.
         let decided: Vec<Option<Visibility>> = cuts
             .iter()
@@ -652,7 +691,7 @@ impl Prepared {
                     1 => pyramid.hull.clone(),
                     _ => convex_hull(cut.iter().flatten().copied().collect()),
                 };
-                reach(&shadows, &hull, lights.len() > 1)
+                reach(&shadows, &edges, &hull, lights.len() > 1)
             })
             .collect();
         let needing = decided.iter().filter(|d| d.is_none()).count();
@@ -665,7 +704,6 @@ impl Prepared {
         // Step 4: for one light, cut L − ∪ shadows; for several, the visible
         // part V of all of them once, then V ∩ cut L per light (V has far
         // fewer edges than the shadows).
-        let edges = shadow_edges(&shadows, occluders);
         stats.boolean_edges = edges.len() as u32;
         let visible_all = (needing > 1).then(|| contour_edges(&subtract(pyramid, all, &edges)));
         let visibilities = decided
@@ -691,7 +729,16 @@ impl Prepared {
 /// covered without a boolean; `None` when one is needed. `check_cover`:
 /// whether to look for a piece that covers this hull (the pieces were
 /// only checked against the group's hull).
-fn reach(shadows: &Shadows, hull: &[DVec2], check_cover: bool) -> Option<Visibility> {
+///
+/// The shadow is `{w ≥ 1}` for the winding number w of its boundary
+/// `edges`: when no edge meets the hull, the hull lies wholly inside the
+/// shadow or wholly outside it, and w at one of its points tells which.
+fn reach(
+    shadows: &Shadows,
+    edges: &[Segment2],
+    hull: &[DVec2],
+    check_cover: bool,
+) -> Option<Visibility> {
     if hull.len() < 3 {
         return Some(Visibility::Unoccluded);
     }
@@ -700,28 +747,53 @@ fn reach(shadows: &Shadows, hull: &[DVec2], check_cover: bool) -> Option<Visibil
     }
     let (lo, hi) = bounding_box(hull);
     let tolerance = COVER_TOLERANCE * (hi - lo).max_element();
-    let mut reached = false;
-    for piece in &shadows.pieces {
-        // Boxes apart: the convex piece and hull are apart.
-        if piece.hi.cmplt(lo).any() || piece.lo.cmpgt(hi).any() {
-            continue;
-        }
-        let spans = piece.lo.cmple(lo + 2.0 * tolerance).all()
-            && piece.hi.cmpge(hi - 2.0 * tolerance).all();
-        if check_cover && spans && contains_all(&piece.outline, hull, tolerance) {
-            return Some(Visibility::Covered);
-        }
-        if !reached && !separated(&piece.outline, hull) {
-            reached = true;
-            if !check_cover {
-                return None;
-            }
+    if check_cover
+        && shadows
+            .pieces
+            .iter()
+            .any(|piece| covers(piece, hull, tolerance))
+    {
+        return Some(Visibility::Covered);
+    }
+    let meets = |e: &Segment2| {
+        let (elo, ehi) = (e.a.min(e.b), e.a.max(e.b));
+        // Boxes apart: the segment and the convex hull are apart.
+        !(ehi.cmplt(lo).any() || elo.cmpgt(hi).any() || separated(&[e.a, e.b], hull))
+    };
+    if edges.iter().any(meets) {
+        return None;
+    }
+    let inner = hull.iter().copied().sum::<DVec2>() / hull.len() as f64;
+    match winding_number(edges, inner) {
+        0 => Some(Visibility::Unoccluded),
+        _ => Some(Visibility::Covered),
+    }
+}
+
+/// Whether the convex `piece` contains the whole hull (within
+/// `tolerance`, see [`COVER_TOLERANCE`]).
+fn covers(piece: &Piece, hull: &[DVec2], tolerance: f64) -> bool {
+    let (lo, hi) = bounding_box(hull);
+    let spans =
+        piece.lo.cmple(lo + 2.0 * tolerance).all() && piece.hi.cmpge(hi - 2.0 * tolerance).all();
+    spans && contains_all(&piece.outline, hull, tolerance)
+}
+
+/// The winding number of the directed `edges` (a sum of closed cycles)
+/// about `q`: signed crossings of the ray from `q` towards +x, each edge
+/// taken as half-open in y so that a vertex on the ray counts once.
+fn winding_number(edges: &[Segment2], q: DVec2) -> i32 {
+    let mut w = 0;
+    for e in edges {
+        let (a, b) = (e.a, e.b);
+        let side = (b - a).perp_dot(q - a);
+        if a.y <= q.y && b.y > q.y && side > 0.0 {
+            w += 1;
+        } else if b.y <= q.y && a.y > q.y && side < 0.0 {
+            w -= 1;
         }
     }
-    match reached {
-        true => None,
-        false => Some(Visibility::Unoccluded),
-    }
+    w
 }
 
 /// The boolean's contours lifted back to 3D, `Covered` when nothing with
@@ -855,7 +927,7 @@ impl PlaneFrame {
 
 /// An orthonormal (u, v) with u × v = n, for unit n (Duff et al. 2017,
 /// "Building an orthonormal basis, revisited").
-fn orthonormal_basis(n: DVec3) -> (DVec3, DVec3) {
+pub(crate) fn orthonormal_basis(n: DVec3) -> (DVec3, DVec3) {
     let sign = 1.0f64.copysign(n.z);
     let a = -1.0 / (sign + n.z);
     let b = n.x * n.y * a;
@@ -943,6 +1015,12 @@ struct Shadows {
     pieces: Vec<Piece>,
     /// Index into `pieces` per occluder, for unclipped candidates only.
     unclipped: Vec<Option<u32>>,
+    /// Occluders from this index on are interior
+    /// ([`CoplanarPyramid::visible_with_interior`]): unclipped candidates
+    /// with no piece of their own.
+    interior: usize,
+    /// The pyramid's apex P, for the interior occluders' facing.
+    apex: DVec3,
     candidates: u32,
     /// One convex piece contains the whole hull.
     covers: bool,
@@ -1000,18 +1078,28 @@ impl Pyramid {
         })
     }
 
-    /// Clips every occluder to the pyramid and projects what is left.
-    fn shadows(&self, frame: &PlaneFrame, occluders: &[Occluder]) -> Shadows {
+    /// Clips every occluder before `interior` to the pyramid and projects
+    /// what is left (the others are unclipped candidates known to add no
+    /// edge).
+    fn shadows(&self, frame: &PlaneFrame, occluders: &[Occluder], interior: usize) -> Shadows {
+        debug_assert!(
+            occluders[interior..]
+                .iter()
+                .all(|o| self.classify(&o.vertices) == Some(true)),
+            "an occluder given as interior is not inside the shadow pyramid"
+        );
         let mut shadows = Shadows {
-            pieces: Vec::with_capacity(occluders.len()),
+            pieces: Vec::with_capacity(interior),
             unclipped: vec![None; occluders.len()],
-            candidates: 0,
+            interior,
+            apex: frame.p,
+            candidates: (occluders.len() - interior) as u32,
             covers: false,
         };
         let size = self.hull_size;
         let margin = (self.hi - self.lo).max_element() * BOX_MARGIN;
         let (lo, hi) = (self.lo - margin, self.hi + margin);
-        for (t, occluder) in occluders.iter().enumerate() {
+        for (t, occluder) in occluders[..interior].iter().enumerate() {
             let vertices = occluder.vertices;
             let [a, b, c] = vertices;
             // Seen from P, the triangle runs counter-clockwise iff
@@ -1155,7 +1243,7 @@ struct Clipped {
 
 /// The 2D convex hull, counter-clockwise (Andrew's monotone chain);
 /// collinear points dropped.
-fn convex_hull(mut points: Vec<DVec2>) -> Vec<DVec2> {
+pub(crate) fn convex_hull(mut points: Vec<DVec2>) -> Vec<DVec2> {
     points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     points.dedup();
     if points.len() < 3 {
@@ -1227,7 +1315,7 @@ fn shadow_edges(shadows: &Shadows, occluders: &[Occluder]) -> Vec<Segment2> {
                 a: piece.outline[i],
                 b: piece.outline[(i + 1) % m],
             };
-            if !piece.corners.is_empty() && cancels(piece, i, occluder, shadows) {
+            if !piece.corners.is_empty() && cancels(piece, i, occluders, occluder, shadows) {
                 continue;
             }
             edges.push(segment);
@@ -1238,7 +1326,13 @@ fn shadow_edges(shadows: &Shadows, occluders: &[Occluder]) -> Vec<Segment2> {
 
 /// Whether edge `i` of an unclipped piece is run the other way by the
 /// unclipped neighbour across it.
-fn cancels(piece: &Piece, i: usize, occluder: &Occluder, shadows: &Shadows) -> bool {
+fn cancels(
+    piece: &Piece,
+    i: usize,
+    occluders: &[Occluder],
+    occluder: &Occluder,
+    shadows: &Shadows,
+) -> bool {
     let (p, q) = (piece.corners[i], piece.corners[(i + 1) % 3]);
     // Which edge of the original triangle this is: reversed corners
     // [c, b, a] run its edges 1, 0, 2.
@@ -1249,6 +1343,19 @@ fn cancels(piece: &Piece, i: usize, occluder: &Occluder, shadows: &Shadows) -> b
     let Some(j) = occluder.neighbours[k] else {
         return false;
     };
+    if j as usize >= shadows.interior {
+        // An interior neighbour: its corners in the order it would use.
+        let [a, b, c] = occluders[j as usize].vertices;
+        let facing = (b - a).cross(c - a).dot(shadows.apex - a);
+        if (facing < 0.0) != piece.reversed {
+            return false;
+        }
+        let corners = match piece.reversed {
+            false => [a, b, c],
+            true => [c, b, a],
+        };
+        return (0..3).any(|e| corners[e] == q && corners[(e + 1) % 3] == p);
+    }
     let Some(other) = shadows.unclipped[j as usize] else {
         return false;
     };

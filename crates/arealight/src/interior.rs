@@ -1,0 +1,322 @@
+//! Interior occluders of a batch of nearby shading points: triangles that
+//! add nothing to the shadow's boundary for any point of the batch, so that
+//! each point clips and projects only the others.
+//!
+//! For a point P, an unclipped candidate whose every edge is shared, run
+//! the other way, with another unclipped candidate facing P the same way
+//! has all its edges cancelled in the winding number (see
+//! [`crate::visibility`], "Edges, not triangles"): in a finely tessellated
+//! occluder seen whole, most triangles are like that. Whether one is, for
+//! every point of a batch at once, follows from two facts:
+//! * facing: n_t·(P − a) is affine in P, so its sign over the points' box
+//!   is its sign at the box's eight corners;
+//! * inside the pyramid: for a fixed corner X, the shadow P ↦ q_P(X) on the
+//!   light's plane is a central projection of P from X, which maps the box
+//!   (all of it in front of X's plane parallel to the light) onto the
+//!   convex hull of its corners' images. So X is inside every point's
+//!   pyramid when those eight images are inside the lights' convex hull,
+//!   and X lies between the light's plane and every point's near plane.
+//!
+//! Every test keeps a margin ([`INTERIOR_MARGIN`]) so that the per-point
+//! tests, with their own rounding, reach the same verdicts.
+
+use glam::{DVec2, DVec3};
+
+use crate::error::Result;
+use crate::frame::ShadingPoint;
+use crate::region::Region;
+use crate::visibility::{
+    check_coplanar, check_occluders, convex_hull, orthonormal_basis, Occluder, NEAR_APEX,
+};
+
+/// Relative margin of the batch tests: a corner must be inside every
+/// point's pyramid, and a triangle's plane away from every point, by this
+/// fraction of the distances involved, so that rounding in the per-point
+/// tests (~1e-15 relative) cannot turn a verdict. A triangle within the
+/// margin of a boundary is simply not interior: it is treated point by
+/// point, which is always exact.
+pub const INTERIOR_MARGIN: f64 = 1e-7;
+
+/// Which `occluders` are interior for every point of `points` and the
+/// coplanar group `lights` (as grouped by [`crate::coplanar_groups`]): each
+/// such triangle lies, with a margin, inside every point's shadow pyramid,
+/// faces every point the same way, and shares each edge (run the other way)
+/// with a neighbour that does the same and faces the points the same way.
+/// Pass them to [`crate::CoplanarPyramid::visible_with_interior`] after the
+/// others. None is interior when some point's horizon cuts a light (its
+/// pyramid is then not the lights' hull) or no point is in front of the
+/// lights' plane.
+///
+/// Culling is the caller's: a triangle it drops at some point (a back face
+/// of a solid) must not be passed as interior, nor its neighbours.
+/// Errors: as [`crate::visible_regions_coplanar`].
+pub fn interior_occluders(
+    lights: &[&Region],
+    points: &[ShadingPoint],
+    occluders: &[Occluder],
+) -> Result<Vec<bool>> {
+    check_coplanar(lights)?;
+    check_occluders(occluders)?;
+    let mut interior = vec![false; occluders.len()];
+    let Some(batch) = Batch::new(lights, points) else {
+        return Ok(interior);
+    };
+    // Per triangle: Some(whether it faces the points positively) when it
+    // is inside every pyramid and faces every point one way.
+    let inside: Vec<Option<bool>> = occluders.iter().map(|o| batch.inside(o)).collect();
+    for (t, occluder) in occluders.iter().enumerate() {
+        let Some(front) = inside[t] else {
+            continue;
+        };
+        interior[t] = (0..3).all(|k| match occluder.neighbours[k] {
+            Some(j) => {
+                inside[j as usize] == Some(front)
+                    && runs_opposite(occluder, k, &occluders[j as usize])
+            }
+            None => false,
+        });
+    }
+    Ok(interior)
+}
+
+/// Whether `other` runs edge `k` of `occluder` the other way (the same two
+/// corner values, bit for bit).
+fn runs_opposite(occluder: &Occluder, k: usize, other: &Occluder) -> bool {
+    let (p, q) = (occluder.vertices[k], occluder.vertices[(k + 1) % 3]);
+    let v = other.vertices;
+    (0..3).any(|e| v[e] == q && v[(e + 1) % 3] == p)
+}
+
+/// The batch seen from the lights' plane.
+struct Batch {
+    o: DVec3,
+    u: DVec3,
+    v: DVec3,
+    n: DVec3,
+    /// The lights' convex hull, counter-clockwise about n.
+    hull: Vec<DVec2>,
+    /// The hull's size, for the margin.
+    size: f64,
+    /// The corners of the points' bounding box.
+    corners: [DVec3; 8],
+    /// Their heights above the lights' plane (all positive).
+    heights: [f64; 8],
+    /// The lowest of those heights.
+    lowest: f64,
+}
+
+impl Batch {
+    /// `None` when no triangle can be interior for these points.
+    fn new(lights: &[&Region], points: &[ShadingPoint]) -> Option<Self> {
+        let first = lights.first()?;
+        let n = first.normal();
+        let o = *first.contours().next()?.first()?;
+        let (u, v) = orthonormal_basis(n);
+        let vertices: Vec<DVec3> = lights
+            .iter()
+            .flat_map(|l| l.contours().flatten().copied())
+            .collect();
+        // Every light wholly above every point's horizon, with a margin:
+        // then each point's pyramid is over the lights' whole hull.
+        let above = |p: &ShadingPoint| {
+            vertices.iter().all(|&x| {
+                let d = x - p.position();
+                d.dot(p.normal()) > INTERIOR_MARGIN * d.length()
+            })
+        };
+        if points.is_empty() || !points.iter().all(above) {
+            return None;
+        }
+        let flat = |x: DVec3| DVec2::new((x - o).dot(u), (x - o).dot(v));
+        let hull = convex_hull(vertices.iter().map(|&x| flat(x)).collect());
+        if hull.len() < 3 {
+            return None;
+        }
+        let (lo, hi) = hull
+            .iter()
+            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), &q| {
+                (lo.min(q), hi.max(q))
+            });
+        let (plo, phi) = points
+            .iter()
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.position()), hi.max(p.position()))
+            });
+        let corners: [DVec3; 8] = std::array::from_fn(|k| {
+            DVec3::new(
+                if k & 1 == 0 { plo.x } else { phi.x },
+                if k & 2 == 0 { plo.y } else { phi.y },
+                if k & 4 == 0 { plo.z } else { phi.z },
+            )
+        });
+        let heights = corners.map(|c| (c - o).dot(n));
+        let lowest = heights.iter().copied().fold(f64::INFINITY, f64::min);
+        if lowest.is_nan() || lowest <= 0.0 || !corners.iter().all(|c| c.is_finite()) {
+            return None;
+        }
+        Some(Self {
+            o,
+            u,
+            v,
+            n,
+            hull,
+            size: (hi - lo).max_element(),
+            corners,
+            heights,
+            lowest,
+        })
+    }
+
+    /// Some(facing sign) when the triangle is inside every point's pyramid
+    /// and faces every point the same way, with the margin; else `None`.
+    fn inside(&self, occluder: &Occluder) -> Option<bool> {
+        let [a, b, c] = occluder.vertices;
+        let normal = (b - a).cross(c - a);
+        // Facing: its sign at the box's corners, away from zero by the
+        // margin of the farthest corner's distance.
+        let reach = self
+            .corners
+            .iter()
+            .map(|&x| (x - a).length())
+            .fold(0.0, f64::max);
+        let bound = INTERIOR_MARGIN * reach * normal.length();
+        let facing = self.corners.map(|x| normal.dot(x - a));
+        let front = match () {
+            _ if facing.iter().all(|&f| f > bound) => true,
+            _ if facing.iter().all(|&f| f < -bound) => false,
+            _ => return None,
+        };
+        occluder
+            .vertices
+            .iter()
+            .all(|&x| self.corner_inside(x))
+            .then_some(front)
+    }
+
+    /// Whether corner `x` is inside every point's shadow pyramid.
+    fn corner_inside(&self, x: DVec3) -> bool {
+        // Between the light's plane and every near plane (d_x < d_P·(1 − δ)).
+        let h = (x - self.o).dot(self.n);
+        let near = self.lowest * (1.0 - NEAR_APEX - INTERIOR_MARGIN);
+        if h.is_nan() || h <= INTERIOR_MARGIN * self.lowest || h >= near {
+            return false;
+        }
+        // The shadow of x from each box corner C on the plane:
+        // C + (x − C)·d_C/(d_C − d_x), inside the hull with the margin.
+        let margin = INTERIOR_MARGIN * self.size;
+        self.corners.iter().zip(self.heights).all(|(&corner, d)| {
+            let shadow = corner + (x - corner) * (d / (d - h)) - self.o;
+            let q = DVec2::new(shadow.dot(self.u), shadow.dot(self.v));
+            let m = self.hull.len();
+            (0..m).all(|i| {
+                let (p0, p1) = (self.hull[i], self.hull[(i + 1) % m]);
+                let edge = p1 - p0;
+                edge.perp_dot(q - p0) > margin * edge.length()
+            })
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::visibility::weld_triangles;
+    use crate::CoplanarPyramid;
+
+    /// A square light at height 4 facing down, and a finely split square
+    /// occluder at height 2 inside every pyramid of a small batch.
+    fn set_up(split: usize) -> (Region, Vec<Occluder>, Vec<ShadingPoint>) {
+        let light = Region::new(vec![vec![
+            DVec3::new(-1.0, -1.0, 4.0),
+            DVec3::new(-1.0, 1.0, 4.0),
+            DVec3::new(1.0, 1.0, 4.0),
+            DVec3::new(1.0, -1.0, 4.0),
+        ]])
+        .unwrap();
+        let mut triangles = Vec::new();
+        let at = |i: usize, j: usize| {
+            DVec3::new(
+                -0.3 + 0.6 * i as f64 / split as f64,
+                -0.2 + 0.6 * j as f64 / split as f64,
+                2.0,
+            )
+        };
+        for i in 0..split {
+            for j in 0..split {
+                triangles.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+                triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+            }
+        }
+        let occluders = weld_triangles(&triangles).unwrap();
+        let points = (0..16)
+            .map(|k| {
+                let p = DVec3::new(0.01 * (k % 4) as f64, 0.01 * (k / 4) as f64, 0.0);
+                ShadingPoint::new(p, DVec3::Z, DVec3::Z).unwrap()
+            })
+            .collect();
+        (light, occluders, points)
+    }
+
+    #[test]
+    fn interior_triangles_are_those_inside_the_outline() {
+        let (light, occluders, points) = set_up(6);
+        let interior = interior_occluders(&[&light], &points, &occluders).unwrap();
+        // The triangles along the square's outline have a missing
+        // neighbour; every other one is interior.
+        let boundary = occluders
+            .iter()
+            .filter(|o| o.neighbours.iter().any(Option::is_none))
+            .count();
+        let count = interior.iter().filter(|&&i| i).count();
+        assert_eq!(count, occluders.len() - boundary);
+        assert!(count > 0);
+    }
+
+    #[test]
+    fn skipping_interior_triangles_changes_nothing() {
+        let (light, occluders, points) = set_up(6);
+        let interior = interior_occluders(&[&light], &points, &occluders).unwrap();
+        // The others first, then the interior ones, neighbours renumbered.
+        let mut order: Vec<usize> = (0..occluders.len()).filter(|&t| !interior[t]).collect();
+        let band = order.len();
+        order.extend((0..occluders.len()).filter(|&t| interior[t]));
+        let mut position = vec![0u32; occluders.len()];
+        for (i, &t) in order.iter().enumerate() {
+            position[t] = i as u32;
+        }
+        let reordered: Vec<Occluder> = order
+            .iter()
+            .map(|&t| Occluder {
+                vertices: occluders[t].vertices,
+                neighbours: occluders[t]
+                    .neighbours
+                    .map(|n| n.map(|j| position[j as usize])),
+            })
+            .collect();
+        let lights = [&light];
+        for point in &points {
+            let pyramid = CoplanarPyramid::new(&lights, point).unwrap();
+            let whole = pyramid.visible(&reordered).unwrap();
+            let skipped = pyramid.visible_with_interior(&reordered, band).unwrap();
+            assert_eq!(whole.visibilities, skipped.visibilities);
+            assert_eq!(whole.stats, skipped.stats);
+        }
+    }
+
+    #[test]
+    fn a_cut_horizon_or_a_far_point_leaves_nothing_interior() {
+        let (light, occluders, mut points) = set_up(4);
+        // A point tilted so that its horizon cuts the light.
+        points.push(
+            ShadingPoint::new(DVec3::ZERO, DVec3::new(1.0, 0.0, 0.1).normalize(), DVec3::Z)
+                .unwrap(),
+        );
+        let interior = interior_occluders(&[&light], &points, &occluders).unwrap();
+        assert!(interior.iter().all(|&i| !i));
+        // A point far to the side: the occluder is outside its pyramid.
+        let (light, occluders, mut points) = set_up(4);
+        points.push(ShadingPoint::new(DVec3::new(5.0, 0.0, 0.0), DVec3::Z, DVec3::Z).unwrap());
+        let interior = interior_occluders(&[&light], &points, &occluders).unwrap();
+        assert!(interior.iter().all(|&i| !i));
+    }
+}
