@@ -295,9 +295,10 @@ impl ShadowCasters {
 
     /// Appends to `out` the ids of every triangle that may meet the convex
     /// volume `planes` (conservative: f32 boxes, padded planes), except
-    /// `skip` and the triangles seen edge-on from `apex` (the receiver's
-    /// flat neighbours, which hide nothing), in the BVH's order (the same
-    /// for every call).
+    /// `skip` and the back faces culled for `apex` (see [`Solid`]), in the
+    /// BVH's order (the same for every call). Triangles seen edge-on from
+    /// `apex` (the receiver's flat neighbours) are left in: the
+    /// visibility step drops them with the same test.
     pub fn candidates(
         &self,
         planes: &[HalfSpace],
@@ -307,7 +308,7 @@ impl ShadowCasters {
     ) {
         out.clear();
         self.query(planes, |id| {
-            if Some(id) != skip && !self.hides_nothing_from(id, apex) {
+            if Some(id) != skip && !self.culled(id, apex) {
                 out.push(id);
             }
         });
@@ -315,8 +316,8 @@ impl ShadowCasters {
 
     /// [`ShadowCasters::candidates`] taken from `among` (ids in BVH order,
     /// found by [`ShadowCasters::volume_candidates`] for a volume that
-    /// contains `planes`'s, less triangles seen edge-on from `apex`)
-    /// instead of a BVH query: the same leaf test on each, so the same ids
+    /// contains `planes`'s, less triangles seen edge-on from every point of
+    /// the tile) instead of a BVH query: the same leaf test on each, so the same ids
     /// in the same order.
     pub fn candidates_among(
         &self,
@@ -329,9 +330,7 @@ impl ShadowCasters {
         out.clear();
         let planes = self.padded(planes);
         out.extend(among.iter().copied().filter(|&id| {
-            Some(id) != skip
-                && !misses(&planes, &self.by_id[id as usize])
-                && !self.hides_nothing_from(id, apex)
+            Some(id) != skip && !misses(&planes, &self.by_id[id as usize]) && !self.culled(id, apex)
         }));
     }
 
@@ -355,10 +354,13 @@ impl ShadowCasters {
     /// Whether caster `id` is seen edge-on from `apex`, or is a back face
     /// of a solid that `apex` is outside of (see [`Solid`]).
     fn hides_nothing_from(&self, id: u32, apex: DVec3) -> bool {
+        seen_edge_on(&self.casters[id as usize].corners, apex) || self.culled(id, apex)
+    }
+
+    /// Whether caster `id` is a back face of a solid that `apex` is outside
+    /// of (see [`Solid`]).
+    fn culled(&self, id: u32, apex: DVec3) -> bool {
         let caster = &self.casters[id as usize];
-        if seen_edge_on(&caster.corners, apex) {
-            return true;
-        }
         let Some(solid) = caster.solid.map(|s| &self.solids[s as usize]) else {
             return false;
         };

@@ -676,7 +676,7 @@ impl Prepared {
             candidates: shadows.candidates,
             boolean_edges: 0,
         };
-        if !shadows.covers && shadows.pieces.is_empty() {
+        if !shadows.covers && shadows.whole.is_empty() && shadows.clipped.is_empty() {
             return unoccluded(lights.len(), stats);
         }
         let edges = match shadows.covers {
@@ -747,12 +747,7 @@ fn reach(
     }
     let (lo, hi) = bounding_box(hull);
     let tolerance = COVER_TOLERANCE * (hi - lo).max_element();
-    if check_cover
-        && shadows
-            .pieces
-            .iter()
-            .any(|piece| covers(piece, hull, tolerance))
-    {
+    if check_cover && covered(shadows, hull, tolerance) {
         return Some(Visibility::Covered);
     }
     let meets = |e: &Segment2| {
@@ -770,13 +765,20 @@ fn reach(
     }
 }
 
-/// Whether the convex `piece` contains the whole hull (within
-/// `tolerance`, see [`COVER_TOLERANCE`]).
-fn covers(piece: &Piece, hull: &[DVec2], tolerance: f64) -> bool {
+/// Whether one convex piece contains the whole hull (within `tolerance`,
+/// see [`COVER_TOLERANCE`]).
+fn covered(shadows: &Shadows, hull: &[DVec2], tolerance: f64) -> bool {
     let (lo, hi) = bounding_box(hull);
-    let spans =
-        piece.lo.cmple(lo + 2.0 * tolerance).all() && piece.hi.cmpge(hi - 2.0 * tolerance).all();
-    spans && contains_all(&piece.outline, hull, tolerance)
+    let spans = |(plo, phi): (DVec2, DVec2)| {
+        plo.cmple(lo + 2.0 * tolerance).all() && phi.cmpge(hi - 2.0 * tolerance).all()
+    };
+    shadows
+        .whole
+        .iter()
+        .any(|piece| spans(piece.bounding_box()) && contains_all(&piece.shadow, hull, tolerance))
+        || shadows.clipped.iter().any(|piece| {
+            spans((piece.lo, piece.hi)) && contains_all(&piece.outline, hull, tolerance)
+        })
 }
 
 /// The winding number of the directed `edges` (a sum of closed cycles)
@@ -903,7 +905,12 @@ impl PlaneFrame {
     /// Central projection from P onto the light's plane, in plane
     /// coordinates: P + (x − P)·d_P/(d_P − d_x). Needs d_x < d_P.
     fn project(&self, x: DVec3) -> DVec2 {
-        let t = self.height / (self.height - self.height_of(x));
+        self.project_at(x, self.height_of(x))
+    }
+
+    /// [`PlaneFrame::project`] given d_x, x's height above the plane.
+    fn project_at(&self, x: DVec3, height: f64) -> DVec2 {
+        let t = self.height / (self.height - height);
         let w = x - self.p;
         self.p_flat + t * DVec2::new(w.dot(self.u), w.dot(self.v))
     }
@@ -998,11 +1005,19 @@ fn side_planes(frame: &PlaneFrame, polygon: &[DVec2], centre: DVec2) -> SmallVec
 /// triangles that only straddle the real pyramid's sides, so their shared
 /// edges cancel and only silhouettes reach the boolean; what they project
 /// outside the light, the boolean's difference removes.
+///
+/// A triangle between the light's plane and the near plane is inside the
+/// wider pyramid exactly when its shadow is inside the wider hull, so the
+/// common case is decided in the plane, on the projected corners, with one
+/// signed distance per hull edge serving both hulls.
 struct Pyramid {
     planes: SmallVec<[Plane; 12]>,
     clip_planes: SmallVec<[Plane; 12]>,
     /// The hull, counter-clockwise about n, in plane coordinates.
     hull: Vec<DVec2>,
+    /// Per hull edge: its start, its direction, and how far (in units of
+    /// `direction.perp_dot`) the wider hull's edge lies outside it.
+    edges: SmallVec<[HullEdge; 12]>,
     /// Largest side of the hull's box.
     hull_size: f64,
     /// The widened hull's box: every projection lies in it.
@@ -1010,11 +1025,36 @@ struct Pyramid {
     hi: DVec2,
 }
 
+/// One edge of the pyramid's hull, for the in-plane tests.
+#[derive(Clone, Copy)]
+struct HullEdge {
+    start: DVec2,
+    direction: DVec2,
+    /// direction.perp_dot(q − start) ≥ −widening: q inside the wider hull's
+    /// edge.
+    widening: f64,
+}
+
+/// Where a triangle's shadow lies against the pyramid's hull.
+enum Placement {
+    /// Some corner strictly inside the hull (the triangle meets the
+    /// pyramid and, convex, cannot cover the hull).
+    Inside,
+    /// Every corner inside the wider hull, none strictly inside the hull.
+    Near,
+    /// Some corner outside the wider hull: the triangle is clipped in 3D.
+    Beyond,
+}
+
 /// The projected shadows of the occluders (step 3).
 struct Shadows {
-    pieces: Vec<Piece>,
-    /// Index into `pieces` per occluder, for unclipped candidates only.
-    unclipped: Vec<Option<u32>>,
+    /// Unclipped candidates: projected corners in the order used.
+    whole: Vec<WholePiece>,
+    /// Candidates clipped to the pyramid.
+    clipped: Vec<Piece>,
+    /// Per occluder: [`UNUSED`], or [`KEPT`] / [`KEPT_REVERSED`] for an
+    /// unclipped candidate kept as it is or turned over.
+    status: Vec<u8>,
     /// Occluders from this index on are interior
     /// ([`CoplanarPyramid::visible_with_interior`]): unclipped candidates
     /// with no piece of their own.
@@ -1026,14 +1066,30 @@ struct Shadows {
     covers: bool,
 }
 
-/// One occluder's projection, counter-clockwise about n.
-struct Piece {
+/// Not an unclipped candidate.
+const UNUSED: u8 = 0;
+/// An unclipped candidate whose shadow runs counter-clockwise as given.
+const KEPT: u8 = 1;
+/// An unclipped candidate turned over to run counter-clockwise.
+const KEPT_REVERSED: u8 = 2;
+
+/// An unclipped triangle's shadow, counter-clockwise about n.
+struct WholePiece {
     occluder: u32,
-    /// The 3D corners in the order used (reversed when the projection was
-    /// clockwise), for unclipped triangles; empty for clipped ones.
-    corners: SmallVec<[DVec3; 3]>,
-    /// Whether `corners` are the triangle's in reverse order.
+    /// Whether `shadow` runs the triangle's corners in reverse order
+    /// (c, b, a).
     reversed: bool,
+    shadow: [DVec2; 3],
+}
+
+impl WholePiece {
+    fn bounding_box(&self) -> (DVec2, DVec2) {
+        bounding_box(&self.shadow)
+    }
+}
+
+/// A clipped occluder's projection, counter-clockwise about n.
+struct Piece {
     outline: SmallVec<[DVec2; 8]>,
     /// The outline's bounding box.
     lo: DVec2,
@@ -1064,15 +1120,28 @@ impl Pyramid {
         planes.extend(caps);
         let mut clip_planes = side_planes(frame, &wide, centre);
         clip_planes.extend(caps);
+        let edges = (0..hull.len())
+            .map(|i| {
+                let (start, end) = (hull[i], hull[(i + 1) % hull.len()]);
+                let direction = end - start;
+                // The wider edge passes through centre + w·(start − centre).
+                let widening = (CLIP_WIDENING - 1.0) * direction.perp_dot(centre - start);
+                HullEdge {
+                    start,
+                    direction,
+                    widening,
+                }
+            })
+            .collect();
         let lo = wide.iter().copied().fold(DVec2::INFINITY, DVec2::min);
         let hi = wide.iter().copied().fold(DVec2::NEG_INFINITY, DVec2::max);
-        let hull_size = hull.iter().fold(DVec2::NEG_INFINITY, |m, &q| m.max(q))
-            - hull.iter().fold(DVec2::INFINITY, |m, &q| m.min(q));
+        let (hull_lo, hull_hi) = bounding_box(&hull);
         Some(Self {
             planes,
             clip_planes,
+            edges,
+            hull_size: (hull_hi - hull_lo).max_element(),
             hull,
-            hull_size: hull_size.max_element(),
             lo,
             hi,
         })
@@ -1089,16 +1158,15 @@ impl Pyramid {
             "an occluder given as interior is not inside the shadow pyramid"
         );
         let mut shadows = Shadows {
-            pieces: Vec::with_capacity(interior),
-            unclipped: vec![None; occluders.len()],
+            whole: Vec::with_capacity(interior),
+            clipped: Vec::new(),
+            status: vec![UNUSED; occluders.len()],
             interior,
             apex: frame.p,
             candidates: (occluders.len() - interior) as u32,
             covers: false,
         };
-        let size = self.hull_size;
-        let margin = (self.hi - self.lo).max_element() * BOX_MARGIN;
-        let (lo, hi) = (self.lo - margin, self.hi + margin);
+        let near = frame.height * (1.0 - NEAR_APEX);
         for (t, occluder) in occluders[..interior].iter().enumerate() {
             let vertices = occluder.vertices;
             let [a, b, c] = vertices;
@@ -1109,78 +1177,123 @@ impl Pyramid {
             if edge_on(normal, facing, &vertices, frame.p) {
                 continue;
             }
-            let front = frame
-                .height_of(a)
-                .max(frame.height_of(b))
-                .max(frame.height_of(c));
-            if front <= ON_LIGHT_PLANE * frame.height {
+            let heights = vertices.map(|x| frame.height_of(x));
+            if heights[0].max(heights[1]).max(heights[2]) <= ON_LIGHT_PLANE * frame.height {
                 continue;
             }
-            let Some(inside) = self.classify(&vertices) else {
-                continue;
-            };
-            // The common case needs no clip: every corner inside the wider
-            // pyramid (what `clip` would find, without its copies).
-            let whole = self
-                .clip_planes
-                .iter()
-                .all(|plane| vertices.iter().all(|&x| plane.distance(x) >= 0.0));
-            let clip = match whole {
-                true => Clipped {
-                    polygon: SmallVec::from_slice(&vertices),
-                    clipped: false,
-                },
-                false => match self.clip(&vertices) {
-                    Some(clip) => clip,
-                    None => continue,
-                },
-            };
-            shadows.candidates += 1;
-            let mut corners: SmallVec<[DVec3; 3]> = SmallVec::new();
-            let mut polygon = clip.polygon;
-            if facing < 0.0 {
-                polygon.reverse();
-            }
-            let shadow = |x: DVec3| frame.project(x).clamp(lo, hi);
-            let outline: SmallVec<[DVec2; 8]> = match polygon.len() {
-                // Most pieces: filled in place, not pushed one by one.
-                m if m <= 8 => {
-                    let mut buffer = [DVec2::ZERO; 8];
-                    for (slot, &x) in buffer.iter_mut().zip(&polygon) {
-                        *slot = shadow(x);
+            let between = heights.iter().all(|&h| (0.0..=near).contains(&h));
+            // The common case: between the caps, so its shadow is bounded
+            // and decides the rest in the plane.
+            if between {
+                let mut shadow =
+                    [0, 1, 2].map(|k| self.clamp(frame.project_at(vertices[k], heights[k])));
+                match self.place(&shadow) {
+                    Placement::Inside => {}
+                    Placement::Near => {
+                        let outline = match facing < 0.0 {
+                            false => shadow,
+                            true => [shadow[2], shadow[1], shadow[0]],
+                        };
+                        if separated(&outline, &self.hull) {
+                            continue;
+                        }
+                        let tolerance = COVER_TOLERANCE * self.hull_size;
+                        if contains_all(&outline, &self.hull, tolerance) {
+                            shadows.covers = true;
+                            return shadows;
+                        }
                     }
-                    SmallVec::from_buf_and_len(buffer, m)
+                    Placement::Beyond => {
+                        if self.clip_piece(frame, &vertices, facing, &mut shadows) {
+                            return shadows;
+                        }
+                        continue;
+                    }
                 }
-                _ => polygon.iter().map(|&x| shadow(x)).collect(),
-            };
-            // A corner strictly inside the pyramid projects inside the hull:
-            // the piece meets the hull and, convex, cannot contain it.
-            if !inside {
-                // A piece beside the hull changes nothing inside it: leave
-                // it out (its neighbours then give their shared edges).
-                if separated(&outline, &self.hull) {
-                    continue;
+                shadows.candidates += 1;
+                if facing < 0.0 {
+                    shadow.swap(0, 2);
                 }
-                if contains_all(&outline, &self.hull, COVER_TOLERANCE * size) {
-                    shadows.covers = true;
-                    return shadows;
-                }
+                shadows.status[t] = if facing < 0.0 { KEPT_REVERSED } else { KEPT };
+                shadows.whole.push(WholePiece {
+                    occluder: t as u32,
+                    reversed: facing < 0.0,
+                    shadow,
+                });
+                continue;
             }
-            if !clip.clipped {
-                corners = SmallVec::from_buf([polygon[0], polygon[1], polygon[2]]);
-                shadows.unclipped[t] = Some(shadows.pieces.len() as u32);
+            if self.clip_piece(frame, &vertices, facing, &mut shadows) {
+                return shadows;
             }
-            let (lo, hi) = bounding_box(&outline);
-            shadows.pieces.push(Piece {
-                occluder: t as u32,
-                corners,
-                reversed: facing < 0.0,
-                outline,
-                lo,
-                hi,
-            });
         }
         shadows
+    }
+
+    /// A projected point held to the wider hull's box (it lies inside up
+    /// to rounding).
+    fn clamp(&self, q: DVec2) -> DVec2 {
+        let margin = (self.hi - self.lo).max_element() * BOX_MARGIN;
+        q.clamp(self.lo - margin, self.hi + margin)
+    }
+
+    /// Where the shadow of a triangle between the caps lies.
+    fn place(&self, shadow: &[DVec2; 3]) -> Placement {
+        let mut inside = [true; 3];
+        for edge in &self.edges {
+            for k in 0..3 {
+                let s = edge.direction.perp_dot(shadow[k] - edge.start);
+                if s < -edge.widening {
+                    return Placement::Beyond;
+                }
+                inside[k] &= s > 0.0;
+            }
+        }
+        match inside.iter().any(|&i| i) {
+            true => Placement::Inside,
+            false => Placement::Near,
+        }
+    }
+
+    /// The triangle clipped in 3D and projected, pushed as a clipped piece
+    /// unless it misses the hull; `true` when it covers the hull.
+    fn clip_piece(
+        &self,
+        frame: &PlaneFrame,
+        vertices: &[DVec3; 3],
+        facing: f64,
+        shadows: &mut Shadows,
+    ) -> bool {
+        let Some(inside) = self.classify(vertices) else {
+            return false;
+        };
+        let Some(clip) = self.clip(vertices) else {
+            return false;
+        };
+        let mut polygon = clip.polygon;
+        if facing < 0.0 {
+            polygon.reverse();
+        }
+        let outline: SmallVec<[DVec2; 8]> = polygon
+            .iter()
+            .map(|&x| self.clamp(frame.project(x)))
+            .collect();
+        // A corner strictly inside the pyramid projects inside the hull:
+        // the piece meets the hull and, convex, cannot contain it.
+        if !inside {
+            // A piece beside the hull changes nothing inside it: leave it
+            // out (its neighbours then give their shared edges).
+            if separated(&outline, &self.hull) {
+                return false;
+            }
+            if contains_all(&outline, &self.hull, COVER_TOLERANCE * self.hull_size) {
+                shadows.covers = true;
+                return true;
+            }
+        }
+        shadows.candidates += 1;
+        let (lo, hi) = bounding_box(&outline);
+        shadows.clipped.push(Piece { outline, lo, hi });
+        false
     }
 
     /// `None` when the triangle misses the pyramid (all its corners
@@ -1200,18 +1313,16 @@ impl Pyramid {
         Some(inside.iter().any(|&i| i))
     }
 
-    /// The triangle clipped to every plane of the pyramid (Sutherland–
-    /// Hodgman in 3D); `None` when nothing is left.
+    /// The triangle clipped to every plane of the wider pyramid
+    /// (Sutherland–Hodgman in 3D); `None` when nothing is left.
     fn clip(&self, triangle: &[DVec3; 3]) -> Option<Clipped> {
         let mut polygon: SmallVec<[DVec3; 8]> = SmallVec::from_slice(triangle);
-        let mut clipped = false;
         for plane in &self.clip_planes {
             let distances: SmallVec<[f64; 8]> =
                 polygon.iter().map(|&x| plane.distance(x)).collect();
             if distances.iter().all(|&d| d >= 0.0) {
                 continue;
             }
-            clipped = true;
             if distances.iter().all(|&d| d < 0.0) {
                 return None;
             }
@@ -1232,13 +1343,12 @@ impl Pyramid {
                 return None;
             }
         }
-        Some(Clipped { polygon, clipped })
+        Some(Clipped { polygon })
     }
 }
 
 struct Clipped {
     polygon: SmallVec<[DVec3; 8]>,
-    clipped: bool,
 }
 
 /// The 2D convex hull, counter-clockwise (Andrew's monotone chain);
@@ -1303,64 +1413,60 @@ struct Segment2 {
 }
 
 /// The shadows' boundary as directed edges: unclipped triangles give each
-/// edge unless the neighbour across it is an unclipped candidate running it
-/// the other way (the two cancel); clipped pieces give their outlines.
+/// edge unless the neighbour across it is an unclipped candidate turned the
+/// same way that runs it the other way (the two cancel); clipped pieces
+/// give their outlines.
 fn shadow_edges(shadows: &Shadows, occluders: &[Occluder]) -> Vec<Segment2> {
     let mut edges = Vec::new();
-    for piece in &shadows.pieces {
-        let m = piece.outline.len();
-        let occluder = &occluders[piece.occluder as usize];
-        for i in 0..m {
-            let segment = Segment2 {
-                a: piece.outline[i],
-                b: piece.outline[(i + 1) % m],
+    for piece in &shadows.whole {
+        let t = piece.occluder as usize;
+        for i in 0..3 {
+            // Which edge of the triangle this is: reversed corners
+            // [c, b, a] run its edges 1, 0, 2 backwards.
+            let k = match piece.reversed {
+                false => i,
+                true => [1, 0, 2][i],
             };
-            if !piece.corners.is_empty() && cancels(piece, i, occluders, occluder, shadows) {
-                continue;
+            if !cancels(shadows, occluders, t, k) {
+                edges.push(Segment2 {
+                    a: piece.shadow[i],
+                    b: piece.shadow[(i + 1) % 3],
+                });
             }
-            edges.push(segment);
         }
+    }
+    for piece in &shadows.clipped {
+        let m = piece.outline.len();
+        edges.extend((0..m).map(|i| Segment2 {
+            a: piece.outline[i],
+            b: piece.outline[(i + 1) % m],
+        }));
     }
     edges
 }
 
-/// Whether edge `i` of an unclipped piece is run the other way by the
-/// unclipped neighbour across it.
-fn cancels(
-    piece: &Piece,
-    i: usize,
-    occluders: &[Occluder],
-    occluder: &Occluder,
-    shadows: &Shadows,
-) -> bool {
-    let (p, q) = (piece.corners[i], piece.corners[(i + 1) % 3]);
-    // Which edge of the original triangle this is: reversed corners
-    // [c, b, a] run its edges 1, 0, 2.
-    let k = match piece.reversed {
-        false => i,
-        true => [1, 0, 2][i],
-    };
-    let Some(j) = occluder.neighbours[k] else {
+/// Whether edge `k` of unclipped occluder `t` cancels: the neighbour
+/// across it is an unclipped candidate (or interior) turned the same way,
+/// and runs the edge the other way in its own corner order.
+fn cancels(shadows: &Shadows, occluders: &[Occluder], t: usize, k: usize) -> bool {
+    let occluder = &occluders[t];
+    let Some(j) = occluder.neighbours[k].map(|j| j as usize) else {
         return false;
     };
-    if j as usize >= shadows.interior {
-        // An interior neighbour: its corners in the order it would use.
-        let [a, b, c] = occluders[j as usize].vertices;
-        let facing = (b - a).cross(c - a).dot(shadows.apex - a);
-        if (facing < 0.0) != piece.reversed {
-            return false;
+    let status = shadows.status[t];
+    let other = &occluders[j];
+    let same_turn = match j >= shadows.interior {
+        // An interior neighbour: an unclipped candidate; its turn from P.
+        true => {
+            let [a, b, c] = other.vertices;
+            let facing = (b - a).cross(c - a).dot(shadows.apex - a);
+            (facing < 0.0) == (status == KEPT_REVERSED)
         }
-        let corners = match piece.reversed {
-            false => [a, b, c],
-            true => [c, b, a],
-        };
-        return (0..3).any(|e| corners[e] == q && corners[(e + 1) % 3] == p);
-    }
-    let Some(other) = shadows.unclipped[j as usize] else {
-        return false;
+        false => shadows.status[j] == status,
     };
-    let other = &shadows.pieces[other as usize];
-    (0..3).any(|e| other.corners[e] == q && other.corners[(e + 1) % 3] == p)
+    let (p, q) = (occluder.vertices[k], occluder.vertices[(k + 1) % 3]);
+    let v = other.vertices;
+    same_turn && (0..3).any(|e| v[e] == q && v[(e + 1) % 3] == p)
 }
 
 /// Source edge of a boolean output edge, to put its vertices back in f64.
