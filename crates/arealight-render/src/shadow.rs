@@ -295,10 +295,9 @@ impl ShadowCasters {
 
     /// Appends to `out` the ids of every triangle that may meet the convex
     /// volume `planes` (conservative: f32 boxes, padded planes), except
-    /// `skip` and the back faces culled for `apex` (see [`Solid`]), in the
-    /// BVH's order (the same for every call). Triangles seen edge-on from
-    /// `apex` (the receiver's flat neighbours) are left in: the
-    /// visibility step drops them with the same test.
+    /// `skip`, the triangles seen edge-on from `apex` (the receiver's flat
+    /// neighbours, which hide nothing) and the back faces culled for it
+    /// (see [`Solid`]), in the BVH's order (the same for every call).
     pub fn candidates(
         &self,
         planes: &[HalfSpace],
@@ -308,7 +307,7 @@ impl ShadowCasters {
     ) {
         out.clear();
         self.query(planes, |id| {
-            if Some(id) != skip && !self.culled(id, apex) {
+            if Some(id) != skip && !self.hides_nothing_from(id, apex) {
                 out.push(id);
             }
         });
@@ -317,8 +316,11 @@ impl ShadowCasters {
     /// [`ShadowCasters::candidates`] taken from `among` (ids in BVH order,
     /// found by [`ShadowCasters::volume_candidates`] for a volume that
     /// contains `planes`'s, less triangles seen edge-on from every point of
-    /// the tile) instead of a BVH query: the same leaf test on each, so the same ids
-    /// in the same order.
+    /// the tile) instead of a BVH query: the same leaf test on each, so the
+    /// same ids in the same order, except that triangles seen edge-on from
+    /// `apex` are left in. The visibility step drops those with the same
+    /// test on every candidate, so the visible region is the same and each
+    /// candidate is tested once.
     pub fn candidates_among(
         &self,
         planes: &[HalfSpace],

@@ -608,8 +608,6 @@ struct Prepared {
     frame: PlaneFrame,
     /// Each light's cut contours.
     cuts: Vec<Vec<Vec<DVec2>>>,
-    /// Every light's cut contours together.
-    all: Vec<Vec<DVec2>>,
     pyramid: Pyramid,
 }
 
@@ -619,12 +617,10 @@ impl Prepared {
         let frame = lights.first().and_then(|l| PlaneFrame::new(l, point))?;
         let cuts: Vec<Vec<Vec<DVec2>>> =
             lights.iter().map(|l| frame.horizon_cut(l, point)).collect();
-        let all: Vec<Vec<DVec2>> = cuts.iter().flatten().cloned().collect();
-        let pyramid = Pyramid::new(&frame, &all)?;
+        let pyramid = Pyramid::new(&frame, cuts.iter().flatten())?;
         Some(Self {
             frame,
             cuts,
-            all,
             pyramid,
         })
     }
@@ -667,7 +663,6 @@ impl Prepared {
         let Prepared {
             frame,
             cuts,
-            all,
             pyramid,
         } = self;
         // Step 3, once; the shadows' boundary edges.
@@ -701,21 +696,21 @@ impl Prepared {
                 stats,
             };
         }
-        // Step 4: for one light, cut L − ∪ shadows; for several, the visible
-        // part V of all of them once, then V ∩ cut L per light (V has far
-        // fewer edges than the shadows).
+        // Step 4, per light that needs it: cut L − ∪ shadows, with the
+        // shadows' edges first mapped into L's box (the winding number
+        // inside the box is unchanged, and what lies outside collapses onto
+        // its sides).
         stats.boolean_edges = edges.len() as u32;
-        let visible_all = (needing > 1).then(|| contour_edges(&subtract(pyramid, all, &edges)));
         let visibilities = decided
             .into_iter()
             .zip(cuts)
-            .map(|(decided, cut)| match (decided, &visible_all) {
-                (Some(visibility), _) => visibility,
-                (None, None) => boolean_visibility(frame, subtract(pyramid, cut, &edges)),
-                (None, Some(visible)) => boolean_visibility(
-                    frame,
-                    overlay(pyramid, cut, visible, OverlayRule::Intersect),
-                ),
+            .map(|(decided, cut)| match decided {
+                Some(visibility) => visibility,
+                None => {
+                    let (lo, hi) = bounding_box(&cut.iter().flatten().copied().collect::<Vec<_>>());
+                    let inside = clamp_edges(&edges, lo, hi);
+                    boolean_visibility(frame, subtract(pyramid, cut, &inside))
+                }
             })
             .collect();
         CoplanarReport {
@@ -1097,8 +1092,8 @@ struct Piece {
 }
 
 impl Pyramid {
-    fn new(frame: &PlaneFrame, cut: &[Vec<DVec2>]) -> Option<Self> {
-        let hull = convex_hull(cut.iter().flatten().copied().collect());
+    fn new<'c>(frame: &PlaneFrame, cut: impl Iterator<Item = &'c Vec<DVec2>>) -> Option<Self> {
+        let hull = convex_hull(cut.flatten().copied().collect());
         if hull.len() < 3 {
             return None;
         }
@@ -1512,17 +1507,110 @@ fn subtract(pyramid: &Pyramid, cut: &[Vec<DVec2>], shadow_edges: &[Segment2]) ->
     overlay(pyramid, cut, shadow_edges, OverlayRule::Difference)
 }
 
-/// The directed edges of closed contours.
-fn contour_edges(contours: &[Vec<DVec2>]) -> Vec<Segment2> {
-    contours
-        .iter()
-        .flat_map(|c| {
-            (0..c.len()).map(move |i| Segment2 {
-                a: c[i],
-                b: c[(i + 1) % c.len()],
-            })
-        })
-        .collect()
+/// The directed `edges` (a sum of closed cycles) mapped into the box
+/// [lo, hi] by its nearest-point map r, which clamps each coordinate: the
+/// segment from x to r(x) never enters the box, so the winding number about
+/// every point inside the box is unchanged. Each edge is split where it
+/// crosses the box's four lines, so that r is affine on each piece; pieces
+/// inside are kept, pieces beside a side land on that side, pieces beyond a
+/// corner land on the corner and vanish. The pieces on each side are then
+/// added as a chain along it, so each side gives a few segments however
+/// many edges lie beyond it.
+fn clamp_edges(edges: &[Segment2], lo: DVec2, hi: DVec2) -> Vec<Segment2> {
+    let inside_box = |q: DVec2| q.cmpge(lo).all() && q.cmple(hi).all();
+    let mut kept = Vec::with_capacity(edges.len());
+    // Per side (x = lo.x, x = hi.x, y = lo.y, y = hi.y): the pieces landing
+    // on it, as (from, to) along the other coordinate.
+    let mut sides: [Vec<(f64, f64)>; 4] = Default::default();
+    for e in edges {
+        if inside_box(e.a) && inside_box(e.b) {
+            kept.push(*e);
+            continue;
+        }
+        let d = e.b - e.a;
+        // The split points, each put exactly on the line it crosses so that
+        // the pieces' images meet exactly.
+        let mut cuts: SmallVec<[(f64, DVec2); 6]> = SmallVec::new();
+        cuts.push((0.0, e.a));
+        for (axis, line) in [(0, lo.x), (0, hi.x), (1, lo.y), (1, hi.y)] {
+            let t = (line - e.a[axis]) / d[axis];
+            if t > 0.0 && t < 1.0 {
+                let mut at = e.a + d * t;
+                at[axis] = line;
+                cuts.push((t, at));
+            }
+        }
+        cuts.push((1.0, e.b));
+        cuts.sort_by(|x, y| x.0.total_cmp(&y.0));
+        for w in cuts.windows(2) {
+            let ((t0, p), (t1, q)) = (w[0], w[1]);
+            let mid = e.a + d * (0.5 * (t0 + t1));
+            let side = match (mid.x < lo.x, mid.x > hi.x, mid.y < lo.y, mid.y > hi.y) {
+                (false, false, false, false) => {
+                    kept.push(Segment2 { a: p, b: q });
+                    continue;
+                }
+                (true, false, false, false) => 0,
+                (false, true, false, false) => 1,
+                (false, false, true, false) => 2,
+                (false, false, false, true) => 3,
+                // Beyond a corner: the piece lands on it.
+                _ => continue,
+            };
+            let (p, q) = (p.clamp(lo, hi), q.clamp(lo, hi));
+            let along = if side < 2 { 1 } else { 0 };
+            if p[along] != q[along] {
+                sides[side].push((p[along], q[along]));
+            }
+        }
+    }
+    for (side, pieces) in sides.iter().enumerate() {
+        let point = |s: f64| match side {
+            0 => DVec2::new(lo.x, s),
+            1 => DVec2::new(hi.x, s),
+            2 => DVec2::new(s, lo.y),
+            _ => DVec2::new(s, hi.y),
+        };
+        for (from, to, count) in net_chain(pieces) {
+            let (a, b) = match count > 0 {
+                true => (point(from), point(to)),
+                false => (point(to), point(from)),
+            };
+            kept.extend((0..count.unsigned_abs()).map(|_| Segment2 { a, b }));
+        }
+    }
+    kept
+}
+
+/// The sum of directed pieces (from, to) on a line, as maximal intervals
+/// (from < to) with the net number of times they are run forwards
+/// (negative: backwards), non-zero only.
+fn net_chain(pieces: &[(f64, f64)]) -> Vec<(f64, f64, i32)> {
+    let mut events: Vec<(f64, i32)> = Vec::with_capacity(2 * pieces.len());
+    for &(from, to) in pieces {
+        let sign = if to > from { 1 } else { -1 };
+        events.push((from.min(to), sign));
+        events.push((from.max(to), -sign));
+    }
+    events.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out: Vec<(f64, f64, i32)> = Vec::new();
+    let mut count = 0;
+    let mut i = 0;
+    while i < events.len() {
+        let at = events[i].0;
+        while i < events.len() && events[i].0 == at {
+            count += events[i].1;
+            i += 1;
+        }
+        if count != 0 && i < events.len() {
+            let next = events[i].0;
+            match out.last_mut() {
+                Some(last) if last.1 == at && last.2 == count => last.1 = next,
+                _ => out.push((at, next, count)),
+            }
+        }
+    }
+    out
 }
 
 /// `rule` applied to the region of the contours `cut` (subject) and the
@@ -1811,5 +1899,70 @@ mod tests {
             visible_region(&light, &up_point(DVec3::ZERO), &[occluder]),
             Err(Error::InvalidParameter { .. })
         ));
+    }
+
+    /// Winding number about q of the closed polygons, straight from their
+    /// vertices (the angle sum), for checking the edge form.
+    fn winding_by_angles(edges: &[Segment2], q: DVec2) -> f64 {
+        edges
+            .iter()
+            .map(|e| (e.a - q).angle_to(e.b - q))
+            .sum::<f64>()
+            / std::f64::consts::TAU
+    }
+
+    #[test]
+    fn clamping_edges_to_a_box_keeps_the_winding_inside_it() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(7);
+        let (lo, hi) = (DVec2::new(-1.0, -0.5), DVec2::new(1.5, 1.0));
+        for _ in 0..200 {
+            // A few random polygons, some wholly outside, some across the
+            // box, either orientation, as one edge soup.
+            let mut edges = Vec::new();
+            for _ in 0..rng.gen_range(1..4) {
+                let m = rng.gen_range(3..9);
+                let centre = DVec2::new(rng.gen_range(-3.0..3.0), rng.gen_range(-3.0..3.0));
+                let ring: Vec<DVec2> = (0..m)
+                    .map(|_| {
+                        centre + DVec2::new(rng.gen_range(-2.5..2.5), rng.gen_range(-2.5..2.5))
+                    })
+                    .collect();
+                edges.extend((0..m).map(|i| Segment2 {
+                    a: ring[i],
+                    b: ring[(i + 1) % m],
+                }));
+            }
+            let clamped = clamp_edges(&edges, lo, hi);
+            for e in &clamped {
+                for q in [e.a, e.b] {
+                    assert!(
+                        q.cmpge(lo - 1e-12).all() && q.cmple(hi + 1e-12).all(),
+                        "{q} outside"
+                    );
+                }
+            }
+            for _ in 0..50 {
+                let q = DVec2::new(rng.gen_range(lo.x..hi.x), rng.gen_range(lo.y..hi.y));
+                let before = winding_by_angles(&edges, q);
+                assert!((before - before.round()).abs() < 1e-9);
+                assert_eq!(winding_number(&clamped, q), before.round() as i32);
+                let after = winding_by_angles(&clamped, q);
+                assert!(
+                    (after - before).abs() < 1e-9,
+                    "{before} {after} {:?}",
+                    clamped.len()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_chain_on_a_line_adds_up() {
+        // Forward over [0, 2], back over [1, 3], forward again over [1, 2].
+        let net = net_chain(&[(0.0, 2.0), (3.0, 1.0), (1.0, 2.0)]);
+        assert_eq!(net, vec![(0.0, 2.0, 1), (2.0, 3.0, -1)]);
+        // Runs that cancel leave nothing.
+        assert!(net_chain(&[(0.0, 1.0), (1.0, 0.0)]).is_empty());
     }
 }
