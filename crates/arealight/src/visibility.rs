@@ -701,6 +701,15 @@ impl Prepared {
         // inside the box is unchanged, and what lies outside collapses onto
         // its sides).
         stats.boolean_edges = edges.len() as u32;
+        // For several lights, into the group's box first: each light then
+        // maps only what lies near the group.
+        let edges = match lights.len() {
+            1 => edges,
+            _ => {
+                let (lo, hi) = bounding_box(&pyramid.hull);
+                clamp_edges(&edges, lo, hi)
+            }
+        };
         let visibilities = decided
             .into_iter()
             .zip(cuts)
@@ -1163,16 +1172,18 @@ impl Pyramid {
         };
         let near = frame.height * (1.0 - NEAR_APEX);
         for (t, occluder) in occluders[..interior].iter().enumerate() {
-            let vertices = occluder.vertices;
-            let [a, b, c] = vertices;
+            // By reference: a copy of the corners on the stack costs more
+            // than the tests below (measured).
+            let vertices = &occluder.vertices;
+            let [a, b, c] = *vertices;
             // Seen from P, the triangle runs counter-clockwise iff
             // n_t·(P − a) > 0; so does its projection about the light's n.
             let normal = (b - a).cross(c - a);
             let facing = normal.dot(frame.p - a);
-            if edge_on(normal, facing, &vertices, frame.p) {
+            if edge_on(normal, facing, vertices, frame.p) {
                 continue;
             }
-            let heights = vertices.map(|x| frame.height_of(x));
+            let heights = [a, b, c].map(|x| frame.height_of(x));
             if heights[0].max(heights[1]).max(heights[2]) <= ON_LIGHT_PLANE * frame.height {
                 continue;
             }
@@ -1199,7 +1210,7 @@ impl Pyramid {
                         }
                     }
                     Placement::Beyond => {
-                        if self.clip_piece(frame, &vertices, facing, &mut shadows) {
+                        if self.clip_piece(frame, vertices, facing, &mut shadows) {
                             return shadows;
                         }
                         continue;
@@ -1217,7 +1228,7 @@ impl Pyramid {
                 });
                 continue;
             }
-            if self.clip_piece(frame, &vertices, facing, &mut shadows) {
+            if self.clip_piece(frame, vertices, facing, &mut shadows) {
                 return shadows;
             }
         }
@@ -1517,14 +1528,33 @@ fn subtract(pyramid: &Pyramid, cut: &[Vec<DVec2>], shadow_edges: &[Segment2]) ->
 /// added as a chain along it, so each side gives a few segments however
 /// many edges lie beyond it.
 fn clamp_edges(edges: &[Segment2], lo: DVec2, hi: DVec2) -> Vec<Segment2> {
-    let inside_box = |q: DVec2| q.cmpge(lo).all() && q.cmple(hi).all();
     let mut kept = Vec::with_capacity(edges.len());
     // Per side (x = lo.x, x = hi.x, y = lo.y, y = hi.y): the pieces landing
     // on it, as (from, to) along the other coordinate.
     let mut sides: [Vec<(f64, f64)>; 4] = Default::default();
+    // Which of the box's four lines a point is beyond (left, right,
+    // below, above), as bits.
+    let beyond = |q: DVec2| {
+        u8::from(q.x < lo.x)
+            | u8::from(q.x > hi.x) << 1
+            | u8::from(q.y < lo.y) << 2
+            | u8::from(q.y > hi.y) << 3
+    };
     for e in edges {
-        if inside_box(e.a) && inside_box(e.b) {
+        let (ca, cb) = (beyond(e.a), beyond(e.b));
+        if ca | cb == 0 {
             kept.push(*e);
+            continue;
+        }
+        // Both ends beyond one line: so is the whole edge, and its image
+        // runs along that side from r(a) to r(b) (clamping is monotone).
+        if ca & cb != 0 {
+            let side = (ca & cb).trailing_zeros() as usize;
+            let along = if side < 2 { 1 } else { 0 };
+            let (from, to) = (e.a.clamp(lo, hi)[along], e.b.clamp(lo, hi)[along]);
+            if from != to {
+                sides[side].push((from, to));
+            }
             continue;
         }
         let d = e.b - e.a;
@@ -1541,7 +1571,7 @@ fn clamp_edges(edges: &[Segment2], lo: DVec2, hi: DVec2) -> Vec<Segment2> {
             }
         }
         cuts.push((1.0, e.b));
-        cuts.sort_by(|x, y| x.0.total_cmp(&y.0));
+        cuts.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
         for w in cuts.windows(2) {
             let ((t0, p), (t1, q)) = (w[0], w[1]);
             let mid = e.a + d * (0.5 * (t0 + t1));
@@ -1592,7 +1622,7 @@ fn net_chain(pieces: &[(f64, f64)]) -> Vec<(f64, f64, i32)> {
         events.push((from.min(to), sign));
         events.push((from.max(to), -sign));
     }
-    events.sort_by(|a, b| a.0.total_cmp(&b.0));
+    events.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
     let mut out: Vec<(f64, f64, i32)> = Vec::new();
     let mut count = 0;
     let mut i = 0;
