@@ -169,6 +169,10 @@ pub enum RenderError {
         /// Why (boxed: errors stay small on the happy path).
         error: Box<GeometryError>,
     },
+    /// The scene's triangles could not be prepared as shadow occluders
+    /// (the scene loader's checks make this unexpected).
+    #[error("shadow occluders: {0}")]
+    Occluders(arealight::Error),
     /// The thread pool could not be created.
     #[error("cannot start {threads} render threads: {reason}")]
     Threads {

@@ -300,7 +300,6 @@ enum Reach {
 #[derive(Default)]
 struct Scratch {
     ids: Vec<u32>,
-    occluders: Vec<arealight::Occluder>,
 }
 
 /// Shading of each polygon light at one point.
@@ -655,20 +654,15 @@ impl<'s> Renderer<'s> {
                 }
                 None => casters.candidates(planes, apex, receiver, &mut scratch.ids),
             }
-            let interior = scratch.ids.len();
-            scratch
-                .ids
-                .extend_from_slice(among.map_or(&[][..], |(_, rim)| rim));
-            if scratch.ids.is_empty() {
+            let rim = among.map_or(&[][..], |(_, rim)| rim);
+            if scratch.ids.is_empty() && rim.is_empty() {
                 return None;
             }
-            casters.occluders(&scratch.ids, &mut scratch.occluders);
-            match pyramid.visible_with_interior(&scratch.occluders, interior) {
+            match pyramid.visible_among(casters.set(), &scratch.ids, rim) {
                 Ok(report) => Some(report.visibilities),
                 Err(error) => {
-                    // Scene triangles are validated finite and linked
-                    // within the list, and the groups are coplanar: this
-                    // cannot happen.
+                    // The ids are the set's own, and the groups are
+                    // coplanar: this cannot happen.
                     log::error!("shadow query failed: {error}");
                     None
                 }

@@ -29,7 +29,7 @@ use std::fmt;
 use std::str::FromStr;
 use std::time::Duration;
 
-use arealight::{seen_edge_on, HalfSpace, Occluder};
+use arealight::{seen_edge_on, HalfSpace, Occluder, OccluderSet};
 use glam::{DVec3, UVec2, Vec3A};
 use obvhs::cwbvh::builder::build_cwbvh_from_tris;
 use obvhs::cwbvh::node::{extract_byte64, CwBvhNode};
@@ -174,6 +174,9 @@ const MIN_SOLID_VOLUME: f64 = 1e-9;
 #[derive(Debug, Clone)]
 pub struct ShadowCasters {
     casters: Vec<Caster>,
+    /// The same triangles, prepared once for the visibility step (indexed
+    /// by global id).
+    set: OccluderSet,
     /// First global id of each mesh's triangles.
     first: Vec<u32>,
     bvh: Option<CwBvh>,
@@ -274,8 +277,17 @@ impl ShadowCasters {
             (Some(bvh), primitives, ids)
         };
         let solids = find_solids(&mut casters);
+        let occluders: Vec<Occluder> = casters
+            .iter()
+            .map(|c| Occluder {
+                vertices: c.corners,
+                neighbours: c.neighbours,
+            })
+            .collect();
+        let set = OccluderSet::new(&occluders).map_err(RenderError::Occluders)?;
         let by_id = triangles.iter().map(|t| [t.v0, t.v1, t.v2]).collect();
         Ok(Self {
+            set,
             solids,
             by_id,
             casters,
@@ -382,9 +394,8 @@ impl ShadowCasters {
         points: &[arealight::ShadingPoint],
         ids: Vec<u32>,
     ) -> (Vec<u32>, Vec<u32>) {
-        let mut occluders = Vec::new();
-        self.occluders(&ids, &mut occluders);
-        let Ok(mut interior) = arealight::interior_occluders(lights, points, &occluders) else {
+        let Ok(mut interior) = arealight::interior_occluders(lights, points, &self.set, &ids)
+        else {
             return (ids, Vec::new());
         };
         let Some(probe) = points.first().map(|p| p.position()) else {
@@ -399,14 +410,19 @@ impl ShadowCasters {
                 interior[t] = outward * (b - a).cross(c - a).dot(probe - a) > 0.0;
             }
         }
-        // The rim: interior triangles with a band neighbour.
+        let inner: std::collections::HashSet<u32> = (0..ids.len())
+            .filter(|&t| interior[t])
+            .map(|t| ids[t])
+            .collect();
+        // The rim: interior triangles with a band neighbour (every
+        // neighbour of an interior triangle is in the list).
         let rim: Vec<u32> = (0..ids.len())
             .filter(|&t| {
                 interior[t]
-                    && occluders[t]
+                    && self.casters[ids[t] as usize]
                         .neighbours
                         .iter()
-                        .any(|n| n.is_some_and(|j| !interior[j as usize]))
+                        .any(|n| n.is_some_and(|j| !inner.contains(&j)))
             })
             .map(|t| ids[t])
             .collect();
@@ -415,6 +431,11 @@ impl ShadowCasters {
             .map(|t| ids[t])
             .collect();
         (band, rim)
+    }
+
+    /// The scene's triangles as an [`OccluderSet`], indexed by global id.
+    pub fn set(&self) -> &OccluderSet {
+        &self.set
     }
 
     /// Whether caster `id` is seen edge-on from every point of `points`

@@ -24,10 +24,9 @@ use glam::{DVec2, DVec3};
 
 use crate::error::Result;
 use crate::frame::ShadingPoint;
+use crate::occluder_set::{with_marks, OccluderSet, NO_NEIGHBOUR};
 use crate::region::Region;
-use crate::visibility::{
-    check_coplanar, check_occluders, convex_hull, orthonormal_basis, Occluder, NEAR_APEX,
-};
+use crate::visibility::{check_coplanar, convex_hull, orthonormal_basis, NEAR_APEX};
 
 /// Relative margin of the batch tests: a corner must be inside every
 /// point's pyramid, and a triangle's plane away from every point, by this
@@ -37,54 +36,52 @@ use crate::visibility::{
 /// point, which is always exact.
 pub const INTERIOR_MARGIN: f64 = 1e-7;
 
-/// Which `occluders` are interior for every point of `points` and the
-/// coplanar group `lights` (as grouped by [`crate::coplanar_groups`]): each
-/// such triangle lies, with a margin, inside every point's shadow pyramid,
-/// faces every point the same way, and shares each edge (run the other way)
-/// with a neighbour that does the same and faces the points the same way.
-/// Pass them to [`crate::CoplanarPyramid::visible_with_interior`] after the
-/// others. None is interior when some point's horizon cuts a light (its
-/// pyramid is then not the lights' hull) or no point is in front of the
-/// lights' plane.
+/// Which of the triangles `candidates` of `set` are interior for every
+/// point of `points` and the coplanar group `lights` (as grouped by
+/// [`crate::coplanar_groups`]), in the order of `candidates`: each such
+/// triangle lies, with a margin, inside every point's shadow pyramid, faces
+/// every point the same way, and shares each edge (run the other way) with
+/// a neighbour among `candidates` that does the same and faces the points
+/// the same way. Pass them as `interior` to
+/// [`crate::CoplanarPyramid::visible_among`], and the others as candidates.
+/// None is interior when some point's horizon cuts a light (its pyramid is
+/// then not the lights' hull) or no point is in front of the lights' plane.
 ///
 /// Culling is the caller's: a triangle it drops at some point (a back face
 /// of a solid) must not be passed as interior, nor its neighbours.
-/// Errors: as [`crate::visible_regions_coplanar`].
+/// Errors: [`crate::Error::InvalidParameter`] for lights that are not
+/// coplanar or an index outside the set.
 pub fn interior_occluders(
     lights: &[&Region],
     points: &[ShadingPoint],
-    occluders: &[Occluder],
+    set: &OccluderSet,
+    candidates: &[u32],
 ) -> Result<Vec<bool>> {
     check_coplanar(lights)?;
-    check_occluders(occluders)?;
-    let mut interior = vec![false; occluders.len()];
+    set.check_indices(candidates, "candidate occluder")?;
     let Some(batch) = Batch::new(lights, points) else {
-        return Ok(interior);
+        return Ok(vec![false; candidates.len()]);
     };
-    // Per triangle: Some(whether it faces the points positively) when it
-    // is inside every pyramid and faces every point one way.
-    let inside: Vec<Option<bool>> = occluders.iter().map(|o| batch.inside(o)).collect();
-    for (t, occluder) in occluders.iter().enumerate() {
-        let Some(front) = inside[t] else {
-            continue;
-        };
-        interior[t] = (0..3).all(|k| match occluder.neighbours[k] {
-            Some(j) => {
-                inside[j as usize] == Some(front)
-                    && runs_opposite(occluder, k, &occluders[j as usize])
+    Ok(with_marks(set.len(), |marks| {
+        // Mark each candidate inside every pyramid and facing every point
+        // one way: 1 facing them positively, 2 negatively.
+        for &t in candidates {
+            if let Some(front) = batch.inside(set.vertices(t), set.normal(t)) {
+                marks.set(t, if front { 1 } else { 2 });
             }
-            None => false,
-        });
-    }
-    Ok(interior)
-}
-
-/// Whether `other` runs edge `k` of `occluder` the other way (the same two
-/// corner values, bit for bit).
-fn runs_opposite(occluder: &Occluder, k: usize, other: &Occluder) -> bool {
-    let (p, q) = (occluder.vertices[k], occluder.vertices[(k + 1) % 3]);
-    let v = other.vertices;
-    (0..3).any(|e| v[e] == q && v[(e + 1) % 3] == p)
+        }
+        candidates
+            .iter()
+            .map(|&t| {
+                let mark = marks.get(t);
+                mark != 0
+                    && (0..3).all(|k| {
+                        let j = set.across(t, k);
+                        j != NO_NEIGHBOUR && marks.get(j) == mark
+                    })
+            })
+            .collect()
+    }))
 }
 
 /// The batch seen from the lights' plane.
@@ -167,11 +164,11 @@ impl Batch {
         })
     }
 
-    /// Some(facing sign) when the triangle is inside every point's pyramid
-    /// and faces every point the same way, with the margin; else `None`.
-    fn inside(&self, occluder: &Occluder) -> Option<bool> {
-        let [a, b, c] = occluder.vertices;
-        let normal = (b - a).cross(c - a);
+    /// Some(facing sign) when the triangle (of `normal` (b − a) × (c − a))
+    /// is inside every point's pyramid and faces every point the same way,
+    /// with the margin; else `None`.
+    fn inside(&self, vertices: &[DVec3; 3], normal: DVec3) -> Option<bool> {
+        let a = vertices[0];
         // Facing: its sign at the box's corners, away from zero by the
         // margin of the farthest corner's distance.
         let reach = self
@@ -186,8 +183,7 @@ impl Batch {
             _ if facing.iter().all(|&f| f < -bound) => false,
             _ => return None,
         };
-        occluder
-            .vertices
+        vertices
             .iter()
             .all(|&x| self.corner_inside(x))
             .then_some(front)
@@ -220,7 +216,7 @@ impl Batch {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::visibility::weld_triangles;
+    use crate::visibility::{weld_triangles, Occluder};
     use crate::CoplanarPyramid;
 
     /// A square light at height 4 facing down, and a finely split square
@@ -257,10 +253,16 @@ mod tests {
         (light, occluders, points)
     }
 
+    fn interior_of(light: &Region, points: &[ShadingPoint], occluders: &[Occluder]) -> Vec<bool> {
+        let set = OccluderSet::new(occluders).unwrap();
+        let all: Vec<u32> = (0..occluders.len() as u32).collect();
+        interior_occluders(&[light], points, &set, &all).unwrap()
+    }
+
     #[test]
     fn interior_triangles_are_those_inside_the_outline() {
         let (light, occluders, points) = set_up(6);
-        let interior = interior_occluders(&[&light], &points, &occluders).unwrap();
+        let interior = interior_of(&light, &points, &occluders);
         // The triangles along the square's outline have a missing
         // neighbour; every other one is interior.
         let boundary = occluders
@@ -275,31 +277,21 @@ mod tests {
     #[test]
     fn skipping_interior_triangles_changes_nothing() {
         let (light, occluders, points) = set_up(6);
-        let interior = interior_occluders(&[&light], &points, &occluders).unwrap();
-        // The others first, then the interior ones, neighbours renumbered.
-        let mut order: Vec<usize> = (0..occluders.len()).filter(|&t| !interior[t]).collect();
-        let band = order.len();
-        order.extend((0..occluders.len()).filter(|&t| interior[t]));
-        let mut position = vec![0u32; occluders.len()];
-        for (i, &t) in order.iter().enumerate() {
-            position[t] = i as u32;
-        }
-        let reordered: Vec<Occluder> = order
-            .iter()
-            .map(|&t| Occluder {
-                vertices: occluders[t].vertices,
-                neighbours: occluders[t]
-                    .neighbours
-                    .map(|n| n.map(|j| position[j as usize])),
-            })
-            .collect();
+        let interior = interior_of(&light, &points, &occluders);
+        let set = OccluderSet::new(&occluders).unwrap();
+        let all: Vec<u32> = (0..occluders.len() as u32).collect();
+        let (inner, band): (Vec<u32>, Vec<u32>) = all.iter().partition(|&&t| interior[t as usize]);
         let lights = [&light];
         for point in &points {
             let pyramid = CoplanarPyramid::new(&lights, point).unwrap();
-            let whole = pyramid.visible(&reordered).unwrap();
-            let skipped = pyramid.visible_with_interior(&reordered, band).unwrap();
+            let whole = pyramid.visible(&occluders).unwrap();
+            let skipped = pyramid.visible_among(&set, &band, &inner).unwrap();
             assert_eq!(whole.visibilities, skipped.visibilities);
             assert_eq!(whole.stats, skipped.stats);
+            assert!(matches!(
+                whole.visibilities[0],
+                crate::Visibility::Partial(_)
+            ));
         }
     }
 
@@ -307,16 +299,12 @@ mod tests {
     fn a_cut_horizon_or_a_far_point_leaves_nothing_interior() {
         let (light, occluders, mut points) = set_up(4);
         // A point tilted so that its horizon cuts the light.
-        points.push(
-            ShadingPoint::new(DVec3::ZERO, DVec3::new(1.0, 0.0, 0.1).normalize(), DVec3::Z)
-                .unwrap(),
-        );
-        let interior = interior_occluders(&[&light], &points, &occluders).unwrap();
-        assert!(interior.iter().all(|&i| !i));
+        let tilted = DVec3::new(1.0, 0.0, 0.1).normalize();
+        points.push(ShadingPoint::new(DVec3::ZERO, tilted, DVec3::Z).unwrap());
+        assert!(interior_of(&light, &points, &occluders).iter().all(|&i| !i));
         // A point far to the side: the occluder is outside its pyramid.
         let (light, occluders, mut points) = set_up(4);
         points.push(ShadingPoint::new(DVec3::new(5.0, 0.0, 0.0), DVec3::Z, DVec3::Z).unwrap());
-        let interior = interior_occluders(&[&light], &points, &occluders).unwrap();
-        assert!(interior.iter().all(|&i| !i));
+        assert!(interior_of(&light, &points, &occluders).iter().all(|&i| !i));
     }
 }

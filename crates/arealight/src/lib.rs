@@ -85,6 +85,7 @@ mod light;
 mod lobe;
 mod method;
 mod montecarlo;
+mod occluder_set;
 mod points;
 mod region;
 mod sampling;
@@ -104,6 +105,7 @@ pub use light::PolygonLight;
 pub use lobe::{Coordinates, TableReport};
 pub use method::{Method, DEFAULT_SEED, DEFAULT_TOLERANCE, MAX_EXPONENT};
 pub use montecarlo::{shade_with_visibility, SampledShading};
+pub use occluder_set::OccluderSet;
 pub use region::Region;
 pub use sampling::{
     sample_spherical_triangle, spherical_triangle_pdf, SphericalSample, SphericalTriangle,

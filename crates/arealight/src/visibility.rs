@@ -50,6 +50,7 @@ use crate::error::{Error, Result};
 use crate::frame::ShadingPoint;
 use crate::geometry::newell_normal;
 use crate::kernel::{diffuse, Kernel};
+use crate::occluder_set::{with_marks, Marks, OccluderSet, NO_NEIGHBOUR};
 use crate::region::Region;
 use crate::shading::Shading;
 
@@ -375,37 +376,35 @@ impl<'a> CoplanarPyramid<'a> {
     /// ([`visible_regions_coplanar`], without building the pyramid
     /// again). Errors: as [`visible_region`].
     pub fn visible(&self, occluders: &[Occluder]) -> Result<CoplanarReport> {
-        self.visible_with_interior(occluders, occluders.len())
+        let set = OccluderSet::new(occluders)?;
+        let all: Vec<u32> = (0..occluders.len() as u32).collect();
+        self.visible_among(&set, &all, &[])
     }
 
-    /// [`CoplanarPyramid::visible`] where the caller knows that every
-    /// occluder of `occluders[interior..]` is *interior* at this point, as
-    /// [`interior_occluders`] finds for a batch of points: it meets the
-    /// pyramid with no clip, and each of its edges is shared, run the other
-    /// way, with a neighbour that is also an unclipped candidate facing P
-    /// the same way. Such a triangle adds nothing to the shadow's boundary,
-    /// so it is not clipped or projected; it is listed only so that its
-    /// neighbours in `occluders[..interior]` can cancel their edges against
-    /// it. The result equals [`CoplanarPyramid::visible`] on the whole
-    /// list. Errors: as [`visible_region`], and
-    /// [`Error::InvalidParameter`] when `interior` exceeds the list.
-    pub fn visible_with_interior(
+    /// [`CoplanarPyramid::visible`] past the triangles `candidates` of a
+    /// prepared `set` (what a renderer's candidate query found for this
+    /// point), the set checked once rather than per point.
+    ///
+    /// `interior` lists triangles of the set that the caller knows are
+    /// *interior* at this point, as [`interior_occluders`] finds for a
+    /// batch of points: each meets the pyramid with no clip, and shares
+    /// each of its edges, run the other way, with a neighbour that is also
+    /// an unclipped candidate facing P the same way. Such a triangle adds
+    /// nothing to the shadow's boundary, so it is not clipped or projected;
+    /// it is listed only so that its neighbours among `candidates` can
+    /// cancel their edges against it. The result equals that for
+    /// `candidates` and `interior` together as candidates. Errors:
+    /// [`Error::InvalidParameter`] for an index outside the set.
+    pub fn visible_among(
         &self,
-        occluders: &[Occluder],
-        interior: usize,
+        set: &OccluderSet,
+        candidates: &[u32],
+        interior: &[u32],
     ) -> Result<CoplanarReport> {
-        check_occluders(occluders)?;
-        if interior > occluders.len() {
-            return Err(Error::InvalidParameter {
-                what: "interior",
-                reason: format!(
-                    "{interior} exceeds the number of occluders ({})",
-                    occluders.len()
-                ),
-            });
-        }
+        set.check_indices(candidates, "candidate occluder")?;
+        set.check_indices(interior, "interior occluder")?;
         Ok(match &self.prepared {
-            Some(prepared) => prepared.visible(self.lights, occluders, interior),
+            Some(prepared) => prepared.visible(self.lights, set, candidates, interior),
             None => unoccluded(self.lights.len(), VisibilityStats::default()),
         })
     }
@@ -502,8 +501,7 @@ pub fn visible_region_with_stats(
     occluders: &[Occluder],
 ) -> Result<VisibilityReport> {
     let light = light.as_ref();
-    check_occluders(occluders)?;
-    let mut group = visible_in_plane(&[light], point, occluders);
+    let mut group = visible_in_plane(&[light], point, occluders)?;
     Ok(VisibilityReport {
         visibility: group.visibilities.pop().unwrap_or(Visibility::Unoccluded),
         stats: group.stats,
@@ -577,7 +575,7 @@ pub fn visible_regions_coplanar(
 ) -> Result<CoplanarReport> {
     check_occluders(occluders)?;
     check_coplanar(lights)?;
-    Ok(visible_in_plane(lights, point, occluders))
+    visible_in_plane(lights, point, occluders)
 }
 
 /// An [`Error::InvalidParameter`] naming the first light that is not
@@ -642,23 +640,26 @@ fn visible_in_plane(
     lights: &[&Region],
     point: &ShadingPoint,
     occluders: &[Occluder],
-) -> CoplanarReport {
+) -> Result<CoplanarReport> {
+    let set = OccluderSet::new(occluders)?;
+    let all: Vec<u32> = (0..occluders.len() as u32).collect();
     // Step 1 per light; the pyramid over all of them (step 2).
-    match Prepared::new(lights, point) {
-        Some(prepared) => prepared.visible(lights, occluders, occluders.len()),
+    Ok(match Prepared::new(lights, point) {
+        Some(prepared) => prepared.visible(lights, &set, &all, &[]),
         None => unoccluded(lights.len(), VisibilityStats::default()),
-    }
+    })
 }
 
 impl Prepared {
-    /// Steps 3 and 4 for the group's `lights` past `occluders` (checked),
-    /// `occluders[interior..]` interior
-    /// ([`CoplanarPyramid::visible_with_interior`]).
+    /// Steps 3 and 4 for the group's `lights` past the `candidates` of
+    /// `set` (indices checked), with `interior` ones
+    /// ([`CoplanarPyramid::visible_among`]).
     fn visible(
         &self,
         lights: &[&Region],
-        occluders: &[Occluder],
-        interior: usize,
+        set: &OccluderSet,
+        candidates: &[u32],
+        interior: &[u32],
     ) -> CoplanarReport {
         let Prepared {
             frame,
@@ -666,7 +667,17 @@ impl Prepared {
             pyramid,
         } = self;
         // Step 3, once; the shadows' boundary edges.
-        let shadows = pyramid.shadows(frame, occluders, interior);
+        let (shadows, edges) = with_marks(set.len(), |marks| {
+            for &t in interior {
+                marks.set(t, INTERIOR);
+            }
+            let shadows = pyramid.shadows(frame, set, candidates, interior.len(), marks);
+            let edges = match shadows.covers {
+                true => Vec::new(),
+                false => shadow_edges(&shadows, set, marks),
+            };
+            (shadows, edges)
+        });
         let mut stats = VisibilityStats {
             candidates: shadows.candidates,
             boolean_edges: 0,
@@ -674,10 +685,6 @@ impl Prepared {
         if !shadows.covers && shadows.whole.is_empty() && shadows.clipped.is_empty() {
             return unoccluded(lights.len(), stats);
         }
-        let edges = match shadows.covers {
-            true => Vec::new(),
-            false => shadow_edges(&shadows, occluders),
-        };
         // Which lights a shadow reaches: `None` for those that need a boolean.
         let decided: Vec<Option<Visibility>> = cuts
             .iter()
@@ -1056,13 +1063,6 @@ struct Shadows {
     whole: Vec<WholePiece>,
     /// Candidates clipped to the pyramid.
     clipped: Vec<Piece>,
-    /// Per occluder: [`UNUSED`], or [`KEPT`] / [`KEPT_REVERSED`] for an
-    /// unclipped candidate kept as it is or turned over.
-    status: Vec<u8>,
-    /// Occluders from this index on are interior
-    /// ([`CoplanarPyramid::visible_with_interior`]): unclipped candidates
-    /// with no piece of their own.
-    interior: usize,
     /// The pyramid's apex P, for the interior occluders' facing.
     apex: DVec3,
     candidates: u32,
@@ -1070,12 +1070,15 @@ struct Shadows {
     covers: bool,
 }
 
-/// Not an unclipped candidate.
-const UNUSED: u8 = 0;
+// The marks of a query (see `occluder_set::Marks`): 0 for a triangle that
+// is no unclipped candidate, else one of these.
 /// An unclipped candidate whose shadow runs counter-clockwise as given.
 const KEPT: u8 = 1;
 /// An unclipped candidate turned over to run counter-clockwise.
 const KEPT_REVERSED: u8 = 2;
+/// Interior ([`CoplanarPyramid::visible_among`]): an unclipped candidate
+/// with no piece of its own.
+const INTERIOR: u8 = 3;
 
 /// An unclipped triangle's shadow, counter-clockwise about n.
 struct WholePiece {
@@ -1151,34 +1154,37 @@ impl Pyramid {
         })
     }
 
-    /// Clips every occluder before `interior` to the pyramid and projects
-    /// what is left (the others are unclipped candidates known to add no
-    /// edge).
-    fn shadows(&self, frame: &PlaneFrame, occluders: &[Occluder], interior: usize) -> Shadows {
-        debug_assert!(
-            occluders[interior..]
-                .iter()
-                .all(|o| self.classify(&o.vertices) == Some(true)),
-            "an occluder given as interior is not inside the shadow pyramid"
-        );
+    /// Clips every candidate to the pyramid and projects what is left,
+    /// marking the unclipped ones (`interior` more are marked already:
+    /// unclipped candidates known to add no edge).
+    fn shadows(
+        &self,
+        frame: &PlaneFrame,
+        set: &OccluderSet,
+        candidates: &[u32],
+        interior: usize,
+        marks: &mut Marks,
+    ) -> Shadows {
         let mut shadows = Shadows {
-            whole: Vec::with_capacity(interior),
+            whole: Vec::with_capacity(candidates.len()),
             clipped: Vec::new(),
-            status: vec![UNUSED; occluders.len()],
-            interior,
             apex: frame.p,
-            candidates: (occluders.len() - interior) as u32,
+            candidates: interior as u32,
             covers: false,
         };
         let near = frame.height * (1.0 - NEAR_APEX);
-        for (t, occluder) in occluders[..interior].iter().enumerate() {
+        for &t in candidates {
+            debug_assert!(
+                marks.get(t) != INTERIOR,
+                "triangle {t} is both candidate and interior"
+            );
             // By reference: a copy of the corners on the stack costs more
             // than the tests below (measured).
-            let vertices = &occluder.vertices;
+            let vertices = set.vertices(t);
             let [a, b, c] = *vertices;
             // Seen from P, the triangle runs counter-clockwise iff
             // n_t·(P − a) > 0; so does its projection about the light's n.
-            let normal = (b - a).cross(c - a);
+            let normal = set.normal(t);
             let facing = normal.dot(frame.p - a);
             if edge_on(normal, facing, vertices, frame.p) {
                 continue;
@@ -1220,9 +1226,9 @@ impl Pyramid {
                 if facing < 0.0 {
                     shadow.swap(0, 2);
                 }
-                shadows.status[t] = if facing < 0.0 { KEPT_REVERSED } else { KEPT };
+                marks.set(t, if facing < 0.0 { KEPT_REVERSED } else { KEPT });
                 shadows.whole.push(WholePiece {
-                    occluder: t as u32,
+                    occluder: t,
                     reversed: facing < 0.0,
                     shadow,
                 });
@@ -1422,10 +1428,9 @@ struct Segment2 {
 /// edge unless the neighbour across it is an unclipped candidate turned the
 /// same way that runs it the other way (the two cancel); clipped pieces
 /// give their outlines.
-fn shadow_edges(shadows: &Shadows, occluders: &[Occluder]) -> Vec<Segment2> {
+fn shadow_edges(shadows: &Shadows, set: &OccluderSet, marks: &Marks) -> Vec<Segment2> {
     let mut edges = Vec::new();
     for piece in &shadows.whole {
-        let t = piece.occluder as usize;
         for i in 0..3 {
             // Which edge of the triangle this is: reversed corners
             // [c, b, a] run its edges 1, 0, 2 backwards.
@@ -1433,7 +1438,7 @@ fn shadow_edges(shadows: &Shadows, occluders: &[Occluder]) -> Vec<Segment2> {
                 false => i,
                 true => [1, 0, 2][i],
             };
-            if !cancels(shadows, occluders, t, k) {
+            if !cancels(shadows, set, marks, piece, k) {
                 edges.push(Segment2 {
                     a: piece.shadow[i],
                     b: piece.shadow[(i + 1) % 3],
@@ -1451,28 +1456,30 @@ fn shadow_edges(shadows: &Shadows, occluders: &[Occluder]) -> Vec<Segment2> {
     edges
 }
 
-/// Whether edge `k` of unclipped occluder `t` cancels: the neighbour
-/// across it is an unclipped candidate (or interior) turned the same way,
-/// and runs the edge the other way in its own corner order.
-fn cancels(shadows: &Shadows, occluders: &[Occluder], t: usize, k: usize) -> bool {
-    let occluder = &occluders[t];
-    let Some(j) = occluder.neighbours[k].map(|j| j as usize) else {
+/// Whether edge `k` of the unclipped `piece` cancels: the neighbour that
+/// runs it the other way is an unclipped candidate (or interior) turned the
+/// same way from P.
+fn cancels(
+    shadows: &Shadows,
+    set: &OccluderSet,
+    marks: &Marks,
+    piece: &WholePiece,
+    k: usize,
+) -> bool {
+    let j = set.across(piece.occluder, k);
+    if j == NO_NEIGHBOUR {
         return false;
-    };
-    let status = shadows.status[t];
-    let other = &occluders[j];
-    let same_turn = match j >= shadows.interior {
+    }
+    match marks.get(j) {
         // An interior neighbour: an unclipped candidate; its turn from P.
-        true => {
-            let [a, b, c] = other.vertices;
-            let facing = (b - a).cross(c - a).dot(shadows.apex - a);
-            (facing < 0.0) == (status == KEPT_REVERSED)
+        INTERIOR => {
+            let facing = set.normal(j).dot(shadows.apex - set.vertices(j)[0]);
+            (facing < 0.0) == piece.reversed
         }
-        false => shadows.status[j] == status,
-    };
-    let (p, q) = (occluder.vertices[k], occluder.vertices[(k + 1) % 3]);
-    let v = other.vertices;
-    same_turn && (0..3).any(|e| v[e] == q && v[(e + 1) % 3] == p)
+        KEPT => !piece.reversed,
+        KEPT_REVERSED => piece.reversed,
+        _ => false,
+    }
 }
 
 /// Source edge of a boolean output edge, to put its vertices back in f64.
