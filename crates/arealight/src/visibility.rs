@@ -1080,6 +1080,19 @@ const KEPT_REVERSED: u8 = 2;
 /// with no piece of its own.
 const INTERIOR: u8 = 3;
 
+impl Drop for Shadows {
+    /// Gives the pieces' buffer back to this thread's [`Buffers`].
+    fn drop(&mut self) {
+        let mut whole = std::mem::take(&mut self.whole);
+        whole.clear();
+        let _ = BUFFERS.try_with(|buffers| {
+            if let Ok(mut buffers) = buffers.try_borrow_mut() {
+                buffers.whole = whole;
+            }
+        });
+    }
+}
+
 /// An unclipped triangle's shadow, counter-clockwise about n.
 struct WholePiece {
     occluder: u32,
@@ -1166,7 +1179,7 @@ impl Pyramid {
         marks: &mut Marks,
     ) -> Shadows {
         let mut shadows = Shadows {
-            whole: Vec::with_capacity(candidates.len()),
+            whole: BUFFERS.with(|b| std::mem::take(&mut b.borrow_mut().whole)),
             clipped: Vec::new(),
             apex: frame.p,
             candidates: interior as u32,
@@ -1525,6 +1538,20 @@ fn subtract(pyramid: &Pyramid, cut: &[Vec<DVec2>], shadow_edges: &[Segment2]) ->
     overlay(pyramid, cut, shadow_edges, OverlayRule::Difference)
 }
 
+/// Per-thread buffers of the visibility step, kept between points.
+#[derive(Default)]
+struct Buffers {
+    /// Step 3's unclipped pieces (empty between points).
+    whole: Vec<WholePiece>,
+    /// [`clamp_edges`]'s pieces per side and their events.
+    sides: [Vec<(f64, f64)>; 4],
+    events: Vec<(f64, i32)>,
+}
+
+thread_local! {
+    static BUFFERS: std::cell::RefCell<Buffers> = std::cell::RefCell::new(Buffers::default());
+}
+
 /// The directed `edges` (a sum of closed cycles) mapped into the box
 /// [lo, hi] by its nearest-point map r, which clamps each coordinate: the
 /// segment from x to r(x) never enters the box, so the winding number about
@@ -1535,10 +1562,25 @@ fn subtract(pyramid: &Pyramid, cut: &[Vec<DVec2>], shadow_edges: &[Segment2]) ->
 /// added as a chain along it, so each side gives a few segments however
 /// many edges lie beyond it.
 fn clamp_edges(edges: &[Segment2], lo: DVec2, hi: DVec2) -> Vec<Segment2> {
+    BUFFERS.with(|buffers| {
+        let buffers = &mut *buffers.borrow_mut();
+        clamp_edges_with(edges, lo, hi, &mut buffers.sides, &mut buffers.events)
+    })
+}
+
+/// [`clamp_edges`] with the sides' pieces and their events in `sides` and
+/// `events` (cleared first).
+fn clamp_edges_with(
+    edges: &[Segment2],
+    lo: DVec2,
+    hi: DVec2,
+    sides: &mut [Vec<(f64, f64)>; 4],
+    events: &mut Vec<(f64, i32)>,
+) -> Vec<Segment2> {
     let mut kept = Vec::with_capacity(edges.len());
     // Per side (x = lo.x, x = hi.x, y = lo.y, y = hi.y): the pieces landing
     // on it, as (from, to) along the other coordinate.
-    let mut sides: [Vec<(f64, f64)>; 4] = Default::default();
+    sides.iter_mut().for_each(Vec::clear);
     // Which of the box's four lines a point is beyond (left, right,
     // below, above), as bits.
     let beyond = |q: DVec2| {
@@ -1608,7 +1650,7 @@ fn clamp_edges(edges: &[Segment2], lo: DVec2, hi: DVec2) -> Vec<Segment2> {
             2 => DVec2::new(s, lo.y),
             _ => DVec2::new(s, hi.y),
         };
-        for (from, to, count) in net_chain(pieces) {
+        for (from, to, count) in net_chain(pieces, events) {
             let (a, b) = match count > 0 {
                 true => (point(from), point(to)),
                 false => (point(to), point(from)),
@@ -1622,8 +1664,8 @@ fn clamp_edges(edges: &[Segment2], lo: DVec2, hi: DVec2) -> Vec<Segment2> {
 /// The sum of directed pieces (from, to) on a line, as maximal intervals
 /// (from < to) with the net number of times they are run forwards
 /// (negative: backwards), non-zero only.
-fn net_chain(pieces: &[(f64, f64)]) -> Vec<(f64, f64, i32)> {
-    let mut events: Vec<(f64, i32)> = Vec::with_capacity(2 * pieces.len());
+fn net_chain(pieces: &[(f64, f64)], events: &mut Vec<(f64, i32)>) -> Vec<(f64, f64, i32)> {
+    events.clear();
     for &(from, to) in pieces {
         let sign = if to > from { 1 } else { -1 };
         events.push((from.min(to), sign));
@@ -1997,9 +2039,9 @@ mod tests {
     #[test]
     fn a_chain_on_a_line_adds_up() {
         // Forward over [0, 2], back over [1, 3], forward again over [1, 2].
-        let net = net_chain(&[(0.0, 2.0), (3.0, 1.0), (1.0, 2.0)]);
+        let net = net_chain(&[(0.0, 2.0), (3.0, 1.0), (1.0, 2.0)], &mut Vec::new());
         assert_eq!(net, vec![(0.0, 2.0, 1), (2.0, 3.0, -1)]);
         // Runs that cancel leave nothing.
-        assert!(net_chain(&[(0.0, 1.0), (1.0, 0.0)]).is_empty());
+        assert!(net_chain(&[(0.0, 1.0), (1.0, 0.0)], &mut Vec::new()).is_empty());
     }
 }
