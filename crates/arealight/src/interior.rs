@@ -62,7 +62,7 @@ pub fn interior_occluders(
     let Some(batch) = Batch::new(lights, points) else {
         return Ok(vec![false; candidates.len()]);
     };
-    Ok(with_marks(set.len(), |marks| {
+    Ok(with_marks(set, |marks| {
         // Mark each candidate inside every pyramid and facing every point
         // one way: 1 facing them positively, 2 negatively.
         for &t in candidates {

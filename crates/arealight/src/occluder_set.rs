@@ -11,8 +11,9 @@
 //! per query.
 
 use std::cell::RefCell;
+use std::collections::HashMap;
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 
 use crate::error::{Error, Result};
 use crate::visibility::{check_occluders, Occluder};
@@ -28,12 +29,33 @@ pub struct OccluderSet {
     vertices: Vec<[DVec3; 3]>,
     normals: Vec<DVec3>,
     across: Vec<[u32; 3]>,
+    /// Per triangle, the ids of its corners: equal corners (bit for bit)
+    /// share one, so that a query projects each once.
+    corner_ids: Vec<[u32; 3]>,
+    vertex_count: usize,
 }
 
 impl OccluderSet {
     /// The set of `occluders`. Errors: as [`crate::visible_region`] (a
     /// non-finite corner, a neighbour index out of range).
     pub fn new(occluders: &[Occluder]) -> Result<Self> {
+        let mut set = Self::unshared(occluders)?;
+        // One id per distinct corner (−0 = +0).
+        let mut ids: HashMap<[u64; 3], u32> = HashMap::new();
+        for (triangle, corner_ids) in set.vertices.iter().zip(&mut set.corner_ids) {
+            for (&x, id) in triangle.iter().zip(corner_ids) {
+                let key = (x + DVec3::ZERO).to_array().map(f64::to_bits);
+                let next = ids.len() as u32;
+                *id = *ids.entry(key).or_insert(next);
+            }
+        }
+        set.vertex_count = ids.len();
+        Ok(set)
+    }
+
+    /// [`OccluderSet::new`] without looking for shared corners (each
+    /// triangle's are its own): for a set used by one query.
+    pub(crate) fn unshared(occluders: &[Occluder]) -> Result<Self> {
         check_occluders(occluders)?;
         let vertices: Vec<[DVec3; 3]> = occluders.iter().map(|o| o.vertices).collect();
         let normals = vertices
@@ -49,10 +71,15 @@ impl OccluderSet {
                 })
             })
             .collect();
+        let corner_ids = (0..occluders.len() as u32)
+            .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
+            .collect();
         Ok(Self {
+            vertex_count: 3 * occluders.len(),
             vertices,
             normals,
             across,
+            corner_ids,
         })
     }
 
@@ -69,6 +96,17 @@ impl OccluderSet {
     /// Triangle `t`'s corners.
     pub fn vertices(&self, t: u32) -> &[DVec3; 3] {
         &self.vertices[t as usize]
+    }
+
+    /// The ids of triangle `t`'s corners (below
+    /// [`OccluderSet::vertex_count`]).
+    pub(crate) fn corner_ids(&self, t: u32) -> [u32; 3] {
+        self.corner_ids[t as usize]
+    }
+
+    /// The number of distinct corners.
+    pub(crate) fn vertex_count(&self) -> usize {
+        self.vertex_count
     }
 
     /// Triangle `t`'s normal (b − a) × (c − a), not normalised.
@@ -109,6 +147,26 @@ pub(crate) struct Marks {
     generation: u32,
     stamps: Vec<u32>,
     marks: Vec<u8>,
+    /// The same for the set's corners: what the query found of each.
+    vertex_stamps: Vec<u32>,
+    vertices: Vec<SeenCorner>,
+}
+
+/// What one query found of one corner x, seen from its apex P.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct SeenCorner {
+    /// d_x, the height above the light's plane.
+    pub(crate) height: f64,
+    /// |x − P|².
+    pub(crate) reach2: f64,
+    /// The shadow on the light's plane (when `between`).
+    pub(crate) shadow: DVec2,
+    /// Between the light's plane and the near plane.
+    pub(crate) between: bool,
+    /// Inside the wider hull (when `between`).
+    pub(crate) wide: bool,
+    /// Strictly inside the hull (when `between`).
+    pub(crate) inside: bool,
 }
 
 impl Marks {
@@ -128,16 +186,32 @@ impl Marks {
         self.marks[t as usize] = mark;
     }
 
-    /// A fresh query over `len` triangles.
-    fn begin(&mut self, len: usize) {
+    /// Corner `v` as this query sees it, found by `see` on first use.
+    #[inline]
+    pub(crate) fn corner(&mut self, v: u32, see: impl FnOnce() -> SeenCorner) -> SeenCorner {
+        let v = v as usize;
+        if self.vertex_stamps[v] != self.generation {
+            self.vertex_stamps[v] = self.generation;
+            self.vertices[v] = see();
+        }
+        self.vertices[v]
+    }
+
+    /// A fresh query over `len` triangles and `corners` corners.
+    fn begin(&mut self, len: usize, corners: usize) {
         if self.stamps.len() < len {
             self.stamps.resize(len, 0);
             self.marks.resize(len, 0);
+        }
+        if self.vertex_stamps.len() < corners {
+            self.vertex_stamps.resize(corners, 0);
+            self.vertices.resize(corners, SeenCorner::default());
         }
         self.generation = self.generation.wrapping_add(1);
         if self.generation == 0 {
             // Wrapped: no stamp may match a new generation by chance.
             self.stamps.fill(0);
+            self.vertex_stamps.fill(0);
             self.generation = 1;
         }
     }
@@ -147,11 +221,11 @@ thread_local! {
     static MARKS: RefCell<Marks> = RefCell::new(Marks::default());
 }
 
-/// Runs `f` with this thread's marks, fresh for a set of `len` triangles.
-pub(crate) fn with_marks<R>(len: usize, f: impl FnOnce(&mut Marks) -> R) -> R {
+/// Runs `f` with this thread's marks, fresh for `set`.
+pub(crate) fn with_marks<R>(set: &OccluderSet, f: impl FnOnce(&mut Marks) -> R) -> R {
     MARKS.with(|marks| {
         let marks = &mut *marks.borrow_mut();
-        marks.begin(len);
+        marks.begin(set.len(), set.vertex_count());
         f(marks)
     })
 }
@@ -176,10 +250,27 @@ mod tests {
 
     #[test]
     fn marks_last_one_query() {
-        with_marks(4, |m| {
-            m.set(2, 7);
-            assert_eq!(m.get(2), 7);
+        let (a, b, c, d) = (DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::ONE);
+        let set = OccluderSet::new(&weld_triangles(&[[a, b, c], [c, b, d]]).unwrap()).unwrap();
+        // Shared corners share an id.
+        assert_eq!(set.vertex_count(), 4);
+        assert_eq!(set.corner_ids(0)[1], set.corner_ids(1)[1]);
+        let seen = |h| {
+            move || SeenCorner {
+                height: h,
+                ..SeenCorner::default()
+            }
+        };
+        with_marks(&set, |m| {
+            m.set(1, 7);
+            assert_eq!(m.get(1), 7);
+            assert_eq!(m.corner(3, seen(1.0)).height, 1.0);
+            // Found once per query.
+            assert_eq!(m.corner(3, seen(2.0)).height, 1.0);
         });
-        with_marks(4, |m| assert_eq!(m.get(2), 0));
+        with_marks(&set, |m| {
+            assert_eq!(m.get(1), 0);
+            assert_eq!(m.corner(3, seen(2.0)).height, 2.0);
+        });
     }
 }

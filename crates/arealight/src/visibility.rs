@@ -50,7 +50,7 @@ use crate::error::{Error, Result};
 use crate::frame::ShadingPoint;
 use crate::geometry::newell_normal;
 use crate::kernel::{diffuse, Kernel};
-use crate::occluder_set::{with_marks, Marks, OccluderSet, NO_NEIGHBOUR};
+use crate::occluder_set::{with_marks, Marks, OccluderSet, SeenCorner, NO_NEIGHBOUR};
 use crate::region::Region;
 use crate::shading::Shading;
 
@@ -284,6 +284,12 @@ fn edge_on(normal: DVec3, facing: f64, triangle: &[DVec3; 3], p: DVec3) -> bool 
         .length_squared()
         .max((b - p).length_squared())
         .max((c - p).length_squared());
+    edge_on_within(normal, facing, reach2)
+}
+
+/// [`edge_on`] given `reach2`, the largest squared distance from P to a
+/// corner.
+fn edge_on_within(normal: DVec3, facing: f64, reach2: f64) -> bool {
     let bound = PLANE_THROUGH_APEX * PLANE_THROUGH_APEX * reach2 * normal.length_squared();
     if !bound.is_normal() {
         // Squares out of range (extreme scales): compare lengths instead.
@@ -376,7 +382,7 @@ impl<'a> CoplanarPyramid<'a> {
     /// ([`visible_regions_coplanar`], without building the pyramid
     /// again). Errors: as [`visible_region`].
     pub fn visible(&self, occluders: &[Occluder]) -> Result<CoplanarReport> {
-        let set = OccluderSet::new(occluders)?;
+        let set = OccluderSet::unshared(occluders)?;
         let all: Vec<u32> = (0..occluders.len() as u32).collect();
         self.visible_among(&set, &all, &[])
     }
@@ -641,7 +647,7 @@ fn visible_in_plane(
     point: &ShadingPoint,
     occluders: &[Occluder],
 ) -> Result<CoplanarReport> {
-    let set = OccluderSet::new(occluders)?;
+    let set = OccluderSet::unshared(occluders)?;
     let all: Vec<u32> = (0..occluders.len() as u32).collect();
     // Step 1 per light; the pyramid over all of them (step 2).
     Ok(match Prepared::new(lights, point) {
@@ -667,7 +673,7 @@ impl Prepared {
             pyramid,
         } = self;
         // Step 3, once; the shadows' boundary edges.
-        let (shadows, edges) = with_marks(set.len(), |marks| {
+        let (shadows, edges) = with_marks(set, |marks| {
             for &t in interior {
                 marks.set(t, INTERIOR);
             }
@@ -1046,6 +1052,17 @@ struct HullEdge {
     widening: f64,
 }
 
+/// Where the shadow of a triangle between the caps lies, from its corners.
+fn place(corners: &[SeenCorner; 3]) -> Placement {
+    if !corners.iter().all(|c| c.wide) {
+        Placement::Beyond
+    } else if corners.iter().any(|c| c.inside) {
+        Placement::Inside
+    } else {
+        Placement::Near
+    }
+}
+
 /// Where a triangle's shadow lies against the pyramid's hull.
 enum Placement {
     /// Some corner strictly inside the hull (the triangle meets the
@@ -1194,25 +1211,30 @@ impl Pyramid {
             // By reference: a copy of the corners on the stack costs more
             // than the tests below (measured).
             let vertices = set.vertices(t);
-            let [a, b, c] = *vertices;
+            let a = vertices[0];
+            // Each corner's height, distance and shadow, found once per
+            // point for all the triangles that share it.
+            let ids = set.corner_ids(t);
+            let seen: [SeenCorner; 3] = std::array::from_fn(|k| {
+                marks.corner(ids[k], || self.see(frame, vertices[k], near))
+            });
             // Seen from P, the triangle runs counter-clockwise iff
             // n_t·(P − a) > 0; so does its projection about the light's n.
             let normal = set.normal(t);
             let facing = normal.dot(frame.p - a);
-            if edge_on(normal, facing, vertices, frame.p) {
+            let reach2 = seen[0].reach2.max(seen[1].reach2).max(seen[2].reach2);
+            if edge_on_within(normal, facing, reach2) {
                 continue;
             }
-            let heights = [a, b, c].map(|x| frame.height_of(x));
-            if heights[0].max(heights[1]).max(heights[2]) <= ON_LIGHT_PLANE * frame.height {
+            let front = seen[0].height.max(seen[1].height).max(seen[2].height);
+            if front <= ON_LIGHT_PLANE * frame.height {
                 continue;
             }
-            let between = heights.iter().all(|&h| (0.0..=near).contains(&h));
             // The common case: between the caps, so its shadow is bounded
             // and decides the rest in the plane.
-            if between {
-                let mut shadow =
-                    [0, 1, 2].map(|k| self.clamp(frame.project_at(vertices[k], heights[k])));
-                match self.place(&shadow) {
+            if seen.iter().all(|c| c.between) {
+                let mut shadow = seen.map(|c| c.shadow);
+                match place(&seen) {
                     Placement::Inside => {}
                     Placement::Near => {
                         let outline = match facing < 0.0 {
@@ -1261,22 +1283,28 @@ impl Pyramid {
         q.clamp(self.lo - margin, self.hi + margin)
     }
 
-    /// Where the shadow of a triangle between the caps lies.
-    fn place(&self, shadow: &[DVec2; 3]) -> Placement {
-        let mut inside = [true; 3];
-        for edge in &self.edges {
-            for k in 0..3 {
-                let s = edge.direction.perp_dot(shadow[k] - edge.start);
-                if s < -edge.widening {
-                    return Placement::Beyond;
-                }
-                inside[k] &= s > 0.0;
+    /// Corner x seen from P: its height, squared distance and, between the
+    /// caps, its shadow and where that lies against the two hulls (one
+    /// signed distance per hull edge serves both).
+    fn see(&self, frame: &PlaneFrame, x: DVec3, near: f64) -> SeenCorner {
+        let height = frame.height_of(x);
+        let mut seen = SeenCorner {
+            height,
+            reach2: (x - frame.p).length_squared(),
+            between: (0.0..=near).contains(&height),
+            ..SeenCorner::default()
+        };
+        if seen.between {
+            seen.shadow = self.clamp(frame.project_at(x, height));
+            seen.wide = true;
+            seen.inside = true;
+            for edge in &self.edges {
+                let s = edge.direction.perp_dot(seen.shadow - edge.start);
+                seen.wide &= s >= -edge.widening;
+                seen.inside &= s > 0.0;
             }
         }
-        match inside.iter().any(|&i| i) {
-            true => Placement::Inside,
-            false => Placement::Near,
-        }
+        seen
     }
 
     /// The triangle clipped in 3D and projected, pushed as a clipped piece
