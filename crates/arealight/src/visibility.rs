@@ -11,17 +11,25 @@
 //! 2. **Shadow pyramid.** Apex P, base the convex hull of the cut L: the
 //!    planes through P and each hull edge, the light's plane, and a near
 //!    plane just short of P's parallel plane ([`NEAR_APEX`]).
-//! 3. **Clip and project.** Each occluder is clipped in 3D to the pyramid and
-//!    projected centrally from P onto L's plane; after the clip every
-//!    projection lies inside the hull, so nothing runs off to infinity.
-//!    Triangles whose plane contains P project to a segment and are dropped.
-//!    Every projected piece is turned counter-clockwise about L's normal, so
-//!    the winding number counts layers and the shadow is `{w ≥ 1}`.
+//! 3. **Clip and project.** Each occluder is projected centrally from P onto
+//!    L's plane. One wholly between the light's plane and the near plane
+//!    whose shadow lies inside a wider hull (see [`Pyramid`]) is kept as it
+//!    is; one reaching past either is first clipped in 3D to the wider
+//!    pyramid, so nothing runs off to infinity. Triangles whose plane
+//!    contains P project to a segment and are dropped. Every projected piece
+//!    is turned counter-clockwise about L's normal, so the winding number
+//!    counts layers and the shadow is `{w ≥ 1}`.
 //! 4. **Boolean.** visible = cut L − ∪ shadows, by `i_overlay`'s exact
 //!    integer boolean on a fixed grid per light (2^27 cells across half the
-//!    hull: ~4e-9 of its size). Vertices of the result are then put back in
-//!    f64: input vertices exactly, new crossings by intersecting the two f64
+//!    hull: ~4e-9 of its size), given the shadow's boundary edges mapped
+//!    into L's box first (`clamp_edges`: the winding number inside the box
+//!    is unchanged, and what lies beside it collapses onto a few segments
+//!    along its sides). Vertices of the result are then put back in f64:
+//!    input vertices exactly, new crossings by intersecting the two f64
 //!    source edges, so the region is accurate to rounding, not to the grid.
+//!    Whether a light needs the boolean at all is read off the same edges:
+//!    when none meets its hull, the hull is wholly inside the shadow or
+//!    wholly outside, and the winding number at one point tells which.
 //!
 //! Edges, not triangles: for an indexed mesh (each [`Occluder`] knows its
 //! neighbours), an edge shared by two unclipped candidates that traverse it
@@ -29,6 +37,12 @@
 //! and is not given to the boolean. What remains are silhouette (fold)
 //! edges, boundary edges, edges next to culled triangles and clipped
 //! triangles' whole outlines.
+//!
+//! For many points (a renderer), the occluders are prepared once as an
+//! [`OccluderSet`] and each point passes the indices of its candidates
+//! ([`CoplanarPyramid::visible_among`]); triangles that a batch of nearby
+//! points all see as interior ([`crate::interior_occluders`]) skip steps 3
+//! and 4 altogether.
 //!
 //! Lights are not occluders here: callers pass only the triangles that may
 //! block light (a renderer leaves out the lights and the receiver's own
@@ -392,7 +406,7 @@ impl<'a> CoplanarPyramid<'a> {
     /// point), the set checked once rather than per point.
     ///
     /// `interior` lists triangles of the set that the caller knows are
-    /// *interior* at this point, as [`interior_occluders`] finds for a
+    /// *interior* at this point, as [`crate::interior_occluders`] finds for a
     /// batch of points: each meets the pyramid with no clip, and shares
     /// each of its edges, run the other way, with a neighbour that is also
     /// an unclipped candidate facing P the same way. Such a triangle adds
