@@ -34,7 +34,7 @@ use crate::light::Light;
 use crate::material::Material;
 use crate::sampling::PixelPattern;
 use crate::scene::Scene;
-use crate::shadow::{ShadowCasters, ShadowMode};
+use crate::shadow::{Chunked, ShadowCasters, ShadowMode};
 
 /// Largest accepted samples per pixel.
 pub const MAX_SPP: u32 = 4096;
@@ -265,7 +265,7 @@ enum TileGroup {
     /// Every triangle that can meet the shadow pyramid of any point of the
     /// tile: a point for which each is its own triangle or seen edge-on is
     /// fully lit, with no query of its own.
-    Few(Vec<u32>),
+    Few(Chunked),
     /// Too many to check first: every point filters `band` with its own
     /// pyramid (the list it would find on its own, less the triangles
     /// interior for the whole tile, see [`arealight::interior_occluders`]),
@@ -273,7 +273,7 @@ enum TileGroup {
     /// triangles to cancel their shared edges against.
     Many {
         /// The candidates each point filters and projects.
-        band: Vec<u32>,
+        band: Chunked,
         /// Interior candidates next to a band triangle.
         rim: Vec<u32>,
     },
@@ -591,12 +591,12 @@ impl<'s> Renderer<'s> {
             SmallVec::from_elem((Shading::default(), Reach::Unshadowed), lights.len());
         for (g, group) in self.light_groups.iter().enumerate() {
             let among = tile.map(|t| match &t.groups[g] {
-                TileGroup::Few(ids) => (ids.as_slice(), &[][..]),
-                TileGroup::Many { band, rim } => (band.as_slice(), rim.as_slice()),
+                TileGroup::Few(ids) => (ids, &[][..]),
+                TileGroup::Many { band, rim } => (band, rim.as_slice()),
             });
             let lit = tile.is_some_and(|t| match &t.groups[g] {
-                TileGroup::Few(ids) if ids.is_empty() => true,
-                TileGroup::Few(ids) => casters.hide_nothing(ids, point.position(), receiver),
+                TileGroup::Few(ids) if ids.ids().is_empty() => true,
+                TileGroup::Few(ids) => casters.hide_nothing(ids.ids(), point.position(), receiver),
                 TileGroup::Many { .. } => false,
             });
             let visibilities = match lit {
@@ -626,7 +626,7 @@ impl<'s> Renderer<'s> {
         group: &[usize],
         point: &ShadingPoint,
         receiver: Option<u32>,
-        among: Option<(&[u32], &[u32])>,
+        among: Option<(&Chunked, &[u32])>,
     ) -> Option<Vec<Visibility>> {
         let regions: SmallVec<[&Region; 8]> = group
             .iter()
@@ -692,7 +692,7 @@ impl<'s> Renderer<'s> {
                     .map(|&l| self.scene.lights[l].polygon.region())
                     .collect();
                 let Some(volume) = shared_shadow_volume(&regions, &points) else {
-                    return TileGroup::Few(Vec::new());
+                    return TileGroup::Few(Chunked::default());
                 };
                 let mut ids = Vec::new();
                 casters.volume_candidates(&volume, &mut ids);
@@ -700,10 +700,13 @@ impl<'s> Renderer<'s> {
                 // points (every point drops them as seen edge-on).
                 ids.retain(|&id| !casters.edge_on_from_all(id, &points));
                 match ids.len() <= TILE_LIST_LIMIT {
-                    true => TileGroup::Few(ids),
+                    true => TileGroup::Few(casters.chunked(ids)),
                     false => {
                         let (band, rim) = casters.split_interior(&regions, &surface, ids);
-                        TileGroup::Many { band, rim }
+                        TileGroup::Many {
+                            band: casters.chunked(band),
+                            rim,
+                        }
                     }
                 }
             })

@@ -195,6 +195,24 @@ pub struct ShadowCasters {
     solids: Vec<Solid>,
 }
 
+/// Ids per run of a [`Chunked`] list.
+const CHUNK: usize = 16;
+
+/// A tile's candidate ids, in BVH order (so neighbouring ids lie close),
+/// with the f32 bounding box of each run of [`CHUNK`] of them.
+#[derive(Debug, Clone, Default)]
+pub struct Chunked {
+    ids: Vec<u32>,
+    boxes: Vec<(Vec3A, Vec3A)>,
+}
+
+impl Chunked {
+    /// The ids.
+    pub fn ids(&self) -> &[u32] {
+        &self.ids
+    }
+}
+
 /// Marks a caster that is not in the list being renumbered.
 const NOT_LISTED: u32 = u32::MAX;
 
@@ -333,19 +351,57 @@ impl ShadowCasters {
     /// `apex` are left in. The visibility step drops those with the same
     /// test on every candidate, so the visible region is the same and each
     /// candidate is tested once.
+    ///
+    /// A run of ids whose box lies outside one plane is skipped, and one
+    /// whose box lies inside every plane is taken without testing each:
+    /// f32 rounding is monotone, so the box's verdict is each triangle's.
     pub fn candidates_among(
         &self,
         planes: &[HalfSpace],
         apex: DVec3,
         skip: Option<u32>,
-        among: &[u32],
+        among: &Chunked,
         out: &mut Vec<u32>,
     ) {
         out.clear();
         let planes = self.padded(planes);
-        out.extend(among.iter().copied().filter(|&id| {
-            Some(id) != skip && !misses(&planes, &self.by_id[id as usize]) && !self.culled(id, apex)
-        }));
+        let keep = |id: u32| Some(id) != skip && !self.culled(id, apex);
+        for (run, &(lo, hi)) in among.ids.chunks(CHUNK).zip(&among.boxes) {
+            let (mut inside, mut outside) = (true, false);
+            for &(m, d) in &planes {
+                // The box's corners farthest and nearest along m.
+                let far = Vec3A::select(m.cmpgt(Vec3A::ZERO), hi, lo);
+                let near = Vec3A::select(m.cmpgt(Vec3A::ZERO), lo, hi);
+                outside |= m.dot(far) + d < 0.0;
+                inside &= m.dot(near) + d >= 0.0;
+            }
+            match (outside, inside) {
+                (true, _) => {}
+                (false, true) => out.extend(run.iter().copied().filter(|&id| keep(id))),
+                (false, false) => out.extend(
+                    run.iter()
+                        .copied()
+                        .filter(|&id| !misses(&planes, &self.by_id[id as usize]) && keep(id)),
+                ),
+            }
+        }
+    }
+
+    /// `ids` (in BVH order) with the f32 box of each run of [`CHUNK`].
+    ///
+    /// (See [`Chunked`].)
+    pub fn chunked(&self, ids: Vec<u32>) -> Chunked {
+        let boxes = ids
+            .chunks(CHUNK)
+            .map(|run| {
+                run.iter()
+                    .flat_map(|&id| self.by_id[id as usize])
+                    .fold((Vec3A::INFINITY, Vec3A::NEG_INFINITY), |(lo, hi), x| {
+                        (lo.min(x), hi.max(x))
+                    })
+            })
+            .collect();
+        Chunked { ids, boxes }
     }
 
     /// The ids of every triangle that may meet the convex volume `planes`

@@ -1644,7 +1644,7 @@ fn clamp_edges_with(
             let along = if side < 2 { 1 } else { 0 };
             let (from, to) = (e.a.clamp(lo, hi)[along], e.b.clamp(lo, hi)[along]);
             if from != to {
-                sides[side].push((from, to));
+                push_chained(&mut sides[side], from, to);
             }
             continue;
         }
@@ -1681,7 +1681,7 @@ fn clamp_edges_with(
             let (p, q) = (p.clamp(lo, hi), q.clamp(lo, hi));
             let along = if side < 2 { 1 } else { 0 };
             if p[along] != q[along] {
-                sides[side].push((p[along], q[along]));
+                push_chained(&mut sides[side], p[along], q[along]);
             }
         }
     }
@@ -1701,6 +1701,22 @@ fn clamp_edges_with(
         }
     }
     kept
+}
+
+/// Adds the piece (from, to) to a side's pieces, joined to the last one
+/// when it starts where that one ends (on a line, a → b plus b → c is
+/// a → c): the edges of one piece come one after another, so most of a
+/// side's pieces join up before [`net_chain`] sorts them.
+fn push_chained(pieces: &mut Vec<(f64, f64)>, from: f64, to: f64) {
+    match pieces.last_mut() {
+        Some(last) if last.1 == from => {
+            last.1 = to;
+            if last.0 == last.1 {
+                pieces.pop();
+            }
+        }
+        _ => pieces.push((from, to)),
+    }
 }
 
 /// The sum of directed pieces (from, to) on a line, as maximal intervals
