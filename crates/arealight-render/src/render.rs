@@ -272,9 +272,14 @@ enum TileGroup {
     /// then lists `rim`, the interior ones next to the band, for its band
     /// triangles to cancel their shared edges against.
     Many {
-        /// The candidates each point filters and projects.
+        /// The candidates each point filters and projects, tagged with
+        /// their index in `set`.
         band: Chunked,
-        /// Interior candidates next to a band triangle.
+        /// The tile's candidates as a set of their own (their data
+        /// together in memory), in BVH order.
+        set: arealight::OccluderSet,
+        /// Interior candidates next to a band triangle, as indices in
+        /// `set`.
         rim: Vec<u32>,
     },
 }
@@ -591,8 +596,8 @@ impl<'s> Renderer<'s> {
             SmallVec::from_elem((Shading::default(), Reach::Unshadowed), lights.len());
         for (g, group) in self.light_groups.iter().enumerate() {
             let among = tile.map(|t| match &t.groups[g] {
-                TileGroup::Few(ids) => (ids, &[][..]),
-                TileGroup::Many { band, rim } => (band, rim.as_slice()),
+                TileGroup::Few(ids) => (ids, &[][..], casters.set()),
+                TileGroup::Many { band, rim, set } => (band, rim.as_slice(), set),
             });
             let lit = tile.is_some_and(|t| match &t.groups[g] {
                 TileGroup::Few(ids) if ids.ids().is_empty() => true,
@@ -626,7 +631,7 @@ impl<'s> Renderer<'s> {
         group: &[usize],
         point: &ShadingPoint,
         receiver: Option<u32>,
-        among: Option<(&Chunked, &[u32])>,
+        among: Option<(&Chunked, &[u32], &arealight::OccluderSet)>,
     ) -> Option<Vec<Visibility>> {
         let regions: SmallVec<[&Region; 8]> = group
             .iter()
@@ -649,16 +654,16 @@ impl<'s> Renderer<'s> {
             }
             let apex = point.position();
             match among {
-                Some((band, _)) => {
+                Some((band, _, _)) => {
                     casters.candidates_among(planes, apex, receiver, band, &mut scratch.ids)
                 }
                 None => casters.candidates(planes, apex, receiver, &mut scratch.ids),
             }
-            let rim = among.map_or(&[][..], |(_, rim)| rim);
+            let (rim, set) = among.map_or((&[][..], casters.set()), |(_, rim, set)| (rim, set));
             if scratch.ids.is_empty() && rim.is_empty() {
                 return None;
             }
-            match pyramid.visible_among(casters.set(), &scratch.ids, rim) {
+            match pyramid.visible_among(set, &scratch.ids, rim) {
                 Ok(report) => Some(report.visibilities),
                 Err(error) => {
                     // The ids are the set's own, and the groups are
@@ -702,9 +707,15 @@ impl<'s> Renderer<'s> {
                 match ids.len() <= TILE_LIST_LIMIT {
                     true => TileGroup::Few(casters.chunked(ids)),
                     false => {
-                        let (band, rim) = casters.split_interior(&regions, &surface, ids);
+                        let Ok(set) = casters.set().subset(&ids) else {
+                            // The ids are the set's own: this cannot happen.
+                            return TileGroup::Few(casters.chunked(ids));
+                        };
+                        let (band, rim) = casters.split_interior(&regions, &surface, &ids, &set);
+                        let band_ids = band.iter().map(|&i| ids[i as usize]).collect();
                         TileGroup::Many {
-                            band: casters.chunked(band),
+                            band: casters.chunked_as(band_ids, band),
+                            set,
                             rim,
                         }
                     }

@@ -203,6 +203,9 @@ const CHUNK: usize = 16;
 #[derive(Debug, Clone, Default)]
 pub struct Chunked {
     ids: Vec<u32>,
+    /// What [`ShadowCasters::candidates_among`] gives for each id: the id
+    /// itself, or its index in a tile's own set.
+    tags: Vec<u32>,
     boxes: Vec<(Vec3A, Vec3A)>,
 }
 
@@ -366,7 +369,9 @@ impl ShadowCasters {
         out.clear();
         let planes = self.padded(planes);
         let keep = |id: u32| Some(id) != skip && !self.culled(id, apex);
-        for (run, &(lo, hi)) in among.ids.chunks(CHUNK).zip(&among.boxes) {
+        let runs = among.ids.chunks(CHUNK).zip(among.tags.chunks(CHUNK));
+        for ((run, tags), &(lo, hi)) in runs.zip(&among.boxes) {
+            let pairs = run.iter().copied().zip(tags.iter().copied());
             let (mut inside, mut outside) = (true, false);
             for &(m, d) in &planes {
                 // The box's corners farthest and nearest along m.
@@ -377,20 +382,25 @@ impl ShadowCasters {
             }
             match (outside, inside) {
                 (true, _) => {}
-                (false, true) => out.extend(run.iter().copied().filter(|&id| keep(id))),
+                (false, true) => out.extend(pairs.filter(|&(id, _)| keep(id)).map(|(_, tag)| tag)),
                 (false, false) => out.extend(
-                    run.iter()
-                        .copied()
-                        .filter(|&id| !misses(&planes, &self.by_id[id as usize]) && keep(id)),
+                    pairs
+                        .filter(|&(id, _)| !misses(&planes, &self.by_id[id as usize]) && keep(id))
+                        .map(|(_, tag)| tag),
                 ),
             }
         }
     }
 
-    /// `ids` (in BVH order) with the f32 box of each run of [`CHUNK`].
-    ///
-    /// (See [`Chunked`].)
+    /// `ids` (in BVH order) with the f32 box of each run of [`CHUNK`],
+    /// tagged with themselves (see [`Chunked`]).
     pub fn chunked(&self, ids: Vec<u32>) -> Chunked {
+        let tags = ids.clone();
+        self.chunked_as(ids, tags)
+    }
+
+    /// [`ShadowCasters::chunked`] with `tags[i]` given for `ids[i]`.
+    pub fn chunked_as(&self, ids: Vec<u32>, tags: Vec<u32>) -> Chunked {
         let boxes = ids
             .chunks(CHUNK)
             .map(|run| {
@@ -401,7 +411,7 @@ impl ShadowCasters {
                     })
             })
             .collect();
-        Chunked { ids, boxes }
+        Chunked { ids, tags, boxes }
     }
 
     /// The ids of every triangle that may meet the convex volume `planes`
@@ -442,20 +452,23 @@ impl ShadowCasters {
     /// Splits a tile's candidate `ids` (in BVH order) into the band, which
     /// each point of the tile filters and projects, and the rim: the
     /// candidates interior for every point ([`arealight::interior_occluders`]
-    /// for the light group `lights`) next to a band triangle. Back faces of
-    /// solids, which points outside the solid cull, are never interior.
+    /// for the light group `lights`) next to a band triangle, both as
+    /// positions in `ids` (indices into `tile`, the set of `ids`). Back
+    /// faces of solids, which points outside the solid cull, are never
+    /// interior.
     pub fn split_interior(
         &self,
         lights: &[&arealight::Region],
         points: &[arealight::ShadingPoint],
-        ids: Vec<u32>,
+        ids: &[u32],
+        tile: &OccluderSet,
     ) -> (Vec<u32>, Vec<u32>) {
-        let Ok(mut interior) = arealight::interior_occluders(lights, points, &self.set, &ids)
-        else {
-            return (ids, Vec::new());
+        let all: Vec<u32> = (0..ids.len() as u32).collect();
+        let Ok(mut interior) = arealight::interior_occluders(lights, points, tile, &all) else {
+            return (all, Vec::new());
         };
         let Some(probe) = points.first().map(|p| p.position()) else {
-            return (ids, Vec::new());
+            return (all, Vec::new());
         };
         for (t, &id) in ids.iter().enumerate() {
             let caster = &self.casters[id as usize];
@@ -480,11 +493,11 @@ impl ShadowCasters {
                         .iter()
                         .any(|n| n.is_some_and(|j| !inner.contains(&j)))
             })
-            .map(|t| ids[t])
+            .map(|t| t as u32)
             .collect();
         let band = (0..ids.len())
             .filter(|&t| !interior[t])
-            .map(|t| ids[t])
+            .map(|t| t as u32)
             .collect();
         (band, rim)
     }

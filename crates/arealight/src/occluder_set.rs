@@ -83,6 +83,49 @@ impl OccluderSet {
         })
     }
 
+    /// The triangles `ids` of this set as a set of their own, triangle
+    /// `ids[i]` at index `i` (neighbours outside `ids` dropped): for many
+    /// queries over the same few triangles, whose data then lie together
+    /// in memory. Errors: [`Error::InvalidParameter`] for an index outside
+    /// the set.
+    pub fn subset(&self, ids: &[u32]) -> Result<OccluderSet> {
+        self.check_indices(ids, "subset occluder")?;
+        let mut local = vec![NO_NEIGHBOUR; self.len()];
+        for (i, &t) in ids.iter().enumerate() {
+            local[t as usize] = i as u32;
+        }
+        let mut corner = vec![NO_NEIGHBOUR; self.vertex_count];
+        let mut vertex_count = 0;
+        let corner_ids = ids
+            .iter()
+            .map(|&t| {
+                self.corner_ids[t as usize].map(|v| {
+                    if corner[v as usize] == NO_NEIGHBOUR {
+                        corner[v as usize] = vertex_count;
+                        vertex_count += 1;
+                    }
+                    corner[v as usize]
+                })
+            })
+            .collect();
+        let across = ids
+            .iter()
+            .map(|&t| {
+                self.across[t as usize].map(|j| match j {
+                    NO_NEIGHBOUR => NO_NEIGHBOUR,
+                    j => local[j as usize],
+                })
+            })
+            .collect();
+        Ok(OccluderSet {
+            vertices: ids.iter().map(|&t| self.vertices[t as usize]).collect(),
+            normals: ids.iter().map(|&t| self.normals[t as usize]).collect(),
+            across,
+            corner_ids,
+            vertex_count: vertex_count as usize,
+        })
+    }
+
     /// The number of triangles.
     pub fn len(&self) -> usize {
         self.vertices.len()
@@ -246,6 +289,15 @@ mod tests {
         assert_eq!(set.across(0, 1), NO_NEIGHBOUR);
         assert!(set.check_indices(&[0, 1], "ids").is_ok());
         assert!(set.check_indices(&[2], "ids").is_err());
+        // A subset keeps its own links and shared corners only.
+        let set =
+            OccluderSet::new(&weld_triangles(&[[a, b, c], [c, b, d], [d, b, a]]).unwrap()).unwrap();
+        let sub = set.subset(&[1, 0]).unwrap();
+        assert_eq!(sub.vertices(0), set.vertices(1));
+        assert_eq!(sub.across(1, 1), 0);
+        assert_eq!(sub.vertex_count(), 4);
+        let alone = set.subset(&[1]).unwrap();
+        assert!((0..3).all(|k| alone.across(0, k) == NO_NEIGHBOUR));
     }
 
     #[test]
