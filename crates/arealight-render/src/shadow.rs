@@ -199,7 +199,7 @@ pub struct ShadowCasters {
 const CHUNK: usize = 16;
 
 /// A tile's candidate ids, in BVH order (so neighbouring ids lie close),
-/// with the f32 bounding box of each run of [`CHUNK`] of them.
+/// with the f32 bounding box of each run of 16 (`CHUNK`) of them.
 #[derive(Debug, Clone, Default)]
 pub struct Chunked {
     ids: Vec<u32>,
@@ -329,8 +329,8 @@ impl ShadowCasters {
     /// Appends to `out` the ids of every triangle that may meet the convex
     /// volume `planes` (conservative: f32 boxes, padded planes), except
     /// `skip`, the triangles seen edge-on from `apex` (the receiver's flat
-    /// neighbours, which hide nothing) and the back faces culled for it
-    /// (see [`Solid`]), in the BVH's order (the same for every call).
+    /// neighbours, which hide nothing) and the back faces of closed mesh
+    /// parts culled for it, in the BVH's order (the same for every call).
     pub fn candidates(
         &self,
         planes: &[HalfSpace],
@@ -392,7 +392,7 @@ impl ShadowCasters {
         }
     }
 
-    /// `ids` (in BVH order) with the f32 box of each run of [`CHUNK`],
+    /// `ids` (in BVH order) with the f32 box of each run of 16,
     /// tagged with themselves (see [`Chunked`]).
     pub fn chunked(&self, ids: Vec<u32>) -> Chunked {
         let tags = ids.clone();
