@@ -26,7 +26,7 @@ use crate::error::Result;
 use crate::frame::ShadingPoint;
 use crate::occluder_set::{with_marks, OccluderSet, NO_NEIGHBOUR};
 use crate::region::Region;
-use crate::visibility::{check_coplanar, convex_hull, orthonormal_basis, NEAR_APEX};
+use crate::visibility::{bounding_box, check_coplanar, convex_hull, orthonormal_basis, NEAR_APEX};
 
 /// Relative margin of the batch tests: a corner must be inside every
 /// point's pyramid, and a triangle's plane away from every point, by this
@@ -129,11 +129,7 @@ impl Batch {
         if hull.len() < 3 {
             return None;
         }
-        let (lo, hi) = hull
-            .iter()
-            .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), &q| {
-                (lo.min(q), hi.max(q))
-            });
+        let (lo, hi) = bounding_box(&hull);
         let (plo, phi) = points
             .iter()
             .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {

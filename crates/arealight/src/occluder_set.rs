@@ -16,7 +16,7 @@ use std::collections::HashMap;
 use glam::{DVec2, DVec3};
 
 use crate::error::{Error, Result};
-use crate::visibility::{check_occluders, Occluder};
+use crate::visibility::{check_occluders, corner_key, Occluder};
 
 /// No neighbour across an edge (or one that runs it the same way).
 pub(crate) const NO_NEIGHBOUR: u32 = u32::MAX;
@@ -44,9 +44,8 @@ impl OccluderSet {
         let mut ids: HashMap<[u64; 3], u32> = HashMap::new();
         for (triangle, corner_ids) in set.vertices.iter().zip(&mut set.corner_ids) {
             for (&x, id) in triangle.iter().zip(corner_ids) {
-                let key = (x + DVec3::ZERO).to_array().map(f64::to_bits);
                 let next = ids.len() as u32;
-                *id = *ids.entry(key).or_insert(next);
+                *id = *ids.entry(corner_key(x)).or_insert(next);
             }
         }
         set.vertex_count = ids.len();

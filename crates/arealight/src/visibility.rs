@@ -149,13 +149,17 @@ pub fn weld_triangles(triangles: &[[DVec3; 3]]) -> Result<Vec<Occluder>> {
                     value: v.to_array(),
                 });
             }
-            let key = (v + DVec3::ZERO).to_array().map(f64::to_bits);
             let next = ids.len() as u32;
-            tri_ids[k] = *ids.entry(key).or_insert(next);
+            tri_ids[k] = *ids.entry(corner_key(v)).or_insert(next);
         }
         corner_ids.push(tri_ids);
     }
     Ok(link_neighbours(triangles, &corner_ids))
+}
+
+/// The key under which corners weld: their bits, with −0 taken as +0.
+pub(crate) fn corner_key(v: DVec3) -> [u64; 3] {
+    (v + DVec3::ZERO).to_array().map(f64::to_bits)
 }
 
 /// For each undirected edge (welded ids), the triangles and edge slots
@@ -521,7 +525,8 @@ pub fn visible_region_with_stats(
     occluders: &[Occluder],
 ) -> Result<VisibilityReport> {
     let light = light.as_ref();
-    let mut group = visible_in_plane(&[light], point, occluders)?;
+    let set = OccluderSet::unshared(occluders)?;
+    let mut group = visible_in_plane(&[light], point, &set);
     Ok(VisibilityReport {
         visibility: group.visibilities.pop().unwrap_or(Visibility::Unoccluded),
         stats: group.stats,
@@ -593,9 +598,9 @@ pub fn visible_regions_coplanar(
     point: &ShadingPoint,
     occluders: &[Occluder],
 ) -> Result<CoplanarReport> {
-    check_occluders(occluders)?;
+    let set = OccluderSet::unshared(occluders)?;
     check_coplanar(lights)?;
-    visible_in_plane(lights, point, occluders)
+    Ok(visible_in_plane(lights, point, &set))
 }
 
 /// An [`Error::InvalidParameter`] naming the first light that is not
@@ -656,18 +661,13 @@ impl Prepared {
 }
 
 /// The shared steps for a coplanar group (validated by the callers).
-fn visible_in_plane(
-    lights: &[&Region],
-    point: &ShadingPoint,
-    occluders: &[Occluder],
-) -> Result<CoplanarReport> {
-    let set = OccluderSet::unshared(occluders)?;
-    let all: Vec<u32> = (0..occluders.len() as u32).collect();
+fn visible_in_plane(lights: &[&Region], point: &ShadingPoint, set: &OccluderSet) -> CoplanarReport {
+    let all: Vec<u32> = (0..set.len() as u32).collect();
     // Step 1 per light; the pyramid over all of them (step 2).
-    Ok(match Prepared::new(lights, point) {
-        Some(prepared) => prepared.visible(lights, &set, &all, &[]),
+    match Prepared::new(lights, point) {
+        Some(prepared) => prepared.visible(lights, set, &all, &[]),
         None => unoccluded(lights.len(), VisibilityStats::default()),
-    })
+    }
 }
 
 impl Prepared {
@@ -705,16 +705,18 @@ impl Prepared {
         if !shadows.covers && shadows.whole.is_empty() && shadows.clipped.is_empty() {
             return unoccluded(lights.len(), stats);
         }
-        // Which lights a shadow reaches: `None` for those that need a boolean.
-        let decided: Vec<Option<Visibility>> = cuts
+        // Each light's cut hull, and which lights a shadow reaches: `None`
+        // for those that need a boolean.
+        let hulls: Vec<Vec<DVec2>> = match lights.len() {
+            1 => vec![pyramid.hull.clone()],
+            _ => cuts
+                .iter()
+                .map(|cut| convex_hull(cut.iter().flatten().copied().collect()))
+                .collect(),
+        };
+        let decided: Vec<Option<Visibility>> = hulls
             .iter()
-            .map(|cut| {
-                let hull = match lights.len() {
-                    1 => pyramid.hull.clone(),
-                    _ => convex_hull(cut.iter().flatten().copied().collect()),
-                };
-                reach(&shadows, &edges, &hull, lights.len() > 1)
-            })
+            .map(|hull| reach(&shadows, &edges, hull, lights.len() > 1))
             .collect();
         let needing = decided.iter().filter(|d| d.is_none()).count();
         if needing == 0 {
@@ -739,11 +741,12 @@ impl Prepared {
         };
         let visibilities = decided
             .into_iter()
-            .zip(cuts)
-            .map(|(decided, cut)| match decided {
+            .zip(cuts.iter().zip(&hulls))
+            .map(|(decided, (cut, hull))| match decided {
                 Some(visibility) => visibility,
                 None => {
-                    let (lo, hi) = bounding_box(&cut.iter().flatten().copied().collect::<Vec<_>>());
+                    // The cut light's box is its hull's.
+                    let (lo, hi) = bounding_box(hull);
                     let inside = clamp_edges(&edges, lo, hi);
                     boolean_visibility(frame, subtract(pyramid, cut, &inside))
                 }
@@ -848,7 +851,7 @@ fn boolean_visibility(frame: &PlaneFrame, visible: Vec<Vec<DVec2>>) -> Visibilit
 }
 
 /// The points' bounding box (lowest, highest corner).
-fn bounding_box(points: &[DVec2]) -> (DVec2, DVec2) {
+pub(crate) fn bounding_box(points: &[DVec2]) -> (DVec2, DVec2) {
     let hi = points.iter().fold(DVec2::NEG_INFINITY, |m, &q| m.max(q));
     let lo = points.iter().fold(DVec2::INFINITY, |m, &q| m.min(q));
     (lo, hi)
@@ -1247,19 +1250,20 @@ impl Pyramid {
             // The common case: between the caps, so its shadow is bounded
             // and decides the rest in the plane.
             if seen.iter().all(|c| c.between) {
+                // Counter-clockwise: the corners turned over when P sees
+                // the triangle's back.
                 let mut shadow = seen.map(|c| c.shadow);
+                if facing < 0.0 {
+                    shadow.swap(0, 2);
+                }
                 match place(&seen) {
                     Placement::Inside => {}
                     Placement::Near => {
-                        let outline = match facing < 0.0 {
-                            false => shadow,
-                            true => [shadow[2], shadow[1], shadow[0]],
-                        };
-                        if separated(&outline, &self.hull) {
+                        if separated(&shadow, &self.hull) {
                             continue;
                         }
                         let tolerance = COVER_TOLERANCE * self.hull_size;
-                        if contains_all(&outline, &self.hull, tolerance) {
+                        if contains_all(&shadow, &self.hull, tolerance) {
                             shadows.covers = true;
                             return shadows;
                         }
@@ -1272,9 +1276,6 @@ impl Pyramid {
                     }
                 }
                 shadows.candidates += 1;
-                if facing < 0.0 {
-                    shadow.swap(0, 2);
-                }
                 marks.set(t, if facing < 0.0 { KEPT_REVERSED } else { KEPT });
                 shadows.whole.push(WholePiece {
                     occluder: t,
@@ -1333,10 +1334,9 @@ impl Pyramid {
         let Some(inside) = self.classify(vertices) else {
             return false;
         };
-        let Some(clip) = self.clip(vertices) else {
+        let Some(mut polygon) = self.clip(vertices) else {
             return false;
         };
-        let mut polygon = clip.polygon;
         if facing < 0.0 {
             polygon.reverse();
         }
@@ -1382,7 +1382,7 @@ impl Pyramid {
 
     /// The triangle clipped to every plane of the wider pyramid
     /// (Sutherland–Hodgman in 3D); `None` when nothing is left.
-    fn clip(&self, triangle: &[DVec3; 3]) -> Option<Clipped> {
+    fn clip(&self, triangle: &[DVec3; 3]) -> Option<SmallVec<[DVec3; 8]>> {
         let mut polygon: SmallVec<[DVec3; 8]> = SmallVec::from_slice(triangle);
         for plane in &self.clip_planes {
             let distances: SmallVec<[f64; 8]> =
@@ -1410,12 +1410,8 @@ impl Pyramid {
                 return None;
             }
         }
-        Some(Clipped { polygon })
+        Some(polygon)
     }
-}
-
-struct Clipped {
-    polygon: SmallVec<[DVec3; 8]>,
 }
 
 /// The 2D convex hull, counter-clockwise (Andrew's monotone chain);
