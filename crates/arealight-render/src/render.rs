@@ -446,6 +446,13 @@ impl<'s> Renderer<'s> {
         }
     }
 
+    /// The kernel's view of `point`, seen from the camera; `None` when it
+    /// cannot be shaded (a zero normal).
+    fn shading_point(&self, point: &SurfacePoint) -> Option<ShadingPoint> {
+        let view = self.scene.camera.position() - point.position;
+        ShadingPoint::new(point.position, point.normal, view).ok()
+    }
+
     /// Radiance toward the camera from `point`: Σ over lights of
     /// `L (k_d R_d D + k_s R_s S)` (Tanaka–Takahashi 1991, eq. 9–11).
     pub fn shade(&self, point: &SurfacePoint) -> Radiance {
@@ -462,8 +469,7 @@ impl<'s> Renderer<'s> {
     ) -> Radiance {
         let material = &self.scene.materials[point.material];
         let kernel = self.material_kernel[point.material].map(|k| &self.kernels[k]);
-        let view = self.scene.camera.position() - point.position;
-        let Ok(shading_point) = ShadingPoint::new(point.position, point.normal, view) else {
+        let Some(shading_point) = self.shading_point(point) else {
             log::debug!("unshadeable point {:?}", point.position);
             return Radiance::default();
         };
@@ -555,8 +561,7 @@ impl<'s> Renderer<'s> {
     pub fn light_factors(&self, point: &SurfacePoint, light: usize) -> Option<Shading> {
         let material = &self.scene.materials[point.material];
         let kernel = self.material_kernel[point.material].map(|k| &self.kernels[k]);
-        let view = self.scene.camera.position() - point.position;
-        let shading_point = ShadingPoint::new(point.position, point.normal, view).ok()?;
+        let shading_point = self.shading_point(point)?;
         let receiver = self
             .casters
             .as_ref()
@@ -677,13 +682,10 @@ impl<'s> Renderer<'s> {
 
     /// The shared candidate queries of a tile whose camera rays saw `seen`.
     fn tile_shadows(&self, casters: &ShadowCasters, seen: &[Visible]) -> TileShadows {
-        let eye = self.scene.camera.position();
         let surface: Vec<ShadingPoint> = seen
             .iter()
             .filter_map(|v| match v {
-                Visible::Surface(p) => {
-                    ShadingPoint::new(p.position, p.normal, eye - p.position).ok()
-                }
+                Visible::Surface(p) => self.shading_point(p),
                 _ => None,
             })
             .collect();
@@ -730,8 +732,7 @@ impl<'s> Renderer<'s> {
     /// and method; `None` when the point cannot be shaded (a zero normal).
     pub fn shape_light_factors(&self, point: &SurfacePoint, light: usize) -> Option<Shading> {
         let material = &self.scene.materials[point.material];
-        let view = self.scene.camera.position() - point.position;
-        let shading_point = ShadingPoint::new(point.position, point.normal, view).ok()?;
+        let shading_point = self.shading_point(point)?;
         let query = crate::shape_shadow::ShapeShadowQuery {
             kernel: self.material_kernel[point.material].map(|k| &self.kernels[k]),
             exponent: material.exponent,
