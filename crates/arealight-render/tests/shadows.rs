@@ -36,36 +36,15 @@ fn exact_shadows_agree_with_many_shadow_rays_at_random_points() {
     // D and S over the visible part of each light (Tanaka & Takahashi 1997)
     // against the shadow-ray estimator with 32 independent batches of 256
     // samples: within 5 standard errors of the batch mean.
-    const BATCHES: u64 = 32;
     let mut compared = 0;
     let mut shadowed = 0;
     for (name, count) in [("room-shadows", 100), ("fig9-shadows", 100)] {
         let scene = paper::find(name).unwrap().load().unwrap();
-        // The exact recurrence for S (the exponents are integers), so that
-        // the comparison is not limited by the Chebyshev tolerance.
-        let exact_settings = RenderSettings {
-            method: Method::Exact,
-            ..RenderSettings::for_scene(&scene)
-        };
-        assert_eq!(exact_settings.shadows, ShadowMode::Exact);
-        let exact = Renderer::new(&scene, &exact_settings).unwrap();
-        let unshadowed = Renderer::new(
-            &scene,
-            &RenderSettings {
-                shadows: ShadowMode::None,
-                ..exact_settings
-            },
-        )
-        .unwrap();
-        let batches: Vec<Renderer> = (0..BATCHES)
-            .map(|seed| {
-                let settings = RenderSettings {
-                    shadows: ShadowMode::Rays { samples: 256, seed },
-                    ..exact_settings
-                };
-                Renderer::new(&scene, &settings).unwrap()
-            })
-            .collect();
+        let common::ShadowRenderers {
+            exact,
+            unshadowed,
+            batches,
+        } = common::ShadowRenderers::new(&scene);
         // Random points, kept so that at least half of them are shadowed
         // from some light: the penumbrae are what is tested.
         let in_shadow = |p: &SurfacePoint| {

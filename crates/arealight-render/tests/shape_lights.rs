@@ -263,7 +263,6 @@ fn exact_shape_shadows_agree_with_many_shadow_rays() {
     // at the light's surface: 32 independent batches of 256 samples, within
     // 5 standard errors of their mean, at floor points half of which the
     // quad and the box shadow.
-    const BATCHES: u64 = 32;
     const BLOCKERS: &str = "[[objects]]\ntype = \"quad\"\nmaterial = \"grey\"\n\
 origin = [-0.3, 0.7, 0.3]\nedge_u = [0.35, 0.05, 0.0]\nedge_v = [0.0, 0.0, -0.45]\n\n\
 [[objects]]\ntype = \"box\"\nmaterial = \"grey\"\nmin = [0.15, 0.0, -0.2]\nmax = [0.45, 0.5, 0.1]\n\n";
@@ -279,28 +278,11 @@ origin = [-0.3, 0.7, 0.3]\nedge_u = [0.35, 0.05, 0.0]\nedge_v = [0.0, 0.0, -0.45
         let at = GOOD.find("[[lights]]").unwrap();
         let text = format!("{}{BLOCKERS}[[lights]]\n{light}\n", &GOOD[..at]);
         let scene = load(&text).unwrap();
-        let exact_settings = RenderSettings {
-            method: Method::Exact,
-            ..RenderSettings::for_scene(&scene)
-        };
-        let exact = Renderer::new(&scene, &exact_settings).unwrap();
-        let free = Renderer::new(
-            &scene,
-            &RenderSettings {
-                shadows: ShadowMode::None,
-                ..exact_settings
-            },
-        )
-        .unwrap();
-        let batches: Vec<Renderer> = (0..BATCHES)
-            .map(|seed| {
-                let settings = RenderSettings {
-                    shadows: ShadowMode::Rays { samples: 256, seed },
-                    ..exact_settings
-                };
-                Renderer::new(&scene, &settings).unwrap()
-            })
-            .collect();
+        let common::ShadowRenderers {
+            exact,
+            unshadowed: free,
+            batches,
+        } = common::ShadowRenderers::new(&scene);
         let mut rng = Pcg64Mcg::seed_from_u64(11);
         let (mut dark, mut lit) = (0, 0);
         let mut tries = 0;
