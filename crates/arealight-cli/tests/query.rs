@@ -221,18 +221,7 @@ fn occluders_give_the_kernel_on_the_hand_built_visible_region() {
     let want = Kernel::new(20.0, Method::Exact)
         .unwrap()
         .shade(&region, &point);
-    let got_d = lines[0]["diffuse"].as_f64().unwrap();
-    let got_s = lines[0]["specular"].as_f64().unwrap();
-    assert!(
-        (got_d - want.diffuse).abs() <= 1e-12,
-        "{got_d} vs {}",
-        want.diffuse
-    );
-    assert!(
-        (got_s - want.specular).abs() <= 1e-12,
-        "{got_s} vs {}",
-        want.specular
-    );
+    common::assert_matches(&lines[0], want);
 }
 
 #[test]

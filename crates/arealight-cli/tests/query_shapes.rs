@@ -168,25 +168,14 @@ fn occluders_shadow_a_shape_light_as_the_library_does() {
     let want = Kernel::new(16.0, Method::Exact)
         .unwrap()
         .shade(&Region::new(vec![polygon, hole]).unwrap(), &point);
-    let got_d = lines[0]["diffuse"].as_f64().unwrap();
-    let got_s = lines[0]["specular"].as_f64().unwrap();
-    assert!(
-        (got_d - want.diffuse).abs() <= 1e-12,
-        "{got_d} vs {}",
-        want.diffuse
-    );
-    assert!(
-        (got_s - want.specular).abs() <= 1e-12,
-        "{got_s} vs {}",
-        want.specular
-    );
+    common::assert_matches(&lines[0], want);
     // And the shadow is real: less than the unshadowed disk.
     let free = run(&format!(
         "{}\n",
         line.replace(&format!(r#","occluders":{occluders}"#), "")
     ))
     .1;
-    assert!(free[0]["diffuse"].as_f64().unwrap() > got_d + 1e-3);
+    assert!(free[0]["diffuse"].as_f64().unwrap() > lines[0]["diffuse"].as_f64().unwrap() + 1e-3);
 }
 
 #[test]

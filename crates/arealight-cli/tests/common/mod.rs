@@ -27,3 +27,19 @@ pub fn run(input: &str) -> (bool, Vec<serde_json::Value>) {
         .collect();
     (output.status.success(), lines)
 }
+
+/// Asserts that a query's answer `line` gives `want`'s D and S to 1e-12.
+pub fn assert_matches(line: &serde_json::Value, want: arealight::Shading) {
+    let got_d = line["diffuse"].as_f64().unwrap();
+    let got_s = line["specular"].as_f64().unwrap();
+    assert!(
+        (got_d - want.diffuse).abs() <= 1e-12,
+        "{got_d} vs {}",
+        want.diffuse
+    );
+    assert!(
+        (got_s - want.specular).abs() <= 1e-12,
+        "{got_s} vs {}",
+        want.specular
+    );
+}
