@@ -557,13 +557,7 @@ mod tests {
         // Random circles of directions (one maximum) and planar circles
         // seen from P (conics, two), against a fine sampling of the trace.
         let mut worst: f64 = 0.0;
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut uniform = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::shape::test_support::uniform(0x2545_f491_4f6c_dd1d);
         let mut unit = || loop {
             let v = DVec3::new(
                 uniform() * 2.0 - 1.0,
@@ -621,13 +615,7 @@ mod tests {
         // c max(0, E_r·u)ⁿ: TV(g′) + 2 max |g′| sampled finely, against
         // `PlanarBound::smooth_route` with ‖Δ₂‖∞ = 1.
         let mut worst: f64 = 0.0;
-        let mut state = 0x5851_f42d_4c95_7f2du64;
-        let mut uniform = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::shape::test_support::uniform(0x5851_f42d_4c95_7f2d);
         for case in 0..300 {
             let mut unit = |_: ()| {
                 let v = DVec3::new(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5);
@@ -662,12 +650,7 @@ mod tests {
                 };
                 f * height / (d * d * d)
             };
-            let slopes: Vec<f64> = (0..m).map(|i| (g(i + 1) - g(i)) / ds).collect();
-            let variation: f64 = (0..m)
-                .map(|i| (slopes[(i + 1) % m] - slopes[i]).abs())
-                .sum();
-            let steepest = slopes.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
-            let measured = variation + 2.0 * steepest;
+            let measured = crate::shape::test_support::bending(g, m, ds);
             let (d_min, d_max) = (0..m)
                 .map(|i| at(i).length())
                 .fold((f64::MAX, 0.0f64), |(lo, hi), d| (lo.min(d), hi.max(d)));

@@ -322,6 +322,31 @@ fn check_positive(what: &'static str, value: f64) -> Result<()> {
     }
 }
 
+/// Helpers shared by the shapes' bound tests.
+#[cfg(test)]
+pub(crate) mod test_support {
+    /// A reproducible uniform generator on [0, 1) (xorshift64, 53 bits).
+    pub(crate) fn uniform(mut state: u64) -> impl FnMut() -> f64 {
+        move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// TV(g′) + 2 max |g′| of a closed curve's g sampled at `m` points
+    /// `ds` apart (g(m) = g(0)): what the bending bounds must exceed.
+    pub(crate) fn bending(g: impl Fn(usize) -> f64, m: usize, ds: f64) -> f64 {
+        let slopes: Vec<f64> = (0..m).map(|i| (g(i + 1) - g(i)) / ds).collect();
+        let variation: f64 = (0..m)
+            .map(|i| (slopes[(i + 1) % m] - slopes[i]).abs())
+            .sum();
+        let steepest = slopes.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+        variation + 2.0 * steepest
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -531,13 +531,7 @@ mod tests {
         // largest slope (the lit arc's ends), sampled finely, against
         // `specular_bend`.
         let mut worst: f64 = 0.0;
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut uniform = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::shape::test_support::uniform(0x9e37_79b9_7f4a_7c15);
         for case in 0..300 {
             let axis = DVec3::new(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5).normalize();
             let mirror = DVec3::new(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5).normalize();
@@ -551,12 +545,7 @@ mod tests {
                 let u = gamma.cos() * axis + gamma.sin() * (phi.cos() * e1 + phi.sin() * e2);
                 (n + 1.0) / TAU * power_plus(mirror.dot(u), n)
             };
-            let slopes: Vec<f64> = (0..m).map(|i| (g(i + 1) - g(i)) / ds).collect();
-            let variation: f64 = (0..m)
-                .map(|i| (slopes[(i + 1) % m] - slopes[i]).abs())
-                .sum();
-            let steepest = slopes.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
-            let measured = variation + 2.0 * steepest;
+            let measured = crate::shape::test_support::bending(g, m, ds);
             let theta_e = angle_between(mirror, axis);
             let range = AngleRange::of_annulus(theta_e, gamma, gamma);
             let lit = AngleRange {
