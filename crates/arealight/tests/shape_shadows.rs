@@ -173,39 +173,69 @@ fn monte_carlo(
     let mut rng = Pcg64Mcg::seed_from_u64(seed);
     let p = point.position();
     let area = surface.area();
-    let (mut sum, mut sq) = ([0.0f64; 2], [0.0f64; 2]);
+    let mut tally = Tally::default();
     for _ in 0..samples {
         let s = surface.sample(&mut rng);
-        let w = s.x - p;
-        let dist2 = w.length_squared();
-        let u = w / dist2.sqrt();
-        let cos_l = -s.normal.dot(u);
-        let cos_n = point.normal().dot(u);
-        let mut f = [0.0; 2];
-        if cos_l > 0.0 && cos_n > 0.0 && !occluders.iter().any(|&t| segment_hits(p, s.x, t)) {
-            let g = area * cos_l / dist2;
-            f[0] = g * cos_n / PI;
-            let cos_r = point.mirror().dot(u).max(0.0);
-            f[1] = g * (exponent + 1.0) / TAU * cos_r.powf(exponent);
-        }
-        for k in 0..2 {
-            sum[k] += f[k];
-            sq[k] += f[k] * f[k];
-        }
+        let blocked = || occluders.iter().any(|&t| segment_hits(p, s.x, t));
+        tally.add(integrands(point, exponent, area, s.x, s.normal, blocked));
     }
-    let n = f64::from(samples);
-    let mean = sum.map(|s| s / n);
-    let sigma = [0, 1].map(|k| ((sq[k] / n - mean[k] * mean[k]).max(0.0) / n).sqrt());
-    (
-        Shading {
-            diffuse: mean[0],
-            specular: mean[1],
-        },
-        Shading {
-            diffuse: sigma[0],
-            specular: sigma[1],
-        },
-    )
+    tally.finish()
+}
+
+/// D's and S's integrands (Tanaka–Takahashi 1991, eq. 12 and 21) at a
+/// sample X (surface `normal`) of a light of total area `area` drawn
+/// uniformly by area: zero from X's back, below P's horizon, or when
+/// `blocked()`.
+fn integrands(
+    point: &ShadingPoint,
+    exponent: f64,
+    area: f64,
+    x: DVec3,
+    normal: DVec3,
+    blocked: impl FnOnce() -> bool,
+) -> [f64; 2] {
+    let w = x - point.position();
+    let dist2 = w.length_squared();
+    let u = w / dist2.sqrt();
+    let (cos_l, cos_n) = (-normal.dot(u), point.normal().dot(u));
+    let mut f = [0.0; 2];
+    if cos_l > 0.0 && cos_n > 0.0 && !blocked() {
+        let g = area * cos_l / dist2;
+        f[0] = g * cos_n / PI;
+        let cos_r = point.mirror().dot(u).max(0.0);
+        f[1] = g * (exponent + 1.0) / TAU * cos_r.powf(exponent);
+    }
+    f
+}
+
+/// Running sums of the D and S estimates.
+#[derive(Default)]
+struct Tally {
+    sum: [f64; 2],
+    sq: [f64; 2],
+    samples: u32,
+}
+
+impl Tally {
+    fn add(&mut self, f: [f64; 2]) {
+        for k in 0..2 {
+            self.sum[k] += f[k];
+            self.sq[k] += f[k] * f[k];
+        }
+        self.samples += 1;
+    }
+
+    /// The means and their standard errors.
+    fn finish(&self) -> (Shading, Shading) {
+        let n = f64::from(self.samples);
+        let mean = self.sum.map(|s| s / n);
+        let sigma = [0, 1].map(|k| ((self.sq[k] / n - mean[k] * mean[k]).max(0.0) / n).sqrt());
+        let shading = |v: [f64; 2]| Shading {
+            diffuse: v[0],
+            specular: v[1],
+        };
+        (shading(mean), shading(sigma))
+    }
 }
 
 fn quad(corners: [DVec3; 4]) -> Vec<[DVec3; 3]> {
@@ -755,7 +785,7 @@ fn mesh_monte_carlo(
     let total: f64 = areas.iter().sum();
     let p = point.position();
     let mut rng = Pcg64Mcg::seed_from_u64(99);
-    let (mut sum, mut sq) = ([0.0f64; 2], [0.0f64; 2]);
+    let mut tally = Tally::default();
     for _ in 0..samples {
         let mut pick = rng.gen::<f64>() * total;
         let mut i = 0;
@@ -770,36 +800,15 @@ fn mesh_monte_carlo(
         }
         let x = a + u * (b - a) + v * (c - a);
         let normal = (b - a).cross(c - a).normalize();
-        let w = x - p;
-        let dist2 = w.length_squared();
-        let dir = w / dist2.sqrt();
-        let (cos_l, cos_n) = (-normal.dot(dir), point.normal().dot(dir));
         let blocked = || {
             triangles
                 .iter()
                 .any(|&(g, t)| g != face && segment_hits(p, x, t))
                 || occluders.iter().any(|&t| segment_hits(p, x, t))
         };
-        let mut f = [0.0; 2];
-        if cos_l > 0.0 && cos_n > 0.0 && !blocked() {
-            let g = total * cos_l / dist2;
-            f[0] = g * cos_n / PI;
-            let cos_r = point.mirror().dot(dir).max(0.0);
-            f[1] = g * (exponent + 1.0) / TAU * cos_r.powf(exponent);
-        }
-        for k in 0..2 {
-            sum[k] += f[k];
-            sq[k] += f[k] * f[k];
-        }
+        tally.add(integrands(point, exponent, total, x, normal, blocked));
     }
-    let n = f64::from(samples);
-    let mean = sum.map(|s| s / n);
-    let sigma = [0, 1].map(|k| ((sq[k] / n - mean[k] * mean[k]).max(0.0) / n).sqrt());
-    let shading = |v: [f64; 2]| Shading {
-        diffuse: v[0],
-        specular: v[1],
-    };
-    (shading(mean), shading(sigma))
+    tally.finish()
 }
 
 // A non-convex closed mesh: its front faces overlap as seen from P, so
