@@ -218,9 +218,9 @@ struct Tally {
 
 impl Tally {
     fn add(&mut self, f: [f64; 2]) {
-        for k in 0..2 {
-            self.sum[k] += f[k];
-            self.sq[k] += f[k] * f[k];
+        for (k, f) in f.into_iter().enumerate() {
+            self.sum[k] += f;
+            self.sq[k] += f * f;
         }
         self.samples += 1;
     }
