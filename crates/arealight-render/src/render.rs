@@ -785,24 +785,9 @@ impl<'s> Renderer<'s> {
                         !casters.occluded(p, u, distance, receiver)
                     });
                 let shading = match self.settings.shadows {
-                    ShadowMode::Ratio { .. } => {
-                        // Heitz, Hill & McGuire 2018: the exact unshadowed
-                        // factor times the sampled visible fraction of it.
-                        let exact = unshadowed(region);
-                        let ratio = |shadowed: f64, all: f64| {
-                            if all > 0.0 {
-                                shadowed / all
-                            } else {
-                                0.0
-                            }
-                        };
-                        Shading {
-                            diffuse: exact.diffuse
-                                * ratio(sampled.shadowed.diffuse, sampled.unshadowed.diffuse),
-                            specular: exact.specular
-                                * ratio(sampled.shadowed.specular, sampled.unshadowed.specular),
-                        }
-                    }
+                    // Heitz, Hill & McGuire 2018: the exact unshadowed
+                    // factor times the sampled visible fraction of it.
+                    ShadowMode::Ratio { .. } => sampled.ratio_estimate(unshadowed(region)),
                     _ => sampled.shadowed,
                 };
                 (shading, Reach::Unshadowed)

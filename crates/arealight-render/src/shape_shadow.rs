@@ -80,22 +80,7 @@ impl ShapeShadowQuery<'_> {
             ShadowMode::Rays { samples, seed } | ShadowMode::Ratio { samples, seed } => {
                 let sampled = self.sampled(lamp, point, casters, samples, seed);
                 let shading = match self.mode {
-                    ShadowMode::Ratio { .. } => {
-                        let exact = unshadowed();
-                        let ratio = |shadowed: f64, all: f64| {
-                            if all > 0.0 {
-                                shadowed / all
-                            } else {
-                                0.0
-                            }
-                        };
-                        Shading {
-                            diffuse: exact.diffuse
-                                * ratio(sampled.shadowed.diffuse, sampled.unshadowed.diffuse),
-                            specular: exact.specular
-                                * ratio(sampled.shadowed.specular, sampled.unshadowed.specular),
-                        }
-                    }
+                    ShadowMode::Ratio { .. } => sampled.ratio_estimate(unshadowed()),
                     _ => sampled.shadowed,
                 };
                 (shading, ShapeReach::default())

@@ -210,6 +210,20 @@ pub struct SampledShading {
     pub shadowed: Shading,
 }
 
+impl SampledShading {
+    /// The ratio estimator (Heitz, Hill & McGuire 2018): `exact`, the
+    /// analytic unshadowed D and S, times the sampled fraction of each that
+    /// the shadow rays see (`shadowed / unshadowed`, 0 where nothing was
+    /// sampled).
+    pub fn ratio_estimate(&self, exact: Shading) -> Shading {
+        let ratio = |shadowed: f64, all: f64| if all > 0.0 { shadowed / all } else { 0.0 };
+        Shading {
+            diffuse: exact.diffuse * ratio(self.shadowed.diffuse, self.unshadowed.diffuse),
+            specular: exact.specular * ratio(self.shadowed.specular, self.unshadowed.specular),
+        }
+    }
+}
+
 /// The Monte Carlo estimator of `mc:N` (stratified solid-angle samples,
 /// Arvo 1995) with a visibility test per sample: `visible`
 /// gets each sampled unit direction from P toward the light and says
