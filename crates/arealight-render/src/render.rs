@@ -903,41 +903,38 @@ impl<'s> Renderer<'s> {
         }
     }
 
-    /// The exact-shadow render loop: bands of [`TILE`] rows in parallel,
-    /// each band's tiles left to right; a tile traces all its camera rays,
-    /// makes its shared queries, then shades its pixels. `progress` after
-    /// every band; the pixels row by row from the top and the summed counts.
+    /// The exact-shadow render loop: bands of [`TILE`] rows, and the tiles
+    /// of each band, in parallel (a shadow's penumbra crowds into a few
+    /// bands: tiles keep both cores busy); a tile traces all its camera
+    /// rays, makes its shared queries, then shades its pixels. `progress`
+    /// after every band; the pixels row by row from the top and the summed
+    /// counts.
     fn tiles(
         &self,
         progress: &(dyn Fn(Progress) + Sync),
         casters: &ShadowCasters,
     ) -> (Vec<Vec<Radiance>>, RenderStats) {
-        let (width, height, spp) = (self.settings.width, self.settings.height, self.settings.spp);
+        let (width, height) = (self.settings.width, self.settings.height);
         let done = AtomicUsize::new(0);
         let bands: Vec<(Vec<Vec<Radiance>>, RenderStats)> = (0..height.div_ceil(TILE))
             .into_par_iter()
             .map(|band| {
                 let (y0, y1) = (band * TILE, (band * TILE + TILE).min(height));
+                let tiles: Vec<(Vec<Radiance>, RenderStats)> = (0..width.div_ceil(TILE))
+                    .into_par_iter()
+                    .map(|column| {
+                        let (x0, x1) = (column * TILE, (column * TILE + TILE).min(width));
+                        self.tile(casters, x0..x1, y0..y1)
+                    })
+                    .collect();
                 let mut rows = vec![Vec::with_capacity(width as usize); (y1 - y0) as usize];
                 let mut stats = RenderStats::default();
-                let mut seen = Vec::new();
-                for x0 in (0..width).step_by(TILE as usize) {
-                    let x1 = (x0 + TILE).min(width);
-                    let pixels = || (y0..y1).flat_map(move |y| (x0..x1).map(move |x| (x, y)));
-                    seen.clear();
-                    for (x, y) in pixels() {
-                        let pattern = PixelPattern::new(x, y, spp);
-                        seen.extend(pattern.offsets().map(|offset| {
-                            self.trace(f64::from(x) + offset.x, f64::from(y) + offset.y)
-                        }));
-                    }
-                    let tile = self.tile_shadows(casters, &seen);
-                    let mut samples = seen.iter().copied();
-                    for (x, y) in pixels() {
-                        let count = PixelPattern::new(x, y, spp).len() as usize;
-                        let value = self.pixel_from(samples.by_ref().take(count), Some(&tile));
-                        stats.add(&value.stats);
-                        rows[(y - y0) as usize].push(value.radiance);
+                for (pixels, tile_stats) in tiles {
+                    stats.add(&tile_stats);
+                    // The tile's pixels row by row: one run per row.
+                    let run = pixels.len() / rows.len();
+                    for (row, values) in rows.iter_mut().zip(pixels.chunks(run)) {
+                        row.extend_from_slice(values);
                     }
                 }
                 let rows_done = done.fetch_add(rows.len(), Ordering::Relaxed) + rows.len();
@@ -955,6 +952,44 @@ impl<'s> Renderer<'s> {
             rows.extend(band);
         }
         (rows, stats)
+    }
+
+    /// One tile of the exact-shadow render, the pixels `xs` × `ys`: it
+    /// traces all its camera rays, makes its shared queries, then shades
+    /// its pixels; their values row by row, and the summed counts.
+    fn tile(
+        &self,
+        casters: &ShadowCasters,
+        xs: std::ops::Range<u32>,
+        ys: std::ops::Range<u32>,
+    ) -> (Vec<Radiance>, RenderStats) {
+        let spp = self.settings.spp;
+        let pixels = || {
+            let xs = xs.clone();
+            ys.clone()
+                .flat_map(move |y| xs.clone().map(move |x| (x, y)))
+        };
+        let mut seen = Vec::new();
+        for (x, y) in pixels() {
+            let pattern = PixelPattern::new(x, y, spp);
+            seen.extend(
+                pattern
+                    .offsets()
+                    .map(|offset| self.trace(f64::from(x) + offset.x, f64::from(y) + offset.y)),
+            );
+        }
+        let tile = self.tile_shadows(casters, &seen);
+        let mut samples = seen.iter().copied();
+        let mut stats = RenderStats::default();
+        let values = pixels()
+            .map(|(x, y)| {
+                let count = PixelPattern::new(x, y, spp).len() as usize;
+                let value = self.pixel_from(samples.by_ref().take(count), Some(&tile));
+                stats.add(&value.stats);
+                value.radiance
+            })
+            .collect();
+        (values, stats)
     }
 
     /// The render loop: `pixel` for every pixel, rows in parallel, each
