@@ -36,8 +36,8 @@
 use std::borrow::Cow;
 use std::f64::consts::TAU;
 
+use crate::geometry::newell_normal;
 use glam::DVec3;
-use smallvec::SmallVec;
 
 use super::bound::Demand;
 use super::cylinder::{arc_segments_fixed, arc_tolerance, fan_radius, CylinderLight, Rim};
@@ -526,13 +526,14 @@ fn clip_to_bounds<'a>(occluders: &'a [Occluder], bounds: &[HalfSpace]) -> Cow<'a
     for o in &mut kept {
         o.neighbours = o.neighbours.map(|n| n.and_then(|n| index[n as usize]));
     }
+    let mut scratch = Vec::with_capacity(8);
     for (t, o) in occluders.iter().enumerate() {
         if index[t].is_some() {
             continue;
         }
-        let mut polygon: SmallVec<[DVec3; 8]> = SmallVec::from_slice(&o.vertices);
+        let mut polygon = o.vertices.to_vec();
         for h in bounds {
-            polygon = clip_polygon(&polygon, h);
+            clip_polygon(&mut polygon, h, &mut scratch);
             if polygon.len() < 3 {
                 break;
             }
@@ -544,21 +545,26 @@ fn clip_to_bounds<'a>(occluders: &'a [Occluder], bounds: &[HalfSpace]) -> Cow<'a
     Cow::Owned(kept)
 }
 
-/// The part of a convex polygon inside the half-space (Sutherland–Hodgman).
-fn clip_polygon(polygon: &[DVec3], h: &HalfSpace) -> SmallVec<[DVec3; 8]> {
-    let mut out = SmallVec::new();
+/// Cuts a convex polygon to its part inside the half-space
+/// (Sutherland–Hodgman), built in `scratch` and swapped in; a polygon
+/// wholly inside is left as it is.
+fn clip_polygon(polygon: &mut Vec<DVec3>, h: &HalfSpace, scratch: &mut Vec<DVec3>) {
+    if polygon.iter().all(|&x| h.distance(x) >= 0.0) {
+        return;
+    }
+    scratch.clear();
     let n = polygon.len();
     for i in 0..n {
         let (a, b) = (polygon[i], polygon[(i + 1) % n]);
         let (da, db) = (h.distance(a), h.distance(b));
         if da >= 0.0 {
-            out.push(a);
+            scratch.push(a);
         }
         if (da >= 0.0) != (db >= 0.0) {
-            out.push(a + (b - a) * (da / (da - db)));
+            scratch.push(a + (b - a) * (da / (da - db)));
         }
     }
-    out
+    std::mem::swap(polygon, scratch);
 }
 
 /// Entry distance into a convex polyhedron (the intersection of its faces'
@@ -680,21 +686,30 @@ fn hiding<'a>(
     let n = region.normal();
     let height = region.signed_distance(p);
     let limit = SLIVER * region.area();
+    // Two buffers for the clipped polygons, reused for every occluder.
+    let (mut polygon, mut scratch) = (Vec::with_capacity(8), Vec::with_capacity(8));
+    let project = |x: DVec3| p + (x - p) * (height / (p - x).dot(n));
     let keep: Vec<bool> = occluders
         .iter()
         .map(|o| {
-            let mut polygon: SmallVec<[DVec3; 8]> = SmallVec::from_slice(&o.vertices);
-            for h in &pyramid {
-                polygon = clip_polygon(&polygon, h);
-                if polygon.len() < 3 {
-                    return false;
+            let inside = |h: &HalfSpace| o.vertices.iter().all(|&x| h.distance(x) >= 0.0);
+            // Most lie inside every plane: project the corners as they are
+            // (clipping would leave them so).
+            let area = match pyramid.iter().all(inside) {
+                true => 0.5 * newell_normal(&o.vertices.map(project)).dot(n).abs(),
+                false => {
+                    polygon.clear();
+                    polygon.extend_from_slice(&o.vertices);
+                    for h in &pyramid {
+                        clip_polygon(&mut polygon, h, &mut scratch);
+                        if polygon.len() < 3 {
+                            return false;
+                        }
+                    }
+                    polygon.iter_mut().for_each(|x| *x = project(*x));
+                    0.5 * newell_normal(&polygon).dot(n).abs()
                 }
-            }
-            let projected: SmallVec<[DVec3; 8]> = polygon
-                .iter()
-                .map(|&x| p + (x - p) * (height / (p - x).dot(n)))
-                .collect();
-            let area = 0.5 * crate::geometry::newell_normal(&projected).dot(n).abs();
+            };
             // NaN (a corner on P's parallel plane) keeps the occluder.
             area.is_nan() || area > limit
         })
