@@ -49,6 +49,7 @@
 //! triangle).
 
 use std::collections::HashMap;
+use std::sync::OnceLock;
 
 use glam::{DVec2, DVec3};
 use i_overlay::core::edge_data::{EdgeDataMerge, OverlayEdgeData};
@@ -1046,7 +1047,14 @@ fn side_planes(frame: &PlaneFrame, polygon: &[DVec2], centre: DVec2) -> SmallVec
 /// signed distance per hull edge serving both hulls.
 struct Pyramid {
     planes: SmallVec<[Plane; 12]>,
-    clip_planes: SmallVec<[Plane; 12]>,
+    /// The wider pyramid's planes, built when a piece is first clipped
+    /// (most points clip none).
+    clip_planes: OnceLock<SmallVec<[Plane; 12]>>,
+    /// The wider hull and the centre it is widened about, and the caps,
+    /// to build `clip_planes` from.
+    wide: Vec<DVec2>,
+    centre: DVec2,
+    caps: [Plane; 2],
     /// The hull, counter-clockwise about n, in plane coordinates.
     hull: Vec<DVec2>,
     /// Per hull edge: its start, its direction, and how far (in units of
@@ -1172,8 +1180,6 @@ impl Pyramid {
         ];
         let mut planes = side_planes(frame, &hull, centre);
         planes.extend(caps);
-        let mut clip_planes = side_planes(frame, &wide, centre);
-        clip_planes.extend(caps);
         let edges = (0..hull.len())
             .map(|i| {
                 let (start, end) = (hull[i], hull[(i + 1) % hull.len()]);
@@ -1192,7 +1198,10 @@ impl Pyramid {
         let (hull_lo, hull_hi) = bounding_box(&hull);
         Some(Self {
             planes,
-            clip_planes,
+            clip_planes: OnceLock::new(),
+            wide,
+            centre,
+            caps,
             edges,
             hull_size: (hull_hi - hull_lo).max_element(),
             hull,
@@ -1334,7 +1343,7 @@ impl Pyramid {
         let Some(inside) = self.classify(vertices) else {
             return false;
         };
-        let Some(mut polygon) = self.clip(vertices) else {
+        let Some(mut polygon) = self.clip(frame, vertices) else {
             return false;
         };
         if facing < 0.0 {
@@ -1382,9 +1391,14 @@ impl Pyramid {
 
     /// The triangle clipped to every plane of the wider pyramid
     /// (Sutherland–Hodgman in 3D); `None` when nothing is left.
-    fn clip(&self, triangle: &[DVec3; 3]) -> Option<SmallVec<[DVec3; 8]>> {
+    fn clip(&self, frame: &PlaneFrame, triangle: &[DVec3; 3]) -> Option<SmallVec<[DVec3; 8]>> {
         let mut polygon: SmallVec<[DVec3; 8]> = SmallVec::from_slice(triangle);
-        for plane in &self.clip_planes {
+        let clip_planes = self.clip_planes.get_or_init(|| {
+            let mut planes = side_planes(frame, &self.wide, self.centre);
+            planes.extend(self.caps);
+            planes
+        });
+        for plane in clip_planes {
             let distances: SmallVec<[f64; 8]> =
                 polygon.iter().map(|&x| plane.distance(x)).collect();
             if distances.iter().all(|&d| d >= 0.0) {
