@@ -36,7 +36,6 @@
 use std::borrow::Cow;
 use std::f64::consts::TAU;
 
-use crate::geometry::newell_normal;
 use glam::DVec3;
 
 use super::bound::Demand;
@@ -49,7 +48,7 @@ use super::Curved;
 use super::{ring, Outline, ShapeLight};
 use crate::error::Result;
 use crate::frame::ShadingPoint;
-use crate::geometry::safe_sqrt;
+use crate::geometry::{newell_normal, safe_sqrt};
 use crate::kernel::{diffuse, Kernel};
 use crate::region::Region;
 use crate::shading::Shading;
@@ -526,12 +525,14 @@ fn clip_to_bounds<'a>(occluders: &'a [Occluder], bounds: &[HalfSpace]) -> Cow<'a
     for o in &mut kept {
         o.neighbours = o.neighbours.map(|n| n.and_then(|n| index[n as usize]));
     }
-    let mut scratch = Vec::with_capacity(8);
+    // Two buffers for the clipped polygons, reused for every occluder.
+    let (mut polygon, mut scratch) = (Vec::with_capacity(8), Vec::with_capacity(8));
     for (t, o) in occluders.iter().enumerate() {
         if index[t].is_some() {
             continue;
         }
-        let mut polygon = o.vertices.to_vec();
+        polygon.clear();
+        polygon.extend_from_slice(&o.vertices);
         for h in bounds {
             clip_polygon(&mut polygon, h, &mut scratch);
             if polygon.len() < 3 {
@@ -849,7 +850,7 @@ fn mesh_volume(mesh: &MeshLight, point: &ShadingPoint) -> Vec<HalfSpace> {
         .filter(|c| {
             // Faces seen edge-on along n project to slivers: keep those
             // with area, oriented about n.
-            crate::geometry::newell_normal(c).dot(n) > 0.0
+            newell_normal(c).dot(n) > 0.0
         })
         .collect();
     if contours.is_empty() {
