@@ -237,3 +237,38 @@ fn only_selects_cases() {
     assert_eq!(cases[0]["case"], "fig8-n64");
     assert_eq!(num(&cases[0]["exponents"][0]), 64.0);
 }
+
+#[test]
+fn quick_shadow_bench_reports_rows_and_equal_error_from_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = bench(&["--shadows", "--quick", "--out", "out"], dir.path());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = dir.path().join("out");
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("shadows.json")).unwrap()).unwrap();
+    let rows = json["rows"].as_array().unwrap();
+    let names: Vec<&str> = rows
+        .iter()
+        .map(|r| r["shadows"].as_str().unwrap())
+        .collect();
+    // --quick measures one row per family.
+    assert_eq!(names, ["exact", "rays:4", "ratio:4"]);
+    // Exact shadows against the exact-recurrence reference: the Chebyshev
+    // tolerance's error only; the sampled rows are noisier.
+    let error = |i: usize| num(&rows[i]["rel_rmse"]);
+    assert!(error(0) < 1e-5, "{}", error(0));
+    assert!(error(1) > error(0) && error(2) > error(0));
+    assert!(num(&rows[0]["booleans"]) > 0.0);
+    assert_eq!(num(&rows[0]["ratio_to_exact"]), 1.0);
+    let equal = json["equal_error"].as_array().unwrap();
+    for (e, row) in equal.iter().zip(&rows[1..]) {
+        // One row each: its time bounds the equal-error time, from above
+        // when it reaches the error and from below when it does not.
+        let kind = e["cost"]["kind"].as_str().unwrap();
+        let reached = error(0).max(1e-3) >= num(&row["rel_rmse"]);
+        assert_eq!(kind, if reached { "at_most" } else { "not_reached" }, "{e}");
+        assert_eq!(num(&e["speedup_of_exact"]), num(&row["ratio_to_exact"]));
+    }
+    let markdown = std::fs::read_to_string(out.join("shadows.md")).unwrap();
+    assert!(markdown.contains("| ratio:4 |"), "{markdown}");
+}

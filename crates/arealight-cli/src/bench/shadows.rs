@@ -4,12 +4,15 @@
 //!
 //! The reference is exact shadows with the exact recurrence for S. The
 //! product's mode (exact shadows, Chebyshev S) is one row; each sampled
-//! family doubles N per light (×4 from 4) until its error reaches the
-//! exact row's, or a row would take longer than the plan allows. Errors
-//! are RMSE of the linear radiance, floored at 1/1000 of the reference's
-//! peak as in the other cases; times are medians of renders timed in
-//! alternation with the exact-shadow renderer, and speedups are ratios of
-//! those paired medians.
+//! family grows N per light ×4 from 4 until its error reaches the exact
+//! row's, or a row would take longer than the plan allows, then measures
+//! the row halfway (×2) inside the bracket so found. Errors are RMSE of
+//! the linear radiance, floored at 1/1000 of the reference's peak as in
+//! the other cases; times are medians of renders timed in alternation with
+//! the exact-shadow renderer, and speedups are ratios of those paired
+//! medians. The equal-error time is interpolated log-log between the last
+//! row that misses the error and the first that reaches it, as in the
+//! other cases ([`super::speedup::equal_cost`]).
 
 use anyhow::Context;
 use arealight::Method;
@@ -20,6 +23,7 @@ use serde::Serialize;
 
 use super::measure::{measure, measure_prepared, paired_ratio, Prepared, Repeats};
 use super::plan::Plan;
+use super::speedup::{equal_cost, EqualCost, Point};
 
 /// Errors below this fraction of the reference's peak count as equal.
 const ERROR_FLOOR: f64 = 1e-3;
@@ -48,10 +52,16 @@ pub struct ShadowRow {
 pub struct EqualError {
     /// "rays" or "ratio".
     pub family: String,
-    /// The first row whose floored error is at most the exact row's.
+    /// The first row (in order of N) whose floored error is at most the
+    /// exact row's.
     pub reached_by: Option<String>,
-    /// Its time over the exact-shadow time (a lower bound, from the last
-    /// row, when no row reached the error).
+    /// Where the rows meet the error, with times as ratios to the exact
+    /// render (time_s) and N per light (parameter).
+    pub cost: EqualCost,
+    /// The family's time over the exact-shadow time at equal error:
+    /// interpolated between the bracketing rows; the first row's ratio
+    /// (an upper bound) when that one already reaches the error; the last
+    /// row's (a lower bound) when none does.
     pub speedup_of_exact: f64,
 }
 
@@ -124,42 +134,92 @@ pub fn run(plan: &Plan) -> anyhow::Result<ShadowReport> {
     let mut equal_error = Vec::new();
     let limit_s = plan.max_row_seconds.min(plan.max_row_ratio * exact_s);
     for family in ["rays", "ratio"] {
-        let mut reached_by = None;
-        let mut last_ratio;
-        let mut samples = 4u32;
-        loop {
-            let shadows = match family {
-                "rays" => ShadowMode::Rays { samples, seed: 0 },
-                _ => ShadowMode::Ratio { samples, seed: 0 },
+        let mode = |samples: u32| match family {
+            "rays" => ShadowMode::Rays { samples, seed: 0 },
+            _ => ShadowMode::Ratio { samples, seed: 0 },
+        };
+        // (N, ratio to exact, error) of this family's rows. The target is
+        // floored, so an error reaches it exactly when the floored one
+        // does; interpolation needs the errors themselves.
+        let mut points: Vec<(u32, f64, f64)> = Vec::new();
+        let mut measure_row = |samples: u32| -> anyhow::Result<(f64, f64, f64)> {
+            let settings = RenderSettings {
+                shadows: mode(samples),
+                ..base
             };
-            let settings = RenderSettings { shadows, ..base };
             let measurement = measure(&scene, &settings, repeats, Some(&exact.renderer))?;
-            let r = row(shadows, &measurement, 0)?;
-            let (error, ratio, time) = (r.rel_rmse.max(ERROR_FLOOR), r.ratio_to_exact, r.median_s);
+            let r = row(mode(samples), &measurement, 0)?;
+            let measured = (r.rel_rmse, r.ratio_to_exact, r.median_s);
             rows.push(r);
-            last_ratio = ratio;
+            points.push((samples, measured.1, measured.0));
+            Ok(measured)
+        };
+        // Bracket the error ×4 at a time.
+        let mut samples = 4u32;
+        let reached = loop {
+            let (error, _, time) = measure_row(samples)?;
             if error <= target {
-                reached_by = Some(shadows.to_string());
-                break;
+                break true;
             }
             // The next row has 4× the rays: stop when it would be too slow.
             if plan.quick || 4.0 * time > limit_s || samples >= 1 << 16 {
-                break;
+                break false;
             }
             samples *= 4;
+        };
+        // Then halve the bracket: the row between the last that missed
+        // and the first that reached the error.
+        if reached && samples > 4 && !plan.quick {
+            measure_row(samples / 2)?;
         }
-        equal_error.push(EqualError {
-            family: family.into(),
-            reached_by,
-            speedup_of_exact: last_ratio,
-        });
+        equal_error.push(equal_error_of(family, &mode, points, target));
     }
+    // Rows by family, then N.
+    rows[1..].sort_by_key(|r| {
+        let (family, n) = r.shadows.split_once(':').unwrap_or((&r.shadows, "0"));
+        (family != "rays", n.parse::<u32>().unwrap_or(0))
+    });
     Ok(ShadowReport {
         width: plan.width,
         height: plan.height,
         rows,
         equal_error,
     })
+}
+
+/// Where a family's rows, given as (N per light, time over the exact
+/// time, error over the peak) in any order, meet the floored `target`.
+fn equal_error_of(
+    family: &str,
+    mode: &impl Fn(u32) -> ShadowMode,
+    mut points: Vec<(u32, f64, f64)>,
+    target: f64,
+) -> EqualError {
+    points.sort_by_key(|p| p.0);
+    let as_points: Vec<Point> = points
+        .iter()
+        .map(|&(parameter, time_s, error)| Point {
+            parameter,
+            time_s,
+            error,
+        })
+        .collect();
+    let cost = equal_cost(&as_points, target);
+    let speedup_of_exact = match cost {
+        EqualCost::AtMost { first } => first.time_s,
+        EqualCost::Between { time_s, .. } => time_s,
+        EqualCost::NotReached { last, .. } => last.time_s,
+        EqualCost::NoRows => f64::NAN,
+    };
+    EqualError {
+        family: family.into(),
+        reached_by: as_points
+            .iter()
+            .find(|p| p.error <= target)
+            .map(|p| mode(p.parameter).to_string()),
+        cost,
+        speedup_of_exact,
+    }
 }
 
 /// The case as a Markdown section.
@@ -195,16 +255,98 @@ pub fn markdown(report: &ShadowReport) -> String {
     }
     text += "\n";
     for e in &report.equal_error {
-        text += &match &e.reached_by {
-            Some(row) => format!(
-                "- `{}` reaches the exact-shadow error at `{row}`: {:.1}× the exact-shadow time.\n",
-                e.family, e.speedup_of_exact
+        text += &match e.cost {
+            EqualCost::Between {
+                missed,
+                met,
+                parameter,
+                ..
+            } => format!(
+                "- `{0}` reaches the exact-shadow error between `{0}:{1}` and `{0}:{2}`: \
+                 {3:.2}× the exact-shadow time, log-log interpolated at N ≈ {4:.0} \
+                 (measured bracket {5:.2}–{6:.2}×).\n",
+                e.family,
+                missed.parameter,
+                met.parameter,
+                e.speedup_of_exact,
+                parameter,
+                missed.time_s,
+                met.time_s
             ),
-            None => format!(
-                "- `{}` did not reach the exact-shadow error within the row limit; its last row took {:.1}× the exact-shadow time (a lower bound).\n",
-                e.family, e.speedup_of_exact
+            EqualCost::AtMost { first } => format!(
+                "- `{0}` already reaches the exact-shadow error at `{0}:{1}`: at most {2:.2}× \
+                 the exact-shadow time.\n",
+                e.family, first.parameter, e.speedup_of_exact
             ),
+            EqualCost::NotReached { last, .. } => format!(
+                "- `{0}` did not reach the exact-shadow error within the row limit; its last \
+                 row (`{0}:{1}`) took {2:.2}× the exact-shadow time (a lower bound).\n",
+                e.family, last.parameter, e.speedup_of_exact
+            ),
+            EqualCost::NoRows => format!("- `{}`: no rows.\n", e.family),
         };
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rays(samples: u32) -> ShadowMode {
+        ShadowMode::Rays { samples, seed: 0 }
+    }
+
+    #[test]
+    fn equal_error_interpolates_between_the_bracketing_rows() {
+        // Rows out of order, as measured (the halfway row last); errors as
+        // fractions of the peak, times as ratios to exact shadows.
+        let rows = vec![
+            (4, 0.34, 1.049e-2),
+            (16, 0.82, 3.280e-3),
+            (64, 2.71, 1.051e-3),
+            (256, 10.85, 3.863e-4),
+            (128, 5.26, 6.850e-4),
+        ];
+        let e = equal_error_of("rays", &rays, rows, ERROR_FLOOR);
+        assert_eq!(e.reached_by.as_deref(), Some("rays:128"));
+        let EqualCost::Between {
+            missed,
+            met,
+            parameter,
+            ..
+        } = e.cost
+        else {
+            panic!("{:?}", e.cost);
+        };
+        assert_eq!((missed.parameter, met.parameter), (64, 128));
+        // log t linear in log e: f = ln(1.051/1)/ln(1.051/0.685).
+        let f = (1.051f64).ln() / (1.051f64 / 0.685).ln();
+        let expected = (2.71f64.ln() + f * (5.26f64 / 2.71).ln()).exp();
+        assert!(
+            (e.speedup_of_exact - expected).abs() < 1e-12,
+            "{}",
+            e.speedup_of_exact
+        );
+        assert!(e.speedup_of_exact > 2.71 && e.speedup_of_exact < 5.26);
+        assert!(parameter > 64.0 && parameter < 128.0, "{parameter}");
+    }
+
+    #[test]
+    fn equal_error_bounds_when_the_first_or_no_row_reaches_it() {
+        let e = equal_error_of("rays", &rays, vec![(4, 0.5, 1e-4)], ERROR_FLOOR);
+        assert!(matches!(e.cost, EqualCost::AtMost { .. }));
+        assert_eq!(
+            (e.speedup_of_exact, e.reached_by.as_deref()),
+            (0.5, Some("rays:4"))
+        );
+        let e = equal_error_of(
+            "rays",
+            &rays,
+            vec![(4, 0.5, 1e-2), (16, 2.0, 5e-3)],
+            ERROR_FLOOR,
+        );
+        assert!(matches!(e.cost, EqualCost::NotReached { .. }));
+        assert_eq!((e.speedup_of_exact, e.reached_by), (2.0, None));
+    }
 }
