@@ -332,7 +332,34 @@ impl HalfSpace {
     pub fn distance(&self, x: DVec3) -> f64 {
         self.normal.dot(x) + self.offset
     }
+
+    /// Cuts the convex `polygon` to its part inside (Sutherland–Hodgman;
+    /// on the plane counts as inside), built in `scratch` and swapped in; a
+    /// polygon wholly inside is left as it is, one wholly outside becomes
+    /// empty.
+    pub(crate) fn clip(&self, polygon: &mut Polygon3, scratch: &mut Polygon3) {
+        if polygon.iter().all(|&x| self.distance(x) >= 0.0) {
+            return;
+        }
+        scratch.clear();
+        let n = polygon.len();
+        for i in 0..n {
+            let (a, b) = (polygon[i], polygon[(i + 1) % n]);
+            let (da, db) = (self.distance(a), self.distance(b));
+            if da >= 0.0 {
+                scratch.push(a);
+            }
+            if (da >= 0.0) != (db >= 0.0) {
+                scratch.push(a + (b - a) * (da / (da - db)));
+            }
+        }
+        std::mem::swap(polygon, scratch);
+    }
 }
+
+/// A convex polygon in 3D being clipped: a triangle and the few corners
+/// each plane can add, on the stack.
+pub(crate) type Polygon3 = SmallVec<[DVec3; 8]>;
 
 /// The shadow pyramid of `point` and `light` (apex P, base the convex hull
 /// of the light's part above P's horizon) as the half-spaces whose
@@ -370,7 +397,6 @@ pub struct CoplanarPyramid<'a> {
     lights: &'a [&'a Region],
     /// `None` when the point sees none of the lights.
     prepared: Option<Prepared>,
-    planes: Vec<HalfSpace>,
 }
 
 impl<'a> CoplanarPyramid<'a> {
@@ -378,15 +404,9 @@ impl<'a> CoplanarPyramid<'a> {
     /// naming a light that is not coplanar with the first.
     pub fn new(lights: &'a [&'a Region], point: &ShadingPoint) -> Result<Self> {
         check_coplanar(lights)?;
-        let prepared = Prepared::new(lights, point);
-        let planes = prepared
-            .as_ref()
-            .map(Prepared::half_spaces)
-            .unwrap_or_default();
         Ok(Self {
             lights,
-            prepared,
-            planes,
+            prepared: Prepared::new(lights, point),
         })
     }
 
@@ -394,7 +414,7 @@ impl<'a> CoplanarPyramid<'a> {
     /// occluder must meet ([`shadow_pyramid_coplanar`]'s); empty when the
     /// point sees none of the lights.
     pub fn planes(&self) -> &[HalfSpace] {
-        &self.planes
+        self.prepared.as_ref().map_or(&[], |p| &p.pyramid.planes)
     }
 
     /// What the point sees of each light past `occluders`
@@ -650,14 +670,7 @@ impl Prepared {
     }
 
     fn half_spaces(&self) -> Vec<HalfSpace> {
-        self.pyramid
-            .planes
-            .iter()
-            .map(|p| HalfSpace {
-                normal: p.m,
-                offset: p.c,
-            })
-            .collect()
+        self.pyramid.planes.to_vec()
     }
 }
 
@@ -706,14 +719,18 @@ impl Prepared {
         if !shadows.covers && shadows.whole.is_empty() && shadows.clipped.is_empty() {
             return unoccluded(lights.len(), stats);
         }
-        // Each light's cut hull, and which lights a shadow reaches: `None`
-        // for those that need a boolean.
-        let hulls: Vec<Vec<DVec2>> = match lights.len() {
-            1 => vec![pyramid.hull.clone()],
+        // Each light's cut hull (one light's is the pyramid's), and which
+        // lights a shadow reaches: `None` for those that need a boolean.
+        let own_hulls: Vec<Vec<DVec2>> = match lights.len() {
+            1 => Vec::new(),
             _ => cuts
                 .iter()
                 .map(|cut| convex_hull(cut.iter().flatten().copied().collect()))
                 .collect(),
+        };
+        let hulls: SmallVec<[&[DVec2]; 8]> = match lights.len() {
+            1 => smallvec::smallvec![&pyramid.hull[..]],
+            _ => own_hulls.iter().map(Vec::as_slice).collect(),
         };
         let decided: Vec<Option<Visibility>> = hulls
             .iter()
@@ -995,22 +1012,9 @@ fn clip_polygon_2d(polygon: &[DVec2], f: impl Fn(DVec2) -> f64) -> Vec<DVec2> {
     out
 }
 
-/// A plane `m·x + c ≥ 0` bounding the shadow pyramid.
-#[derive(Debug, Clone, Copy)]
-struct Plane {
-    m: DVec3,
-    c: f64,
-}
-
-impl Plane {
-    fn distance(&self, x: DVec3) -> f64 {
-        self.m.dot(x) + self.c
-    }
-}
-
 /// The planes through P and each edge of the convex `polygon` (plane
 /// coordinates), facing its inside `centre`.
-fn side_planes(frame: &PlaneFrame, polygon: &[DVec2], centre: DVec2) -> SmallVec<[Plane; 12]> {
+fn side_planes(frame: &PlaneFrame, polygon: &[DVec2], centre: DVec2) -> SmallVec<[HalfSpace; 12]> {
     let centre = frame.lift(centre) - frame.p;
     let mut planes = SmallVec::new();
     for i in 0..polygon.len() {
@@ -1022,9 +1026,9 @@ fn side_planes(frame: &PlaneFrame, polygon: &[DVec2], centre: DVec2) -> SmallVec
         }
         let m = m.normalize_or_zero();
         if m != DVec3::ZERO {
-            planes.push(Plane {
-                m,
-                c: -m.dot(frame.p),
+            planes.push(HalfSpace {
+                normal: m,
+                offset: -m.dot(frame.p),
             });
         }
     }
@@ -1046,15 +1050,15 @@ fn side_planes(frame: &PlaneFrame, polygon: &[DVec2], centre: DVec2) -> SmallVec
 /// common case is decided in the plane, on the projected corners, with one
 /// signed distance per hull edge serving both hulls.
 struct Pyramid {
-    planes: SmallVec<[Plane; 12]>,
+    planes: SmallVec<[HalfSpace; 12]>,
     /// The wider pyramid's planes, built when a piece is first clipped
     /// (most points clip none).
-    clip_planes: OnceLock<SmallVec<[Plane; 12]>>,
+    clip_planes: OnceLock<SmallVec<[HalfSpace; 12]>>,
     /// The wider hull and the centre it is widened about, and the caps,
     /// to build `clip_planes` from.
     wide: Vec<DVec2>,
     centre: DVec2,
-    caps: [Plane; 2],
+    caps: [HalfSpace; 2],
     /// The hull, counter-clockwise about n, in plane coordinates.
     hull: Vec<DVec2>,
     /// Per hull edge: its start, its direction, and how far (in units of
@@ -1172,10 +1176,13 @@ impl Pyramid {
         // The light's plane (keep P's side) and the near plane.
         let c0 = -frame.n.dot(frame.o);
         let caps = [
-            Plane { m: frame.n, c: c0 },
-            Plane {
-                m: -frame.n,
-                c: -c0 + frame.height * (1.0 - NEAR_APEX),
+            HalfSpace {
+                normal: frame.n,
+                offset: c0,
+            },
+            HalfSpace {
+                normal: -frame.n,
+                offset: -c0 + frame.height * (1.0 - NEAR_APEX),
             },
         ];
         let mut planes = side_planes(frame, &hull, centre);
@@ -1391,35 +1398,16 @@ impl Pyramid {
 
     /// The triangle clipped to every plane of the wider pyramid
     /// (Sutherland–Hodgman in 3D); `None` when nothing is left.
-    fn clip(&self, frame: &PlaneFrame, triangle: &[DVec3; 3]) -> Option<SmallVec<[DVec3; 8]>> {
-        let mut polygon: SmallVec<[DVec3; 8]> = SmallVec::from_slice(triangle);
+    fn clip(&self, frame: &PlaneFrame, triangle: &[DVec3; 3]) -> Option<Polygon3> {
+        let mut polygon = Polygon3::from_slice(triangle);
+        let mut scratch = Polygon3::new();
         let clip_planes = self.clip_planes.get_or_init(|| {
             let mut planes = side_planes(frame, &self.wide, self.centre);
             planes.extend(self.caps);
             planes
         });
         for plane in clip_planes {
-            let distances: SmallVec<[f64; 8]> =
-                polygon.iter().map(|&x| plane.distance(x)).collect();
-            if distances.iter().all(|&d| d >= 0.0) {
-                continue;
-            }
-            if distances.iter().all(|&d| d < 0.0) {
-                return None;
-            }
-            let mut next = SmallVec::new();
-            let n = polygon.len();
-            for i in 0..n {
-                let j = (i + 1) % n;
-                let (da, db) = (distances[i], distances[j]);
-                if da >= 0.0 {
-                    next.push(polygon[i]);
-                }
-                if (da >= 0.0) != (db >= 0.0) {
-                    next.push(polygon[i] + (polygon[j] - polygon[i]) * (da / (da - db)));
-                }
-            }
-            polygon = next;
+            plane.clip(&mut polygon, &mut scratch);
             if polygon.len() < 3 {
                 return None;
             }

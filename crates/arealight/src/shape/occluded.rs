@@ -53,7 +53,9 @@ use crate::kernel::{diffuse, Kernel};
 use crate::region::Region;
 use crate::shading::Shading;
 use crate::visibility::check_occluders;
-use crate::visibility::{shadow_pyramid, visible_region, HalfSpace, Occluder, Visibility};
+use crate::visibility::{
+    shadow_pyramid, visible_region, HalfSpace, Occluder, Polygon3, Visibility,
+};
 
 /// One part of a shape light as a point sees it: a region on a plane
 /// where what lies beyond the plane is behind the emitting surface.
@@ -526,7 +528,7 @@ fn clip_to_bounds<'a>(occluders: &'a [Occluder], bounds: &[HalfSpace]) -> Cow<'a
         o.neighbours = o.neighbours.map(|n| n.and_then(|n| index[n as usize]));
     }
     // Two buffers for the clipped polygons, reused for every occluder.
-    let (mut polygon, mut scratch) = (Vec::with_capacity(8), Vec::with_capacity(8));
+    let (mut polygon, mut scratch) = (Polygon3::new(), Polygon3::new());
     for (t, o) in occluders.iter().enumerate() {
         if index[t].is_some() {
             continue;
@@ -534,7 +536,7 @@ fn clip_to_bounds<'a>(occluders: &'a [Occluder], bounds: &[HalfSpace]) -> Cow<'a
         polygon.clear();
         polygon.extend_from_slice(&o.vertices);
         for h in bounds {
-            clip_polygon(&mut polygon, h, &mut scratch);
+            h.clip(&mut polygon, &mut scratch);
             if polygon.len() < 3 {
                 break;
             }
@@ -544,28 +546,6 @@ fn clip_to_bounds<'a>(occluders: &'a [Occluder], bounds: &[HalfSpace]) -> Cow<'a
         }
     }
     Cow::Owned(kept)
-}
-
-/// Cuts a convex polygon to its part inside the half-space
-/// (Sutherland–Hodgman), built in `scratch` and swapped in; a polygon
-/// wholly inside is left as it is.
-fn clip_polygon(polygon: &mut Vec<DVec3>, h: &HalfSpace, scratch: &mut Vec<DVec3>) {
-    if polygon.iter().all(|&x| h.distance(x) >= 0.0) {
-        return;
-    }
-    scratch.clear();
-    let n = polygon.len();
-    for i in 0..n {
-        let (a, b) = (polygon[i], polygon[(i + 1) % n]);
-        let (da, db) = (h.distance(a), h.distance(b));
-        if da >= 0.0 {
-            scratch.push(a);
-        }
-        if (da >= 0.0) != (db >= 0.0) {
-            scratch.push(a + (b - a) * (da / (da - db)));
-        }
-    }
-    std::mem::swap(polygon, scratch);
 }
 
 /// Entry distance into a convex polyhedron (the intersection of its faces'
@@ -688,7 +668,7 @@ fn hiding<'a>(
     let height = region.signed_distance(p);
     let limit = SLIVER * region.area();
     // Two buffers for the clipped polygons, reused for every occluder.
-    let (mut polygon, mut scratch) = (Vec::with_capacity(8), Vec::with_capacity(8));
+    let (mut polygon, mut scratch) = (Polygon3::new(), Polygon3::new());
     let project = |x: DVec3| p + (x - p) * (height / (p - x).dot(n));
     let keep: Vec<bool> = occluders
         .iter()
@@ -702,7 +682,7 @@ fn hiding<'a>(
                     polygon.clear();
                     polygon.extend_from_slice(&o.vertices);
                     for h in &pyramid {
-                        clip_polygon(&mut polygon, h, &mut scratch);
+                        h.clip(&mut polygon, &mut scratch);
                         if polygon.len() < 3 {
                             return false;
                         }
