@@ -17,6 +17,7 @@
 //! of querying the BVH; every pixel is still what [`Renderer::pixel`]
 //! gives. Coplanar polygon lights share one shadow projection per point.
 
+use std::rc::Rc;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 use arealight::{
@@ -254,6 +255,12 @@ pub struct Renderer<'s> {
 /// conservative candidate query per light group (exact shadows).
 const TILE: u32 = 8;
 
+/// Side, in pixels, of the quarters of a tile that each find their own
+/// interior triangles in the tile's list (measured: interior for a quarter
+/// leaves each point fewer triangles to project, for less than what a
+/// query per 4 × 4 tile costs).
+const QUARTER: u32 = TILE / 2;
+
 /// A tile whose shared volume meets more triangles than this does not
 /// first check whether its points are fully lit (with so many, some point
 /// is almost surely shadowed): each filters the list with its own pyramid.
@@ -265,26 +272,27 @@ enum TileGroup {
     /// Every triangle that can meet the shadow pyramid of any point of the
     /// tile: a point for which each is its own triangle or seen edge-on is
     /// fully lit, with no query of its own.
-    Few(Chunked),
+    Few(Rc<Chunked>),
     /// Too many to check first: every point filters `band` with its own
     /// pyramid (the list it would find on its own, less the triangles
-    /// interior for the whole tile, see [`arealight::interior_occluders`]),
-    /// then lists `rim`, the interior ones next to the band, for its band
-    /// triangles to cancel their shared edges against.
+    /// interior for the whole quarter of the tile it lies in, see
+    /// [`arealight::interior_occluders`]), then lists `rim`, the interior
+    /// ones next to the band, for its band triangles to cancel their shared
+    /// edges against.
     Many {
         /// The candidates each point filters and projects, tagged with
         /// their index in `set`.
         band: Chunked,
         /// The tile's candidates as a set of their own (their data
-        /// together in memory), in BVH order.
-        set: arealight::OccluderSet,
+        /// together in memory), in BVH order; shared by its quarters.
+        set: Rc<arealight::OccluderSet>,
         /// Interior candidates next to a band triangle, as indices in
         /// `set`.
         rim: Vec<u32>,
     },
 }
 
-/// The shared candidate queries of one tile, per light group.
+/// The shared candidate queries of one quarter of a tile, per light group.
 #[derive(Debug, Clone)]
 struct TileShadows {
     groups: Vec<TileGroup>,
@@ -601,8 +609,8 @@ impl<'s> Renderer<'s> {
             SmallVec::from_elem((Shading::default(), Reach::Unshadowed), lights.len());
         for (g, group) in self.light_groups.iter().enumerate() {
             let among = tile.map(|t| match &t.groups[g] {
-                TileGroup::Few(ids) => (ids, &[][..], casters.set()),
-                TileGroup::Many { band, rim, set } => (band, rim.as_slice(), set),
+                TileGroup::Few(ids) => (&**ids, &[][..], casters.set()),
+                TileGroup::Many { band, rim, set } => (band, rim.as_slice(), &**set),
             });
             let lit = tile.is_some_and(|t| match &t.groups[g] {
                 TileGroup::Few(ids) if ids.ids().is_empty() => true,
@@ -680,51 +688,80 @@ impl<'s> Renderer<'s> {
         })
     }
 
-    /// The shared candidate queries of a tile whose camera rays saw `seen`.
-    fn tile_shadows(&self, casters: &ShadowCasters, seen: &[Visible]) -> TileShadows {
-        let surface: Vec<ShadingPoint> = seen
+    /// The shared candidate queries of a tile whose camera rays saw `seen`,
+    /// the ray `i` in quarter `quarters[i]`: one per quarter.
+    fn tile_shadows(
+        &self,
+        casters: &ShadowCasters,
+        seen: &[Visible],
+        quarters: &[usize],
+    ) -> [TileShadows; 4] {
+        let surface: Vec<(usize, ShadingPoint)> = seen
             .iter()
-            .filter_map(|v| match v {
-                Visible::Surface(p) => self.shading_point(p),
+            .zip(quarters)
+            .filter_map(|(v, &quarter)| match v {
+                Visible::Surface(p) => self.shading_point(p).map(|s| (quarter, s)),
                 _ => None,
             })
             .collect();
-        let points: Vec<DVec3> = surface.iter().map(ShadingPoint::position).collect();
-        let groups = self
-            .light_groups
-            .iter()
-            .map(|group| {
-                let regions: SmallVec<[&Region; 8]> = group
-                    .iter()
-                    .map(|&l| self.scene.lights[l].polygon.region())
-                    .collect();
-                let Some(volume) = shared_shadow_volume(&regions, &points) else {
-                    return TileGroup::Few(Chunked::default());
-                };
-                let mut ids = Vec::new();
-                casters.volume_candidates(&volume, &mut ids);
-                // The tile's own flat surfaces hide nothing from any of its
-                // points (every point drops them as seen edge-on).
-                ids.retain(|&id| !casters.edge_on_from_all(id, &points));
-                match ids.len() <= TILE_LIST_LIMIT {
-                    true => TileGroup::Few(casters.chunked(ids)),
-                    false => {
-                        let Ok(set) = casters.set().subset(&ids) else {
-                            // The ids are the set's own: this cannot happen.
-                            return TileGroup::Few(casters.chunked(ids));
-                        };
-                        let (band, rim) = casters.split_interior(&regions, &surface, &ids, &set);
-                        let band_ids = band.iter().map(|&i| ids[i as usize]).collect();
-                        TileGroup::Many {
-                            band: casters.chunked_as(band_ids, band),
-                            set,
-                            rim,
+        let points: Vec<DVec3> = surface.iter().map(|(_, s)| s.position()).collect();
+        let in_quarter = |quarter: usize| -> Vec<ShadingPoint> {
+            surface
+                .iter()
+                .filter(|(q, _)| *q == quarter)
+                .map(|(_, s)| *s)
+                .collect()
+        };
+        let quarter_points: [Vec<ShadingPoint>; 4] = std::array::from_fn(in_quarter);
+        let mut groups: [Vec<TileGroup>; 4] = Default::default();
+        for group in &self.light_groups {
+            let regions: SmallVec<[&Region; 8]> = group
+                .iter()
+                .map(|&l| self.scene.lights[l].polygon.region())
+                .collect();
+            let few = |ids: Vec<u32>| TileGroup::Few(Rc::new(casters.chunked(ids)));
+            let shared = match shared_shadow_volume(&regions, &points) {
+                None => few(Vec::new()),
+                Some(volume) => {
+                    let mut ids = Vec::new();
+                    casters.volume_candidates(&volume, &mut ids);
+                    // The tile's own flat surfaces hide nothing from any of
+                    // its points (every point drops them as seen edge-on).
+                    ids.retain(|&id| !casters.edge_on_from_all(id, &points));
+                    let subset = match ids.len() <= TILE_LIST_LIMIT {
+                        true => None,
+                        // A set of the set's own ids cannot fail.
+                        false => casters.set().subset(&ids).ok(),
+                    };
+                    match subset {
+                        Some(set) => {
+                            // Each quarter finds the triangles interior for
+                            // its own points.
+                            let set = Rc::new(set);
+                            for (quarter, surface) in quarter_points.iter().enumerate() {
+                                let (band, rim) =
+                                    casters.split_interior(&regions, surface, &ids, &set);
+                                let band_ids = band.iter().map(|&i| ids[i as usize]).collect();
+                                groups[quarter].push(TileGroup::Many {
+                                    band: casters.chunked_as(band_ids, band),
+                                    set: Rc::clone(&set),
+                                    rim,
+                                });
+                            }
+                            continue;
                         }
+                        None => few(ids),
                     }
                 }
-            })
-            .collect();
-        TileShadows { groups }
+            };
+            let TileGroup::Few(list) = shared else {
+                unreachable!("only lists are shared by the quarters")
+            };
+            for quarter in &mut groups {
+                quarter.push(TileGroup::Few(Rc::clone(&list)));
+            }
+        }
+        groups.map(|groups| TileShadows { groups })
     }
 
     /// D and S of shape light `light` (an index into
@@ -969,7 +1006,10 @@ impl<'s> Renderer<'s> {
             ys.clone()
                 .flat_map(move |y| xs.clone().map(move |x| (x, y)))
         };
-        let mut seen = Vec::new();
+        let quarter = |x: u32, y: u32| {
+            usize::from(x - xs.start >= QUARTER) + 2 * usize::from(y - ys.start >= QUARTER)
+        };
+        let (mut seen, mut quarters) = (Vec::new(), Vec::new());
         for (x, y) in pixels() {
             let pattern = PixelPattern::new(x, y, spp);
             seen.extend(
@@ -977,14 +1017,16 @@ impl<'s> Renderer<'s> {
                     .offsets()
                     .map(|offset| self.trace(f64::from(x) + offset.x, f64::from(y) + offset.y)),
             );
+            quarters.resize(seen.len(), quarter(x, y));
         }
-        let tile = self.tile_shadows(casters, &seen);
+        let tile = self.tile_shadows(casters, &seen, &quarters);
         let mut samples = seen.iter().copied();
         let mut stats = RenderStats::default();
         let values = pixels()
             .map(|(x, y)| {
                 let count = PixelPattern::new(x, y, spp).len() as usize;
-                let value = self.pixel_from(samples.by_ref().take(count), Some(&tile));
+                let shared = Some(&tile[quarter(x, y)]);
+                let value = self.pixel_from(samples.by_ref().take(count), shared);
                 stats.add(&value.stats);
                 value.radiance
             })

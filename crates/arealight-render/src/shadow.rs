@@ -479,22 +479,34 @@ impl ShadowCasters {
                 interior[t] = outward * (b - a).cross(c - a).dot(probe - a) > 0.0;
             }
         }
-        let inner: std::collections::HashSet<u32> = (0..ids.len())
-            .filter(|&t| interior[t])
-            .map(|t| ids[t])
-            .collect();
         // The rim: interior triangles with a band neighbour (every
         // neighbour of an interior triangle is in the list).
-        let rim: Vec<u32> = (0..ids.len())
-            .filter(|&t| {
-                interior[t]
-                    && self.casters[ids[t] as usize]
-                        .neighbours
-                        .iter()
-                        .any(|n| n.is_some_and(|j| !inner.contains(&j)))
-            })
-            .map(|t| t as u32)
-            .collect();
+        let rim: Vec<u32> = LOCAL_INDEX.with(|local| {
+            let local = &mut *local.borrow_mut();
+            // Position in `ids` of each caster, NOT_LISTED for the others.
+            if local.len() < self.casters.len() {
+                local.resize(self.casters.len(), NOT_LISTED);
+            }
+            for (i, &id) in ids.iter().enumerate() {
+                local[id as usize] = i as u32;
+            }
+            let inner =
+                |j: u32| local[j as usize] != NOT_LISTED && interior[local[j as usize] as usize];
+            let rim = (0..ids.len())
+                .filter(|&t| {
+                    interior[t]
+                        && self.casters[ids[t] as usize]
+                            .neighbours
+                            .iter()
+                            .any(|n| n.is_some_and(|j| !inner(j)))
+                })
+                .map(|t| t as u32)
+                .collect();
+            for &id in ids {
+                local[id as usize] = NOT_LISTED;
+            }
+            rim
+        });
         let band = (0..ids.len())
             .filter(|&t| !interior[t])
             .map(|t| t as u32)

@@ -28,6 +28,11 @@ use crate::occluder_set::{with_marks, OccluderSet, NO_NEIGHBOUR};
 use crate::region::Region;
 use crate::visibility::{bounding_box, check_coplanar, convex_hull, orthonormal_basis, NEAR_APEX};
 
+/// A corner's verdict in [`interior_occluders`]: inside every point's
+/// pyramid, or not.
+const INSIDE: u8 = 1;
+const OUTSIDE: u8 = 2;
+
 /// Relative margin of the batch tests: a corner must be inside every
 /// point's pyramid, and a triangle's plane away from every point, by this
 /// fraction of the distances involved, so that rounding in the per-point
@@ -63,10 +68,28 @@ pub fn interior_occluders(
         return Ok(vec![false; candidates.len()]);
     };
     Ok(with_marks(set, |marks| {
+        // Each corner's verdict, found once for the triangles sharing it:
+        // 0 not yet tested, else INSIDE or OUTSIDE.
+        let mut corners = vec![0u8; set.vertex_count()];
         // Mark each candidate inside every pyramid and facing every point
         // one way: 1 facing them positively, 2 negatively.
         for &t in candidates {
-            if let Some(front) = batch.inside(set.vertices(t), set.normal(t)) {
+            let Some(front) = batch.facing(set.vertices(t), set.normal(t)) else {
+                continue;
+            };
+            let ids = set.corner_ids(t);
+            let inside = set.vertices(t).iter().zip(ids).all(|(&x, id)| {
+                let verdict = &mut corners[id as usize];
+                if *verdict == 0 {
+                    *verdict = if batch.corner_inside(x) {
+                        INSIDE
+                    } else {
+                        OUTSIDE
+                    };
+                }
+                *verdict == INSIDE
+            });
+            if inside {
                 marks.set(t, if front { 1 } else { 2 });
             }
         }
@@ -90,16 +113,23 @@ struct Batch {
     u: DVec3,
     v: DVec3,
     n: DVec3,
-    /// The lights' convex hull, counter-clockwise about n.
-    hull: Vec<DVec2>,
-    /// The hull's size, for the margin.
-    size: f64,
+    /// The lights' convex hull's edges, counter-clockwise about n.
+    edges: Vec<HullEdge>,
     /// The corners of the points' bounding box.
     corners: [DVec3; 8],
     /// Their heights above the lights' plane (all positive).
     heights: [f64; 8],
     /// The lowest of those heights.
     lowest: f64,
+}
+
+/// One edge of the lights' hull, with the margin a shadow must keep from
+/// it.
+struct HullEdge {
+    start: DVec2,
+    direction: DVec2,
+    /// [`INTERIOR_MARGIN`] × the hull's size × |direction|.
+    margin: f64,
 }
 
 impl Batch {
@@ -147,13 +177,24 @@ impl Batch {
         if lowest.is_nan() || lowest <= 0.0 || !corners.iter().all(|c| c.is_finite()) {
             return None;
         }
+        let size = (hi - lo).max_element();
+        let edges = (0..hull.len())
+            .map(|i| {
+                let (start, end) = (hull[i], hull[(i + 1) % hull.len()]);
+                let direction = end - start;
+                HullEdge {
+                    start,
+                    direction,
+                    margin: INTERIOR_MARGIN * size * direction.length(),
+                }
+            })
+            .collect();
         Some(Self {
             o,
             u,
             v,
             n,
-            hull,
-            size: (hi - lo).max_element(),
+            edges,
             corners,
             heights,
             lowest,
@@ -161,17 +202,20 @@ impl Batch {
     }
 
     /// Some(facing sign) when the triangle (of `normal` (b − a) × (c − a))
-    /// is inside every point's pyramid and faces every point the same way,
-    /// with the margin; else `None`.
-    fn inside(&self, vertices: &[DVec3; 3], normal: DVec3) -> Option<bool> {
+    /// faces every point the same way, with the margin; else `None`. It is
+    /// interior-shaped when, besides, [`Batch::corner_inside`] holds for
+    /// each of its corners.
+    fn facing(&self, vertices: &[DVec3; 3], normal: DVec3) -> Option<bool> {
         let a = vertices[0];
         // Facing: its sign at the box's corners, away from zero by the
         // margin of the farthest corner's distance.
+        // The farthest corner's distance (one root: it is monotone).
         let reach = self
             .corners
             .iter()
-            .map(|&x| (x - a).length())
-            .fold(0.0, f64::max);
+            .map(|&x| (x - a).length_squared())
+            .fold(0.0, f64::max)
+            .sqrt();
         let bound = INTERIOR_MARGIN * reach * normal.length();
         let facing = self.corners.map(|x| normal.dot(x - a));
         let front = match () {
@@ -179,10 +223,7 @@ impl Batch {
             _ if facing.iter().all(|&f| f < -bound) => false,
             _ => return None,
         };
-        vertices
-            .iter()
-            .all(|&x| self.corner_inside(x))
-            .then_some(front)
+        Some(front)
     }
 
     /// Whether corner `x` is inside every point's shadow pyramid.
@@ -195,16 +236,12 @@ impl Batch {
         }
         // The shadow of x from each box corner C on the plane:
         // C + (x − C)·d_C/(d_C − d_x), inside the hull with the margin.
-        let margin = INTERIOR_MARGIN * self.size;
         self.corners.iter().zip(self.heights).all(|(&corner, d)| {
             let shadow = corner + (x - corner) * (d / (d - h)) - self.o;
             let q = DVec2::new(shadow.dot(self.u), shadow.dot(self.v));
-            let m = self.hull.len();
-            (0..m).all(|i| {
-                let (p0, p1) = (self.hull[i], self.hull[(i + 1) % m]);
-                let edge = p1 - p0;
-                edge.perp_dot(q - p0) > margin * edge.length()
-            })
+            self.edges
+                .iter()
+                .all(|e| e.direction.perp_dot(q - e.start) > e.margin)
         })
     }
 }
