@@ -193,7 +193,13 @@ pub struct ShadowCasters {
     ray_start: f32,
     /// The closed parts of the meshes.
     solids: Vec<Solid>,
+    /// Each caster's solid by global id ([`NO_SOLID`] for none): the
+    /// per-candidate culling test reads this first, not the whole caster.
+    solid_of: Vec<u32>,
 }
+
+/// A caster that bounds no solid, in [`ShadowCasters::solid_of`].
+const NO_SOLID: u32 = u32::MAX;
 
 /// Ids per run of a [`Chunked`] list.
 const CHUNK: usize = 16;
@@ -298,6 +304,10 @@ impl ShadowCasters {
             (Some(bvh), primitives, ids)
         };
         let solids = find_solids(&mut casters);
+        let solid_of = casters
+            .iter()
+            .map(|c| c.solid.unwrap_or(NO_SOLID))
+            .collect();
         let occluders: Vec<Occluder> = casters
             .iter()
             .map(|c| Occluder {
@@ -310,6 +320,7 @@ impl ShadowCasters {
         Ok(Self {
             set,
             solids,
+            solid_of,
             by_id,
             casters,
             first,
@@ -440,10 +451,11 @@ impl ShadowCasters {
     /// Whether caster `id` is a back face of a solid that `apex` is outside
     /// of (see [`Solid`]).
     fn culled(&self, id: u32, apex: DVec3) -> bool {
-        let caster = &self.casters[id as usize];
-        let Some(solid) = caster.solid.map(|s| &self.solids[s as usize]) else {
-            return false;
+        let solid = match self.solid_of[id as usize] {
+            NO_SOLID => return false,
+            s => &self.solids[s as usize],
         };
+        let caster = &self.casters[id as usize];
         let inside_box = apex.cmpge(solid.lo).all() && apex.cmple(solid.hi).all();
         let [a, b, c] = caster.corners;
         !inside_box && solid.outward * (b - a).cross(c - a).dot(apex - a) < 0.0

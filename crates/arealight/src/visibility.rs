@@ -1621,14 +1621,10 @@ fn clamp_edges_with(
     // Per side (x = lo.x, x = hi.x, y = lo.y, y = hi.y): the pieces landing
     // on it, as (from, to) along the other coordinate.
     sides.iter_mut().for_each(Vec::clear);
-    // Which of the box's four lines a point is beyond (left, right,
-    // below, above), as bits.
-    let beyond = |q: DVec2| {
-        u8::from(q.x < lo.x)
-            | u8::from(q.x > hi.x) << 1
-            | u8::from(q.y < lo.y) << 2
-            | u8::from(q.y > hi.y) << 3
-    };
+    // Which of the box's four lines a point is beyond, as bits: left,
+    // below, right, above (the sides 0, 2, 1, 3 below).
+    let beyond = |q: DVec2| q.cmplt(lo).bitmask() | q.cmpgt(hi).bitmask() << 2;
+    const SIDE_OF_BIT: [usize; 4] = [0, 2, 1, 3];
     for e in edges {
         let (ca, cb) = (beyond(e.a), beyond(e.b));
         if ca | cb == 0 {
@@ -1638,7 +1634,7 @@ fn clamp_edges_with(
         // Both ends beyond one line: so is the whole edge, and its image
         // runs along that side from r(a) to r(b) (clamping is monotone).
         if ca & cb != 0 {
-            let side = (ca & cb).trailing_zeros() as usize;
+            let side = SIDE_OF_BIT[(ca & cb).trailing_zeros() as usize];
             let along = if side < 2 { 1 } else { 0 };
             let (from, to) = (e.a.clamp(lo, hi)[along], e.b.clamp(lo, hi)[along]);
             if from != to {
