@@ -712,7 +712,8 @@ impl<'s> Renderer<'s> {
                 .map(|(_, s)| *s)
                 .collect()
         };
-        let quarter_points: [Vec<ShadingPoint>; 4] = std::array::from_fn(in_quarter);
+        // Only a tile with a long list needs its quarters' points.
+        let mut quarter_points: Option<[Vec<ShadingPoint>; 4]> = None;
         let mut groups: [Vec<TileGroup>; 4] = Default::default();
         for group in &self.light_groups {
             let regions: SmallVec<[&Region; 8]> = group
@@ -738,6 +739,8 @@ impl<'s> Renderer<'s> {
                             // Each quarter finds the triangles interior for
                             // its own points.
                             let set = Rc::new(set);
+                            let quarter_points = quarter_points
+                                .get_or_insert_with(|| std::array::from_fn(in_quarter));
                             for (quarter, surface) in quarter_points.iter().enumerate() {
                                 let (band, rim) =
                                     casters.split_interior(&regions, surface, &ids, &set);
