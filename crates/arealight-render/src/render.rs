@@ -256,9 +256,11 @@ pub struct Renderer<'s> {
 const TILE: u32 = 8;
 
 /// Side, in pixels, of the quarters of a tile that each find their own
-/// interior triangles in the tile's list (measured: interior for a quarter
-/// leaves each point fewer triangles to project, for less than what a
-/// query per 4 × 4 tile costs).
+/// interior triangles in the tile's list: interior for a quarter leaves
+/// each point fewer triangles to project, for less than a query per 4 × 4
+/// tile costs. Measured (cachegrind, shadowed Fig. 9 at 512 × 384, one
+/// thread): 17.38 G instructions, against 18.08 G with one interior test
+/// per 8 × 8 tile and 17.72 G with 4 × 4 tiles, a query and a test each.
 const QUARTER: u32 = TILE / 2;
 
 /// A tile whose shared volume meets more triangles than this does not
@@ -636,8 +638,8 @@ impl<'s> Renderer<'s> {
     /// What `point` sees of each light of the coplanar `group`; `None`
     /// when no occluder meets the group's shadow pyramid. `among`: the
     /// candidates of the point's tile for the group, filtered instead of
-    /// a BVH query when known, and the tile's interior rim (see
-    /// [`TileGroup::Many`]).
+    /// a BVH query when known, and the interior rim of the point's quarter
+    /// of the tile (see [`TileGroup::Many`]).
     fn group_visibility(
         &self,
         casters: &ShadowCasters,
