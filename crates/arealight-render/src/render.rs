@@ -300,6 +300,16 @@ struct TileShadows {
     groups: Vec<TileGroup>,
 }
 
+/// What a tile already knows for one of its camera samples.
+#[derive(Debug, Clone, Copy)]
+struct TileSample<'t> {
+    /// The shared queries of the sample's quarter of the tile.
+    shadows: &'t TileShadows,
+    /// The sample's shading point, made for the shared queries (`None`:
+    /// not made, or the point cannot be shaded).
+    point: Option<ShadingPoint>,
+}
+
 /// How one light reached one point, for the counts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Reach {
@@ -470,16 +480,17 @@ impl<'s> Renderer<'s> {
     }
 
     /// [`Renderer::shade`], counting the exact-shadow cases in `stats`;
-    /// `tile`, the shared queries of the point's tile, when known.
+    /// `tile`, what the point's tile knows of it, when known.
     fn shade_counted(
         &self,
         point: &SurfacePoint,
         stats: &mut RenderStats,
-        tile: Option<&TileShadows>,
+        tile: Option<TileSample<'_>>,
     ) -> Radiance {
         let material = &self.scene.materials[point.material];
         let kernel = self.material_kernel[point.material].map(|k| &self.kernels[k]);
-        let Some(shading_point) = self.shading_point(point) else {
+        let made = tile.and_then(|t| t.point);
+        let Some(shading_point) = made.or_else(|| self.shading_point(point)) else {
             log::debug!("unshadeable point {:?}", point.position);
             return Radiance::default();
         };
@@ -488,7 +499,8 @@ impl<'s> Renderer<'s> {
             .as_ref()
             .map(|c| c.id(point.mesh, point.triangle));
         let mut radiance = Radiance::default();
-        let shadings = self.polygon_shadings(kernel, material, &shading_point, receiver, tile);
+        let shared = tile.map(|t| t.shadows);
+        let shadings = self.polygon_shadings(kernel, material, &shading_point, receiver, shared);
         for (light, (s, reach)) in self.scene.lights.iter().zip(shadings) {
             match reach {
                 Reach::Unshadowed => {}
@@ -535,7 +547,7 @@ impl<'s> Renderer<'s> {
         &self,
         seen: Visible,
         stats: &mut RenderStats,
-        tile: Option<&TileShadows>,
+        tile: Option<TileSample<'_>>,
     ) -> Radiance {
         stats.rays += 1;
         match seen {
@@ -690,21 +702,20 @@ impl<'s> Renderer<'s> {
         })
     }
 
-    /// The shared candidate queries of a tile whose camera rays saw `seen`,
-    /// the ray `i` in quarter `quarters[i]`: one per quarter.
+    /// The shared candidate queries of a tile whose camera rays found the
+    /// shading points `made` (`None` where a ray saw no surface, or one
+    /// that cannot be shaded), the ray `i` in quarter `quarters[i]`: one
+    /// per quarter.
     fn tile_shadows(
         &self,
         casters: &ShadowCasters,
-        seen: &[Visible],
+        made: &[Option<ShadingPoint>],
         quarters: &[usize],
     ) -> [TileShadows; 4] {
-        let surface: Vec<(usize, ShadingPoint)> = seen
+        let surface: Vec<(usize, ShadingPoint)> = made
             .iter()
             .zip(quarters)
-            .filter_map(|(v, &quarter)| match v {
-                Visible::Surface(p) => self.shading_point(p).map(|s| (quarter, s)),
-                _ => None,
-            })
+            .filter_map(|(point, &quarter)| point.map(|s| (quarter, s)))
             .collect();
         let points: Vec<DVec3> = surface.iter().map(|(_, s)| s.position()).collect();
         let in_quarter = |quarter: usize| -> Vec<ShadingPoint> {
@@ -843,21 +854,20 @@ impl<'s> Renderer<'s> {
         let seen = pattern
             .offsets()
             .map(|offset| self.trace(f64::from(x) + offset.x, f64::from(y) + offset.y));
-        self.pixel_from(seen, None)
+        self.pixel_from(seen.map(|v| (v, None)))
     }
 
     /// The mean radiance over what a pixel's camera rays saw (in its
-    /// pattern's order), and the work done; `tile`, the shared queries of
-    /// the pixel's tile, when known.
-    fn pixel_from(
+    /// pattern's order), each with what its tile knows of it when known,
+    /// and the work done.
+    fn pixel_from<'t>(
         &self,
-        seen: impl Iterator<Item = Visible>,
-        tile: Option<&TileShadows>,
+        seen: impl Iterator<Item = (Visible, Option<TileSample<'t>>)>,
     ) -> PixelValue {
         let mut sum = Radiance::default();
         let mut stats = RenderStats::default();
         let mut count = 0u32;
-        for visible in seen {
+        for (visible, tile) in seen {
             let sample = self.shade_visible(visible, &mut stats, tile);
             sum.diffuse += sample.diffuse;
             sum.specular += sample.specular;
@@ -1024,18 +1034,31 @@ impl<'s> Renderer<'s> {
             );
             quarters.resize(seen.len(), quarter(x, y));
         }
-        let tile = self.tile_shadows(casters, &seen, &quarters);
-        let mut samples = seen.iter().copied();
-        let mut stats = RenderStats::default();
-        let values = pixels()
-            .map(|(x, y)| {
-                let count = PixelPattern::new(x, y, spp).len() as usize;
-                let shared = Some(&tile[quarter(x, y)]);
-                let value = self.pixel_from(samples.by_ref().take(count), shared);
-                stats.add(&value.stats);
-                value.radiance
+        // Each surface's shading point, made once for the shared queries
+        // and the shading.
+        let made: Vec<Option<ShadingPoint>> = seen
+            .iter()
+            .map(|v| match v {
+                Visible::Surface(p) => self.shading_point(p),
+                _ => None,
             })
             .collect();
+        let tile = self.tile_shadows(casters, &made, &quarters);
+        let mut samples = seen.iter().copied().zip(made.iter().copied());
+        let mut stats = RenderStats::default();
+        let values =
+            pixels()
+                .map(|(x, y)| {
+                    let count = PixelPattern::new(x, y, spp).len() as usize;
+                    let shadows = &tile[quarter(x, y)];
+                    let value =
+                        self.pixel_from(samples.by_ref().take(count).map(|(visible, point)| {
+                            (visible, Some(TileSample { shadows, point }))
+                        }));
+                    stats.add(&value.stats);
+                    value.radiance
+                })
+                .collect();
         (values, stats)
     }
 

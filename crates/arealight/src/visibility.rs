@@ -507,10 +507,11 @@ pub fn shared_shadow_volume(lights: &[&Region], points: &[DVec3]) -> Option<Vec<
         // cot = x / y, bounds the others.
         let outward = e.cross(n);
         let cot = |p: DVec3| (p - a).dot(outward) / height(p);
-        let apex = front
+        // Each point's cot once (the last of equal ones, as `max_by`).
+        let (_, apex) = front
             .iter()
-            .copied()
-            .max_by(|&p, &q| cot(p).total_cmp(&cot(q)))?;
+            .map(|&p| (cot(p), p))
+            .max_by(|a, b| a.0.total_cmp(&b.0))?;
         let mut m = e.cross(apex - a).normalize_or_zero();
         if m == DVec3::ZERO {
             continue;
