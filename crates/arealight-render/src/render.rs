@@ -733,51 +733,47 @@ impl<'s> Renderer<'s> {
                 .iter()
                 .map(|&l| self.scene.lights[l].polygon.region())
                 .collect();
-            let few = |ids: Vec<u32>| TileGroup::Few(Rc::new(casters.chunked(ids)));
-            let shared = match shared_shadow_volume(&regions, &points) {
-                None => few(Vec::new()),
-                Some(volume) => {
-                    let mut ids = Vec::new();
-                    casters.volume_candidates(&volume, &mut ids);
-                    // The tile's own flat surfaces hide nothing from any of
-                    // its points (every point drops them as seen edge-on).
-                    ids.retain(|&id| !casters.edge_on_from_all(id, &points));
-                    let subset = match ids.len() <= TILE_LIST_LIMIT {
-                        true => None,
-                        // A set of the set's own ids cannot fail.
-                        false => casters.set().subset(&ids).ok(),
-                    };
-                    match subset {
-                        Some(set) => {
-                            // Each quarter finds the triangles interior for
-                            // its own points.
-                            let set = Rc::new(set);
-                            let quarter_points = quarter_points
-                                .get_or_insert_with(|| std::array::from_fn(in_quarter));
-                            for (quarter, surface) in quarter_points.iter().enumerate() {
-                                let (band, rim) =
-                                    casters.split_interior(&regions, surface, &ids, &set);
-                                let band_ids = band.iter().map(|&i| ids[i as usize]).collect();
-                                groups[quarter].push(TileGroup::Many {
-                                    band: casters.chunked_as(band_ids, band),
-                                    set: Rc::clone(&set),
-                                    rim,
-                                });
-                            }
-                            continue;
-                        }
-                        None => few(ids),
-                    }
+            let ids = self.tile_list(casters, &regions, &points);
+            // A long list as a set of its own (a set of the set's own ids
+            // cannot fail), each quarter with its own interior triangles;
+            // a short one shared by the quarters as it is.
+            let subset = match ids.len() > TILE_LIST_LIMIT {
+                true => casters.set().subset(&ids).ok(),
+                false => None,
+            };
+            let Some(set) = subset.map(Rc::new) else {
+                let list = Rc::new(casters.chunked(ids));
+                for quarter in &mut groups {
+                    quarter.push(TileGroup::Few(Rc::clone(&list)));
                 }
+                continue;
             };
-            let TileGroup::Few(list) = shared else {
-                unreachable!("only lists are shared by the quarters")
-            };
-            for quarter in &mut groups {
-                quarter.push(TileGroup::Few(Rc::clone(&list)));
+            let quarter_points =
+                quarter_points.get_or_insert_with(|| std::array::from_fn(in_quarter));
+            for (quarter, surface) in quarter_points.iter().enumerate() {
+                let (band, rim) = casters.split_interior(&regions, surface, &ids, &set);
+                let band_ids = band.iter().map(|&i| ids[i as usize]).collect();
+                groups[quarter].push(TileGroup::Many {
+                    band: casters.chunked_as(band_ids, band),
+                    set: Rc::clone(&set),
+                    rim,
+                });
             }
         }
         groups.map(|groups| TileShadows { groups })
+    }
+
+    /// Every caster that may meet the shadow pyramid of any of `points`
+    /// for the coplanar `lights` (one conservative query), less those seen
+    /// edge-on from all of them: the tile's own flat surfaces, which every
+    /// point drops. Empty when no point is in front of the lights.
+    fn tile_list(&self, casters: &ShadowCasters, lights: &[&Region], points: &[DVec3]) -> Vec<u32> {
+        let mut ids = Vec::new();
+        if let Some(volume) = shared_shadow_volume(lights, points) {
+            casters.volume_candidates(&volume, &mut ids);
+            ids.retain(|&id| !casters.edge_on_from_all(id, points));
+        }
+        ids
     }
 
     /// D and S of shape light `light` (an index into
