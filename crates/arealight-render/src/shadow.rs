@@ -493,18 +493,10 @@ impl ShadowCasters {
         }
         // The rim: interior triangles with a band neighbour (every
         // neighbour of an interior triangle is in the list).
-        let rim: Vec<u32> = LOCAL_INDEX.with(|local| {
-            let local = &mut *local.borrow_mut();
-            // Position in `ids` of each caster, NOT_LISTED for the others.
-            if local.len() < self.casters.len() {
-                local.resize(self.casters.len(), NOT_LISTED);
-            }
-            for (i, &id) in ids.iter().enumerate() {
-                local[id as usize] = i as u32;
-            }
+        let rim: Vec<u32> = self.with_positions(ids, |local| {
             let inner =
                 |j: u32| local[j as usize] != NOT_LISTED && interior[local[j as usize] as usize];
-            let rim = (0..ids.len())
+            (0..ids.len())
                 .filter(|&t| {
                     interior[t]
                         && self.casters[ids[t] as usize]
@@ -513,11 +505,7 @@ impl ShadowCasters {
                             .any(|n| n.is_some_and(|j| !inner(j)))
                 })
                 .map(|t| t as u32)
-                .collect();
-            for &id in ids {
-                local[id as usize] = NOT_LISTED;
-            }
-            rim
+                .collect()
         });
         let band = (0..ids.len())
             .filter(|&t| !interior[t])
@@ -586,15 +574,7 @@ impl ShadowCasters {
     /// neighbours renumbered into the list.
     pub fn occluders(&self, ids: &[u32], out: &mut Vec<Occluder>) {
         out.clear();
-        LOCAL_INDEX.with(|local| {
-            let local = &mut *local.borrow_mut();
-            // Position in `ids` of each caster, NOT_LISTED for the others.
-            if local.len() < self.casters.len() {
-                local.resize(self.casters.len(), NOT_LISTED);
-            }
-            for (i, &id) in ids.iter().enumerate() {
-                local[id as usize] = i as u32;
-            }
+        self.with_positions(ids, |local| {
             out.extend(ids.iter().map(|&id| {
                 let caster = &self.casters[id as usize];
                 let renumber =
@@ -604,10 +584,27 @@ impl ShadowCasters {
                     neighbours: caster.neighbours.map(renumber),
                 }
             }));
+        });
+    }
+
+    /// Runs `f` with this thread's map from caster id to its position in
+    /// `ids` (distinct), [`NOT_LISTED`] for the casters not in it; the map
+    /// is all [`NOT_LISTED`] again afterwards.
+    fn with_positions<R>(&self, ids: &[u32], f: impl FnOnce(&[u32]) -> R) -> R {
+        LOCAL_INDEX.with(|local| {
+            let local = &mut *local.borrow_mut();
+            if local.len() < self.casters.len() {
+                local.resize(self.casters.len(), NOT_LISTED);
+            }
+            for (i, &id) in ids.iter().enumerate() {
+                local[id as usize] = i as u32;
+            }
+            let result = f(local);
             for &id in ids {
                 local[id as usize] = NOT_LISTED;
             }
-        });
+            result
+        })
     }
 
     /// Whether any caster other than `skip` blocks the segment from
