@@ -361,6 +361,26 @@ impl HalfSpace {
 /// each plane can add, on the stack.
 pub(crate) type Polygon3 = SmallVec<[DVec3; 8]>;
 
+/// `triangle` cut to its part inside every one of `half_spaces`, in
+/// `polygon` (`scratch` for the steps); `false`, with fewer than 3 corners
+/// left, when nothing with area is left.
+pub(crate) fn clip_to_all(
+    half_spaces: &[HalfSpace],
+    triangle: &[DVec3; 3],
+    polygon: &mut Polygon3,
+    scratch: &mut Polygon3,
+) -> bool {
+    polygon.clear();
+    polygon.extend_from_slice(triangle);
+    for h in half_spaces {
+        h.clip(polygon, scratch);
+        if polygon.len() < 3 {
+            return false;
+        }
+    }
+    true
+}
+
 /// The shadow pyramid of `point` and `light` (apex P, base the convex hull
 /// of the light's part above P's horizon) as the half-spaces whose
 /// intersection it is: what a candidate occluder must meet. Empty when P
@@ -1400,20 +1420,13 @@ impl Pyramid {
     /// The triangle clipped to every plane of the wider pyramid
     /// (Sutherland–Hodgman in 3D); `None` when nothing is left.
     fn clip(&self, frame: &PlaneFrame, triangle: &[DVec3; 3]) -> Option<Polygon3> {
-        let mut polygon = Polygon3::from_slice(triangle);
-        let mut scratch = Polygon3::new();
         let clip_planes = self.clip_planes.get_or_init(|| {
             let mut planes = side_planes(frame, &self.wide, self.centre);
             planes.extend(self.caps);
             planes
         });
-        for plane in clip_planes {
-            plane.clip(&mut polygon, &mut scratch);
-            if polygon.len() < 3 {
-                return None;
-            }
-        }
-        Some(polygon)
+        let (mut polygon, mut scratch) = (Polygon3::new(), Polygon3::new());
+        clip_to_all(clip_planes, triangle, &mut polygon, &mut scratch).then_some(polygon)
     }
 }
 

@@ -54,7 +54,7 @@ use crate::region::Region;
 use crate::shading::Shading;
 use crate::visibility::check_occluders;
 use crate::visibility::{
-    shadow_pyramid, visible_region, HalfSpace, Occluder, Polygon3, Visibility,
+    clip_to_all, shadow_pyramid, visible_region, HalfSpace, Occluder, Polygon3, Visibility,
 };
 
 /// One part of a shape light as a point sees it: a region on a plane
@@ -533,15 +533,10 @@ fn clip_to_bounds<'a>(occluders: &'a [Occluder], bounds: &[HalfSpace]) -> Cow<'a
         if index[t].is_some() {
             continue;
         }
-        polygon.clear();
-        polygon.extend_from_slice(&o.vertices);
-        for h in bounds {
-            h.clip(&mut polygon, &mut scratch);
-            if polygon.len() < 3 {
-                break;
-            }
+        if !clip_to_all(bounds, &o.vertices, &mut polygon, &mut scratch) {
+            continue;
         }
-        for i in 1..polygon.len().saturating_sub(1) {
+        for i in 1..polygon.len() - 1 {
             kept.push(Occluder::triangle([polygon[0], polygon[i], polygon[i + 1]]));
         }
     }
@@ -679,13 +674,8 @@ fn hiding<'a>(
             let area = match pyramid.iter().all(inside) {
                 true => 0.5 * newell_normal(&o.vertices.map(project)).dot(n).abs(),
                 false => {
-                    polygon.clear();
-                    polygon.extend_from_slice(&o.vertices);
-                    for h in &pyramid {
-                        h.clip(&mut polygon, &mut scratch);
-                        if polygon.len() < 3 {
-                            return false;
-                        }
+                    if !clip_to_all(&pyramid, &o.vertices, &mut polygon, &mut scratch) {
+                        return false;
                     }
                     polygon.iter_mut().for_each(|x| *x = project(*x));
                     0.5 * newell_normal(&polygon).dot(n).abs()
