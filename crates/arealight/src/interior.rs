@@ -28,11 +28,6 @@ use crate::occluder_set::{with_marks, OccluderSet, NO_NEIGHBOUR};
 use crate::region::Region;
 use crate::visibility::{bounding_box, check_coplanar, convex_hull, orthonormal_basis, NEAR_APEX};
 
-/// A corner's verdict in [`interior_occluders`]: inside every point's
-/// pyramid, or not.
-const INSIDE: u8 = 1;
-const OUTSIDE: u8 = 2;
-
 /// Relative margin of the batch tests: a corner must be inside every
 /// point's pyramid, and a triangle's plane away from every point, by this
 /// fraction of the distances involved, so that rounding in the per-point
@@ -68,9 +63,9 @@ pub fn interior_occluders(
         return Ok(vec![false; candidates.len()]);
     };
     Ok(with_marks(set, |marks| {
-        // Each corner's verdict, found once for the triangles sharing it:
-        // 0 not yet tested, else INSIDE or OUTSIDE.
-        let mut corners = vec![0u8; set.vertex_count()];
+        // Each corner's verdict (inside every point's pyramid), found once
+        // for the triangles sharing it.
+        let mut corners: Vec<Option<bool>> = vec![None; set.vertex_count()];
         // Mark each candidate inside every pyramid and facing every point
         // one way: 1 facing them positively, 2 negatively.
         for &t in candidates {
@@ -79,15 +74,7 @@ pub fn interior_occluders(
             };
             let ids = set.corner_ids(t);
             let inside = set.vertices(t).iter().zip(ids).all(|(&x, id)| {
-                let verdict = &mut corners[id as usize];
-                if *verdict == 0 {
-                    *verdict = if batch.corner_inside(x) {
-                        INSIDE
-                    } else {
-                        OUTSIDE
-                    };
-                }
-                *verdict == INSIDE
+                *corners[id as usize].get_or_insert_with(|| batch.corner_inside(x))
             });
             if inside {
                 marks.set(t, if front { 1 } else { 2 });
