@@ -138,27 +138,33 @@ pub fn run(plan: &Plan) -> anyhow::Result<ShadowReport> {
             "rays" => ShadowMode::Rays { samples, seed: 0 },
             _ => ShadowMode::Ratio { samples, seed: 0 },
         };
-        // (N, ratio to exact, error) of this family's rows. The target is
-        // floored, so an error reaches it exactly when the floored one
-        // does; interpolation needs the errors themselves.
-        let mut points: Vec<(u32, f64, f64)> = Vec::new();
-        let mut measure_row = |samples: u32| -> anyhow::Result<(f64, f64, f64)> {
+        // This family's rows: N, time over the exact time, error. The
+        // target is floored, so an error reaches it exactly when the
+        // floored one does; interpolation needs the errors themselves.
+        let mut points: Vec<Point> = Vec::new();
+        // Measures N, adds its row; the point and the row's median time.
+        let mut measure_row = |samples: u32| -> anyhow::Result<(Point, f64)> {
             let settings = RenderSettings {
                 shadows: mode(samples),
                 ..base
             };
             let measurement = measure(&scene, &settings, repeats, Some(&exact.renderer))?;
             let r = row(mode(samples), &measurement, 0)?;
-            let measured = (r.rel_rmse, r.ratio_to_exact, r.median_s);
+            let point = Point {
+                parameter: samples,
+                time_s: r.ratio_to_exact,
+                error: r.rel_rmse,
+            };
+            let median_s = r.median_s;
             rows.push(r);
-            points.push((samples, measured.1, measured.0));
-            Ok(measured)
+            points.push(point);
+            Ok((point, median_s))
         };
         // Bracket the error ×4 at a time.
         let mut samples = 4u32;
         let reached = loop {
-            let (error, _, time) = measure_row(samples)?;
-            if error <= target {
+            let (point, time) = measure_row(samples)?;
+            if point.error <= target {
                 break true;
             }
             // The next row has 4× the rays: stop when it would be too slow.
@@ -168,17 +174,14 @@ pub fn run(plan: &Plan) -> anyhow::Result<ShadowReport> {
             samples *= 4;
         };
         // Then halve the bracket: the row between the last that missed
-        // and the first that reached the error.
+        // and the first that reached the error, put before the latter.
         if reached && samples > 4 && !plan.quick {
             measure_row(samples / 2)?;
+            let last = rows.len() - 1;
+            rows.swap(last - 1, last);
         }
         equal_error.push(equal_error_of(family, &mode, points, target));
     }
-    // Rows by family, then N.
-    rows[1..].sort_by_key(|r| {
-        let (family, n) = r.shadows.split_once(':').unwrap_or((&r.shadows, "0"));
-        (family != "rays", n.parse::<u32>().unwrap_or(0))
-    });
     Ok(ShadowReport {
         width: plan.width,
         height: plan.height,
@@ -187,24 +190,16 @@ pub fn run(plan: &Plan) -> anyhow::Result<ShadowReport> {
     })
 }
 
-/// Where a family's rows, given as (N per light, time over the exact
-/// time, error over the peak) in any order, meet the floored `target`.
+/// Where a family's rows (N per light, time over the exact time, error
+/// over the peak), in any order, meet the floored `target`.
 fn equal_error_of(
     family: &str,
     mode: &impl Fn(u32) -> ShadowMode,
-    mut points: Vec<(u32, f64, f64)>,
+    mut points: Vec<Point>,
     target: f64,
 ) -> EqualError {
-    points.sort_by_key(|p| p.0);
-    let as_points: Vec<Point> = points
-        .iter()
-        .map(|&(parameter, time_s, error)| Point {
-            parameter,
-            time_s,
-            error,
-        })
-        .collect();
-    let cost = equal_cost(&as_points, target);
+    points.sort_by_key(|p| p.parameter);
+    let cost = equal_cost(&points, target);
     let speedup_of_exact = match cost {
         EqualCost::AtMost { first } => first.time_s,
         EqualCost::Between { time_s, .. } => time_s,
@@ -213,7 +208,7 @@ fn equal_error_of(
     };
     EqualError {
         family: family.into(),
-        reached_by: as_points
+        reached_by: points
             .iter()
             .find(|p| p.error <= target)
             .map(|p| mode(p.parameter).to_string()),
@@ -297,17 +292,28 @@ mod tests {
         ShadowMode::Rays { samples, seed: 0 }
     }
 
+    /// Rows as (N, time over exact, error over the peak).
+    fn points(rows: &[(u32, f64, f64)]) -> Vec<Point> {
+        rows.iter()
+            .map(|&(parameter, time_s, error)| Point {
+                parameter,
+                time_s,
+                error,
+            })
+            .collect()
+    }
+
     #[test]
     fn equal_error_interpolates_between_the_bracketing_rows() {
         // Rows out of order, as measured (the halfway row last); errors as
         // fractions of the peak, times as ratios to exact shadows.
-        let rows = vec![
+        let rows = points(&[
             (4, 0.34, 1.049e-2),
             (16, 0.82, 3.280e-3),
             (64, 2.71, 1.051e-3),
             (256, 10.85, 3.863e-4),
             (128, 5.26, 6.850e-4),
-        ];
+        ]);
         let e = equal_error_of("rays", &rays, rows, ERROR_FLOOR);
         assert_eq!(e.reached_by.as_deref(), Some("rays:128"));
         let EqualCost::Between {
@@ -334,7 +340,7 @@ mod tests {
 
     #[test]
     fn equal_error_bounds_when_the_first_or_no_row_reaches_it() {
-        let e = equal_error_of("rays", &rays, vec![(4, 0.5, 1e-4)], ERROR_FLOOR);
+        let e = equal_error_of("rays", &rays, points(&[(4, 0.5, 1e-4)]), ERROR_FLOOR);
         assert!(matches!(e.cost, EqualCost::AtMost { .. }));
         assert_eq!(
             (e.speedup_of_exact, e.reached_by.as_deref()),
@@ -343,7 +349,7 @@ mod tests {
         let e = equal_error_of(
             "rays",
             &rays,
-            vec![(4, 0.5, 1e-2), (16, 2.0, 5e-3)],
+            points(&[(4, 0.5, 1e-2), (16, 2.0, 5e-3)]),
             ERROR_FLOOR,
         );
         assert!(matches!(e.cost, EqualCost::NotReached { .. }));
