@@ -89,11 +89,20 @@ impl OccluderSet {
     /// the set.
     pub fn subset(&self, ids: &[u32]) -> Result<OccluderSet> {
         self.check_indices(ids, "subset occluder")?;
-        let mut local = vec![NO_NEIGHBOUR; self.len()];
+        Ok(with_renumbering(self, |numbers| {
+            self.subset_with(ids, numbers)
+        }))
+    }
+
+    /// [`OccluderSet::subset`] with `numbers` blank (all [`NO_NEIGHBOUR`])
+    /// for this set; they are left as they were found.
+    fn subset_with(&self, ids: &[u32], numbers: &mut Renumbering) -> OccluderSet {
+        let Renumbering { local, corner } = numbers;
+        // Each listed triangle's position, and each corner's new id in
+        // order of first use.
         for (i, &t) in ids.iter().enumerate() {
             local[t as usize] = i as u32;
         }
-        let mut corner = vec![NO_NEIGHBOUR; self.vertex_count];
         let mut vertex_count = 0;
         let corner_ids = ids
             .iter()
@@ -116,13 +125,20 @@ impl OccluderSet {
                 })
             })
             .collect();
-        Ok(OccluderSet {
+        // Blank again only what was written.
+        for &t in ids {
+            local[t as usize] = NO_NEIGHBOUR;
+            for v in self.corner_ids[t as usize] {
+                corner[v as usize] = NO_NEIGHBOUR;
+            }
+        }
+        OccluderSet {
             vertices: ids.iter().map(|&t| self.vertices[t as usize]).collect(),
             normals: ids.iter().map(|&t| self.normals[t as usize]).collect(),
             across,
             corner_ids,
             vertex_count: vertex_count as usize,
-        })
+        }
     }
 
     /// The number of triangles.
@@ -261,6 +277,41 @@ impl Marks {
 
 thread_local! {
     static MARKS: RefCell<Marks> = RefCell::new(Marks::default());
+    static RENUMBERING: RefCell<Renumbering> = RefCell::new(Renumbering::default());
+}
+
+/// Per-thread maps from a set's triangles and corners to their numbers in
+/// a subset, blank ([`NO_NEIGHBOUR`]) between uses: a subset of a few
+/// hundred triangles of a large scene then costs what it lists, not the
+/// scene's size.
+#[derive(Default)]
+struct Renumbering {
+    local: Vec<u32>,
+    corner: Vec<u32>,
+}
+
+/// Runs `f` with this thread's blank maps, long enough for `set` (fresh
+/// ones if this thread's are in use).
+fn with_renumbering<R>(set: &OccluderSet, f: impl FnOnce(&mut Renumbering) -> R) -> R {
+    let fit = |numbers: &mut Renumbering| {
+        if numbers.local.len() < set.len() {
+            numbers.local.resize(set.len(), NO_NEIGHBOUR);
+        }
+        if numbers.corner.len() < set.vertex_count {
+            numbers.corner.resize(set.vertex_count, NO_NEIGHBOUR);
+        }
+    };
+    RENUMBERING.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut numbers) => {
+            fit(&mut numbers);
+            f(&mut numbers)
+        }
+        Err(_) => {
+            let mut fresh = Renumbering::default();
+            fit(&mut fresh);
+            f(&mut fresh)
+        }
+    })
 }
 
 /// Runs `f` with this thread's marks, fresh for `set`.
@@ -295,8 +346,16 @@ mod tests {
         assert_eq!(sub.vertices(0), set.vertices(1));
         assert_eq!(sub.across(1, 1), 0);
         assert_eq!(sub.vertex_count(), 4);
+        // The same thread's maps again: nothing left of the last subset.
         let alone = set.subset(&[1]).unwrap();
         assert!((0..3).all(|k| alone.across(0, k) == NO_NEIGHBOUR));
+        assert_eq!(alone.vertex_count(), 3);
+        assert_eq!(alone.corner_ids(0), [0, 1, 2]);
+        RENUMBERING.with(|cell| {
+            let numbers = cell.borrow();
+            assert!(numbers.local.iter().all(|&i| i == NO_NEIGHBOUR));
+            assert!(numbers.corner.iter().all(|&i| i == NO_NEIGHBOUR));
+        });
     }
 
     #[test]
