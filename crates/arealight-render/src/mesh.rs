@@ -1,6 +1,6 @@
 //! Triangle meshes: positions, optional smooth normals, one material.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 use std::path::Path;
 
 use glam::{DAffine3, DMat3, DVec3};
@@ -34,10 +34,6 @@ pub struct Adjacency {
     /// `k + 1`) of triangle `t`, when exactly one other triangle has it.
     pub neighbours: Vec<[Option<u32>; 3]>,
 }
-
-/// For each undirected edge (welded ids), the triangles and edge slots
-/// that use it.
-type EdgeUses = HashMap<(u32, u32), SmallVec<[(u32, usize); 2]>>;
 
 /// A triangle mesh with one material.
 #[derive(Debug, Clone, PartialEq)]
@@ -137,31 +133,19 @@ impl Mesh {
             .fold(DVec3::NEG_INFINITY, DVec3::max);
         let tolerance = WELD_TOLERANCE * (hi - lo).length();
         let (ids, welded) = weld(&self.positions, tolerance);
-        let mut edges: EdgeUses = HashMap::new();
+        let mut corners = Vec::with_capacity(self.triangles.len());
         for (t, triangle) in self.triangles.iter().enumerate() {
             let corner = triangle.map(|i| ids[i as usize]);
-            for k in 0..3 {
-                let (a, b) = (corner[k], corner[(k + 1) % 3]);
-                if a == b {
-                    return Err(GeometryError::Unweldable {
-                        path: origin.to_path_buf(),
-                        index: t,
-                        tolerance,
-                    });
-                }
-                edges
-                    .entry((a.min(b), a.max(b)))
-                    .or_default()
-                    .push((t as u32, k));
+            if (0..3).any(|k| corner[k] == corner[(k + 1) % 3]) {
+                return Err(GeometryError::Unweldable {
+                    path: origin.to_path_buf(),
+                    index: t,
+                    tolerance,
+                });
             }
+            corners.push(corner);
         }
-        let mut neighbours = vec![[None; 3]; self.triangles.len()];
-        for sharing in edges.values() {
-            if let [(t0, k0), (t1, k1)] = sharing[..] {
-                neighbours[t0 as usize][k0] = Some(t1);
-                neighbours[t1 as usize][k1] = Some(t0);
-            }
-        }
+        let neighbours = arealight::link_shared_edges(&corners);
         Ok(Adjacency { welded, neighbours })
     }
 
@@ -197,7 +181,7 @@ fn weld(positions: &[DVec3], tolerance: f64) -> (Vec<u32>, Vec<DVec3>) {
             p.to_array().map(|c| c.to_bits() as i64)
         }
     };
-    let mut grid: HashMap<[i64; 3], SmallVec<[u32; 2]>> = HashMap::new();
+    let mut grid: FxHashMap<[i64; 3], SmallVec<[u32; 2]>> = FxHashMap::default();
     let mut ids = Vec::with_capacity(positions.len());
     let mut welded = Vec::with_capacity(positions.len());
     for (i, &p) in positions.iter().enumerate() {

@@ -119,10 +119,10 @@ pub use shape::{
 };
 pub use triangulate::Triangle;
 pub use visibility::{
-    coplanar_groups, diffuse_visibility, seen_edge_on, shadow_pyramid, shadow_pyramid_coplanar,
-    shared_shadow_volume, visible_region, visible_region_with_stats, visible_regions_coplanar,
-    weld_triangles, CoplanarPyramid, CoplanarReport, HalfSpace, Occluder, Visibility,
-    VisibilityReport, VisibilityStats, COPLANAR_TOLERANCE, COVER_TOLERANCE, NEAR_APEX,
+    coplanar_groups, diffuse_visibility, link_shared_edges, seen_edge_on, shadow_pyramid,
+    shadow_pyramid_coplanar, shared_shadow_volume, visible_region, visible_region_with_stats,
+    visible_regions_coplanar, weld_triangles, CoplanarPyramid, CoplanarReport, HalfSpace, Occluder,
+    Visibility, VisibilityReport, VisibilityStats, COPLANAR_TOLERANCE, COVER_TOLERANCE, NEAR_APEX,
     ON_LIGHT_PLANE, PLANE_THROUGH_APEX,
 };
 

@@ -11,9 +11,9 @@
 //! per query.
 
 use std::cell::RefCell;
-use std::collections::HashMap;
 
 use glam::{DVec2, DVec3};
+use rustc_hash::FxHashMap;
 
 use crate::error::{Error, Result};
 use crate::visibility::{check_occluders, corner_key, Occluder};
@@ -41,7 +41,7 @@ impl OccluderSet {
     pub fn new(occluders: &[Occluder]) -> Result<Self> {
         let mut set = Self::unshared(occluders)?;
         // One id per distinct corner (−0 = +0).
-        let mut ids: HashMap<[u64; 3], u32> = HashMap::new();
+        let mut ids: FxHashMap<[u64; 3], u32> = FxHashMap::default();
         for (triangle, corner_ids) in set.vertices.iter().zip(&mut set.corner_ids) {
             for (&x, id) in triangle.iter().zip(corner_ids) {
                 let next = ids.len() as u32;

@@ -48,7 +48,6 @@
 //! block light (a renderer leaves out the lights and the receiver's own
 //! triangle).
 
-use std::collections::HashMap;
 use std::sync::OnceLock;
 
 use glam::{DVec2, DVec3};
@@ -59,6 +58,7 @@ use i_overlay::core::overlay::ShapeType;
 use i_overlay::core::overlay_rule::OverlayRule;
 use i_overlay::i_float::int::point::IntPoint;
 use i_overlay::segm::boolean::ShapeCountBoolean;
+use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
 
 use crate::error::{Error, Result};
@@ -138,7 +138,7 @@ impl Occluder {
 /// two triangles links them. Non-finite corners are an
 /// [`Error::NonFinite`] naming the triangle's corner (index `3·t + k`).
 pub fn weld_triangles(triangles: &[[DVec3; 3]]) -> Result<Vec<Occluder>> {
-    let mut ids: HashMap<[u64; 3], u32> = HashMap::new();
+    let mut ids: FxHashMap<[u64; 3], u32> = FxHashMap::default();
     let mut corner_ids = Vec::with_capacity(triangles.len());
     for (t, triangle) in triangles.iter().enumerate() {
         let mut tri_ids = [0u32; 3];
@@ -155,7 +155,15 @@ pub fn weld_triangles(triangles: &[[DVec3; 3]]) -> Result<Vec<Occluder>> {
         }
         corner_ids.push(tri_ids);
     }
-    Ok(link_neighbours(triangles, &corner_ids))
+    let neighbours = link_shared_edges(&corner_ids);
+    Ok(triangles
+        .iter()
+        .zip(neighbours)
+        .map(|(&vertices, neighbours)| Occluder {
+            vertices,
+            neighbours,
+        })
+        .collect())
 }
 
 /// The key under which corners weld: their bits, with −0 taken as +0.
@@ -163,35 +171,34 @@ pub(crate) fn corner_key(v: DVec3) -> [u64; 3] {
     (v + DVec3::ZERO).to_array().map(f64::to_bits)
 }
 
-/// For each undirected edge (welded ids), the triangles and edge slots
-/// that use it.
-type EdgeUses = HashMap<(u32, u32), SmallVec<[(u32, usize); 2]>>;
-
-/// Occluders from triangles with welded corner ids, linked across every
-/// edge that exactly two triangles share.
-fn link_neighbours(triangles: &[[DVec3; 3]], corner_ids: &[[u32; 3]]) -> Vec<Occluder> {
-    let mut edges: EdgeUses = HashMap::new();
+/// For triangles given by the ids of their (welded) corners, the neighbour
+/// across each edge `k` (corners `k` and `k + 1`): the other triangle when
+/// exactly two triangles use that edge, in either direction; `None` when
+/// one or more than two do, and across an edge whose ends share an id.
+pub fn link_shared_edges(corner_ids: &[[u32; 3]]) -> Vec<[Option<u32>; 3]> {
+    // Every use of an edge, keyed by its two ids (the lower first) and
+    // sorted so that the uses of one edge lie together.
+    let mut uses: Vec<(u64, u32, u8)> = Vec::with_capacity(3 * corner_ids.len());
     for (t, ids) in corner_ids.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (ids[k], ids[(k + 1) % 3]);
             if a != b {
-                edges
-                    .entry((a.min(b), a.max(b)))
-                    .or_default()
-                    .push((t as u32, k));
+                let key = (u64::from(a.min(b)) << 32) | u64::from(a.max(b));
+                uses.push((key, t as u32, k as u8));
             }
         }
     }
-    let mut occluders: Vec<Occluder> = triangles.iter().map(|&v| Occluder::triangle(v)).collect();
-    for sharing in edges.values() {
-        if let [(t0, k0), (t1, k1)] = sharing[..] {
+    uses.sort_unstable_by_key(|&(key, _, _)| key);
+    let mut neighbours = vec![[None; 3]; corner_ids.len()];
+    for edge in uses.chunk_by(|x, y| x.0 == y.0) {
+        if let [(_, t0, k0), (_, t1, k1)] = *edge {
             if t0 != t1 {
-                occluders[t0 as usize].neighbours[k0] = Some(t1);
-                occluders[t1 as usize].neighbours[k1] = Some(t0);
+                neighbours[t0 as usize][k0 as usize] = Some(t1);
+                neighbours[t1 as usize][k1 as usize] = Some(t0);
             }
         }
     }
-    occluders
+    neighbours
 }
 
 /// How much of a light a point sees.
@@ -1889,6 +1896,43 @@ mod tests {
             let (u, v) = orthonormal_basis(n);
             assert!((u.cross(v) - n).length() < 1e-15);
             assert!(u.dot(n).abs() < 1e-15 && (u.length() - 1.0).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn edges_shared_by_exactly_two_triangles_link_them() {
+        // Corner ids of small random meshes, with repeats, degenerate
+        // triangles and edges used once, twice or three times, against a
+        // count over every pair of edge slots.
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = |m: u64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % m) as u32
+        };
+        for _ in 0..200 {
+            let n = 1 + next(12) as usize;
+            let ids: Vec<[u32; 3]> = (0..n).map(|_| [next(6), next(6), next(6)]).collect();
+            let edge = |t: usize, k: usize| {
+                let (a, b) = (ids[t][k], ids[t][(k + 1) % 3]);
+                (a.min(b), a.max(b))
+            };
+            let linked = link_shared_edges(&ids);
+            for (t, links) in linked.iter().enumerate() {
+                for (k, &link) in links.iter().enumerate() {
+                    let e = edge(t, k);
+                    let others: Vec<(usize, usize)> = (0..n)
+                        .flat_map(|u| (0..3).map(move |j| (u, j)))
+                        .filter(|&(u, j)| (u, j) != (t, k) && edge(u, j) == e)
+                        .collect();
+                    let expected = match others[..] {
+                        [(u, _)] if e.0 != e.1 && u != t => Some(u as u32),
+                        _ => None,
+                    };
+                    assert_eq!(link, expected, "{ids:?}, triangle {t}, edge {k}");
+                }
+            }
         }
     }
 
