@@ -375,16 +375,24 @@ impl<'s> Renderer<'s> {
             };
             material_kernel.push(Some(index));
         }
+        // The camera rays' BVH and the shadow casters (welding, adjacency,
+        // their own BVH) are independent: built side by side unless the
+        // settings ask for one thread.
+        let casters = || match settings.shadows.casts() {
+            true => ShadowCasters::build(scene).map(Some),
+            false => Ok(None),
+        };
+        let (accel, casters) = match settings.threads {
+            1 => (Accel::build(scene), casters()),
+            _ => rayon::join(|| Accel::build(scene), casters),
+        };
         Ok(Self {
             scene,
             settings: *settings,
-            accel: Accel::build(scene),
+            accel,
             kernels,
             material_kernel,
-            casters: match settings.shadows.casts() {
-                true => Some(ShadowCasters::build(scene)?),
-                false => None,
-            },
+            casters: casters?,
             light_groups: coplanar_groups(
                 &scene
                     .lights
