@@ -26,7 +26,9 @@ use crate::error::Result;
 use crate::frame::ShadingPoint;
 use crate::occluder_set::{with_marks, OccluderSet, NO_NEIGHBOUR};
 use crate::region::Region;
-use crate::visibility::{bounding_box, check_coplanar, convex_hull, orthonormal_basis, NEAR_APEX};
+use crate::visibility::{
+    bounding_box, check_coplanar, convex_hull, orthonormal_basis, FACING_ROUNDING, NEAR_APEX,
+};
 
 /// Relative margin of the batch tests: a corner must be inside every
 /// point's pyramid, and a triangle's plane away from every point, by this
@@ -69,7 +71,7 @@ pub fn interior_occluders(
         // Mark each candidate inside every pyramid and facing every point
         // one way: 1 facing them positively, 2 negatively.
         for &t in candidates {
-            let Some(front) = batch.facing(set.vertices(t), set.normal(t)) else {
+            let Some(front) = batch.facing(set.vertices(t), set.normal(t), set.spread2(t)) else {
                 continue;
             };
             let ids = set.corner_ids(t);
@@ -192,10 +194,11 @@ impl Batch {
     /// faces every point the same way, with the margin; else `None`. It is
     /// interior-shaped when, besides, [`Batch::corner_inside`] holds for
     /// each of its corners.
-    fn facing(&self, vertices: &[DVec3; 3], normal: DVec3) -> Option<bool> {
+    fn facing(&self, vertices: &[DVec3; 3], normal: DVec3, spread2: f64) -> Option<bool> {
         let a = vertices[0];
         // Facing: its sign at the box's corners, away from zero by the
-        // margin of the farthest corner's distance.
+        // margin of the farthest corner's distance, plus the rounding of
+        // n_t itself (FACING_ROUNDING · |b − a|·|c − a| per unit distance).
         // The farthest corner's distance (one root: it is monotone).
         let reach = self
             .corners
@@ -203,7 +206,7 @@ impl Batch {
             .map(|&x| (x - a).length_squared())
             .fold(0.0, f64::max)
             .sqrt();
-        let bound = INTERIOR_MARGIN * reach * normal.length();
+        let bound = (INTERIOR_MARGIN * normal.length() + FACING_ROUNDING * spread2.sqrt()) * reach;
         let facing = self.corners.map(|x| normal.dot(x - a));
         let front = match () {
             _ if facing.iter().all(|&f| f > bound) => true,

@@ -119,11 +119,12 @@ pub use shape::{
 };
 pub use triangulate::Triangle;
 pub use visibility::{
-    coplanar_groups, diffuse_visibility, link_shared_edges, seen_edge_on, shadow_pyramid,
-    shadow_pyramid_coplanar, shared_shadow_volume, visible_region, visible_region_with_stats,
-    visible_regions_coplanar, weld_triangles, CoplanarPyramid, CoplanarReport, HalfSpace, Occluder,
-    Visibility, VisibilityReport, VisibilityStats, COPLANAR_TOLERANCE, COVER_TOLERANCE, NEAR_APEX,
-    ON_LIGHT_PLANE, PLANE_THROUGH_APEX,
+    coplanar_groups, diffuse_visibility, facing_from, link_shared_edges, seen_edge_on,
+    shadow_pyramid, shadow_pyramid_coplanar, shared_shadow_volume, visible_region,
+    visible_region_with_stats, visible_regions_coplanar, weld_triangles, CoplanarPyramid,
+    CoplanarReport, HalfSpace, Occluder, Visibility, VisibilityReport, VisibilityStats,
+    COPLANAR_TOLERANCE, COVER_TOLERANCE, FACING_ROUNDING, NEAR_APEX, ON_LIGHT_PLANE,
+    PLANE_THROUGH_APEX,
 };
 
 pub use glam::DVec3;

@@ -28,6 +28,9 @@ pub(crate) const NO_NEIGHBOUR: u32 = u32::MAX;
 pub struct OccluderSet {
     vertices: Vec<[DVec3; 3]>,
     normals: Vec<DVec3>,
+    /// |b − a|²·|c − a|², for the rounding of n·(P − a)
+    /// ([`crate::visibility::FACING_ROUNDING`]).
+    spreads: Vec<f64>,
     across: Vec<[u32; 3]>,
     /// Per triangle, the ids of its corners: equal corners (bit for bit)
     /// share one, so that a query projects each once.
@@ -61,6 +64,10 @@ impl OccluderSet {
             .iter()
             .map(|&[a, b, c]| (b - a).cross(c - a))
             .collect();
+        let spreads = vertices
+            .iter()
+            .map(|&[a, b, c]| (b - a).length_squared() * (c - a).length_squared())
+            .collect();
         let across = occluders
             .iter()
             .map(|o| {
@@ -77,6 +84,7 @@ impl OccluderSet {
             vertex_count: 3 * occluders.len(),
             vertices,
             normals,
+            spreads,
             across,
             corner_ids,
         })
@@ -135,6 +143,7 @@ impl OccluderSet {
         OccluderSet {
             vertices: ids.iter().map(|&t| self.vertices[t as usize]).collect(),
             normals: ids.iter().map(|&t| self.normals[t as usize]).collect(),
+            spreads: ids.iter().map(|&t| self.spreads[t as usize]).collect(),
             across,
             corner_ids,
             vertex_count: vertex_count as usize,
@@ -170,6 +179,11 @@ impl OccluderSet {
     /// Triangle `t`'s normal (b − a) × (c − a), not normalised.
     pub(crate) fn normal(&self, t: u32) -> DVec3 {
         self.normals[t as usize]
+    }
+
+    /// Triangle `t`'s |b − a|²·|c − a|².
+    pub(crate) fn spread2(&self, t: u32) -> f64 {
+        self.spreads[t as usize]
     }
 
     /// The neighbour across edge `k` of triangle `t` running it the other

@@ -296,21 +296,94 @@ pub struct VisibilityStats {
 /// [`PLANE_THROUGH_APEX`] of its farthest corner's distance): seen from
 /// `p` it is a segment and hides nothing. True for non-finite input.
 pub fn seen_edge_on(triangle: &[DVec3; 3], p: DVec3) -> bool {
-    let [a, b, c] = *triangle;
-    let normal = (b - a).cross(c - a);
-    edge_on(normal, normal.dot(p - a), triangle, p)
+    let seen = SeenTriangle::new(triangle, p);
+    edge_on_within(seen.normal, seen.facing(triangle, p), seen.reach2)
 }
 
-/// [`seen_edge_on`] given the triangle's (unnormalised) `normal` and
-/// `facing = normal·(p − a)`: |facing| ≤ tolerance · reach · |normal|,
-/// compared squared (no roots).
-fn edge_on(normal: DVec3, facing: f64, triangle: &[DVec3; 3], p: DVec3) -> bool {
+/// Which side of the triangle's plane `p` lies on: n·(p − a) for the
+/// normal n = (b − a) × (c − a), positive when `p` sees the corners run
+/// counter-clockwise. Its sign is right whenever the f64 corners decide it
+/// (see [`FACING_ROUNDING`]); 0 when `p` lies in the plane to working
+/// precision.
+pub fn facing_from(triangle: &[DVec3; 3], p: DVec3) -> f64 {
+    SeenTriangle::new(triangle, p).facing(triangle, p)
+}
+
+/// Relative rounding of n·(P − a) computed from f64 corners, per unit of
+/// the lengths it multiplies: the cross product n = (b − a) × (c − a) is
+/// exact only to ~3ε·|b − a|·|c − a|, which for a sliver, or a triangle
+/// whose plane passes near P with two corners close together, is far more
+/// than ε·|n|; the triple product of the corners relative to P is exact to
+/// ~7ε·|a − P|·|b − P|·|c − P|. 16ε (ε = 2^-53) bounds both.
+pub const FACING_ROUNDING: f64 = 16.0 * f64::EPSILON / 2.0;
+
+/// A triangle's normal and its largest squared corner distance from P.
+struct SeenTriangle {
+    normal: DVec3,
+    /// |b − a|²·|c − a|².
+    spread2: f64,
+    reach2: f64,
+}
+
+impl SeenTriangle {
+    fn new(triangle: &[DVec3; 3], p: DVec3) -> Self {
+        let [a, b, c] = *triangle;
+        Self {
+            normal: (b - a).cross(c - a),
+            spread2: (b - a).length_squared() * (c - a).length_squared(),
+            reach2: (a - p)
+                .length_squared()
+                .max((b - p).length_squared())
+                .max((c - p).length_squared()),
+        }
+    }
+
+    fn facing(&self, triangle: &[DVec3; 3], p: DVec3) -> f64 {
+        facing_with(triangle, self.normal, self.spread2, self.reach2, p)
+    }
+}
+
+/// [`facing_from`] given the triangle's normal n = (b − a) × (c − a),
+/// `spread2` = |b − a|²·|c − a|² and `reach2`, the largest squared
+/// distance from P to a corner.
+#[inline]
+pub(crate) fn facing_with(
+    triangle: &[DVec3; 3],
+    normal: DVec3,
+    spread2: f64,
+    reach2: f64,
+    p: DVec3,
+) -> f64 {
+    let a = triangle[0];
+    let k2 = FACING_ROUNDING * FACING_ROUNDING;
+    // The common case: n·(P − a) beyond the normal's rounding.
+    let quick = normal.dot(p - a);
+    let bound = k2 * spread2 * reach2;
+    if bound.is_normal() && quick * quick > bound {
+        return quick;
+    }
+    facing_near(triangle, p)
+}
+
+/// [`facing_with`]'s fallback: the triple product (P − a)·((b − P) ×
+/// (c − P)), equal to n·(P − a) and exact when P is near the corners; 0
+/// within its rounding (P in the plane to working precision). At extreme
+/// scales, where the squared bound leaves the normal range, the product
+/// as computed.
+#[cold]
+fn facing_near(triangle: &[DVec3; 3], p: DVec3) -> f64 {
     let [a, b, c] = *triangle;
-    let reach2 = (a - p)
-        .length_squared()
-        .max((b - p).length_squared())
-        .max((c - p).length_squared());
-    edge_on_within(normal, facing, reach2)
+    let (u, v, w) = (a - p, b - p, c - p);
+    let triple = -u.dot(v.cross(w));
+    let bound = FACING_ROUNDING
+        * FACING_ROUNDING
+        * u.length_squared()
+        * v.length_squared()
+        * w.length_squared();
+    match bound.is_normal() && triple * triple <= bound {
+        true => 0.0,
+        false => triple,
+    }
 }
 
 /// [`edge_on`] given `reach2`, the largest squared distance from P to a
@@ -1272,7 +1345,6 @@ impl Pyramid {
             // By reference: a copy of the corners on the stack costs more
             // than the tests below (measured).
             let vertices = set.vertices(t);
-            let a = vertices[0];
             // Each corner's height, distance and shadow, found once per
             // point for all the triangles that share it.
             let ids = set.corner_ids(t);
@@ -1281,9 +1353,13 @@ impl Pyramid {
             });
             // Seen from P, the triangle runs counter-clockwise iff
             // n_t·(P − a) > 0; so does its projection about the light's n.
+            // Its sign decides how the shadow is turned, so it is taken
+            // robustly: near P a corner pair can leave n_t's rounding far
+            // above n_t·(P − a) for a triangle that still casts a large
+            // shadow (see facing_with).
             let normal = set.normal(t);
-            let facing = normal.dot(frame.p - a);
             let reach2 = seen[0].reach2.max(seen[1].reach2).max(seen[2].reach2);
+            let facing = facing_with(vertices, normal, set.spread2(t), reach2, frame.p);
             if edge_on_within(normal, facing, reach2) {
                 continue;
             }
@@ -1932,6 +2008,83 @@ mod tests {
                     };
                     assert_eq!(link, expected, "{ids:?}, triangle {t}, edge {k}");
                 }
+            }
+        }
+    }
+
+    /// The visible area of the square [−1, 1]² at z = 2 (emitting down)
+    /// from the origin past `triangles`, welded and as a soup.
+    fn near_apex_areas(triangles: &[[DVec3; 3]]) -> [f64; 2] {
+        let light = PolygonLight::new(vec![
+            DVec3::new(-1.0, -1.0, 2.0),
+            DVec3::new(-1.0, 1.0, 2.0),
+            DVec3::new(1.0, 1.0, 2.0),
+            DVec3::new(1.0, -1.0, 2.0),
+        ])
+        .unwrap();
+        let point = up_point(DVec3::ZERO);
+        let welded = weld_triangles(triangles).unwrap();
+        let soup: Vec<Occluder> = triangles.iter().map(|&t| Occluder::triangle(t)).collect();
+        [welded, soup].map(|o| match visible_region(&light, &point, &o).unwrap() {
+            Visibility::Unoccluded => 4.0,
+            v => area(&v),
+        })
+    }
+
+    /// Corners `near` of each triangle slid 10^5 times farther along their
+    /// rays from the origin: the same central projection, well conditioned.
+    fn slid(triangles: &[[DVec3; 3]], near: &[usize]) -> Vec<[DVec3; 3]> {
+        triangles
+            .iter()
+            .map(|t| std::array::from_fn(|k| if near.contains(&k) { t[k] * 1e5 } else { t[k] }))
+            .collect()
+    }
+
+    #[test]
+    fn a_triangle_whose_plane_passes_near_p_turns_its_shadow_the_right_way() {
+        // Found by an independent Monte Carlo check. Two corners 2e-9 from
+        // P: n_t = (b − a) × (c − a) of the reversed copy rounds to ~1e-16
+        // of its length, far above n_t·(P − a) ~ 1e-18, and gave both
+        // copies one sign; their shadows, turned opposite ways, cancelled.
+        let s = 2e-9;
+        let t = [DVec3::new(s, 0.0, s), DVec3::new(0.0, s, s), DVec3::new(0.3, 0.3, 1.0)];
+        let reversed = [t[2], t[1], t[0]];
+        // Its shadow: the triangle (2, 0), (0, 2), (0.6, 0.6) on the light,
+        // inside it up to the corner cut off by x = 1 and y = 1.
+        let [expected, _] = near_apex_areas(&slid(&[t], &[0, 1]));
+        assert!(expected < 4.0 - 0.1, "{expected}");
+        // Corners at the near plane's depth project to ~1e-7 of the
+        // light's size (NEAR_APEX); before the fix the pair gave 4.
+        for triangles in [vec![t], vec![t, reversed], vec![reversed]] {
+            for got in near_apex_areas(&triangles) {
+                assert!((got - expected).abs() < 1e-7, "{got} against {expected}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_mesh_fold_next_to_p_keeps_its_shadow() {
+        // Found by the same check: two welded triangles sharing corners
+        // 2.1e-9 above P; one of them alone lost its shadow as well.
+        let v = [
+            DVec3::new(1e-9, 1e-9, 2.1e-9),
+            DVec3::new(-2e-9, 1e-9, 2.1e-9),
+            DVec3::new(-0.3, -0.6, 0.6),
+            DVec3::new(0.4, 0.6, 0.4),
+        ];
+        let mesh = [[v[1], v[0], v[3]], [v[2], v[1], v[0]]];
+        let well_conditioned = |tris: &[[DVec3; 3]]| {
+            let near: Vec<[DVec3; 3]> = tris
+                .iter()
+                .map(|t| t.map(|x| if x.z < 1e-8 { x * 1e5 } else { x }))
+                .collect();
+            near_apex_areas(&near)[1]
+        };
+        for tris in [&mesh[..], &mesh[1..]] {
+            let expected = well_conditioned(tris);
+            assert!(expected < 4.0 - 0.1, "{expected}");
+            for got in near_apex_areas(tris) {
+                assert!((got - expected).abs() < 1e-7, "{got} against {expected}");
             }
         }
     }
