@@ -2,8 +2,10 @@
 
 D = (1/pi) * integral of max(0, N.u) over the light (Lambert's closed form,
 paper eq. 12) and S = ((n+1)/(2 pi)) * integral of max(0, E_r.u)^n over the
-light (normalised Phong around the mirror direction E_r = 2(N.E)N - E,
-paper eq. 9-11), both in [0, 1] for the analytic methods. A light is a
+part of the light above the point's horizon, N.u > 0 (normalised Phong around
+the mirror direction E_r = 2(N.E)N - E, paper eq. 9-11), both in [0, 1] for
+the analytic methods; u is the unit direction from the point toward the
+light and the integrals are over solid angle. A light is a
 planar polygon emitting from the face from which its vertices run
 counter-clockwise, or a region with holes on one plane (outer boundaries
 counter-clockwise, holes clockwise). Occluding triangles give exact
@@ -47,7 +49,7 @@ class Shading(NamedTuple):
     diffuse: npt.NDArray[np.float64]
     """D = (1/pi) * integral of max(0, N.u) over the light (Lambert)."""
     specular: npt.NDArray[np.float64]
-    """S = ((n+1)/(2 pi)) * integral of max(0, E_r.u)^n over the light (normalised Phong)."""
+    """S = ((n+1)/(2 pi)) * integral of max(0, E_r.u)^n over the light above the horizon, N.u > 0 (normalised Phong)."""
 
 class Kernel:
     """Exact, noise-free D and S for one Phong exponent and method.

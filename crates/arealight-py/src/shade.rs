@@ -342,7 +342,7 @@ fn shading_tuple(py: Python<'_>) -> PyResult<&Bound<'_, PyAny>> {
                 "D and S at every shading point: two float64 arrays of the broadcast shape.\n\n\
                  diffuse: D = (1/pi) * integral of max(0, N.u) over the light (Lambert).\n\
                  specular: S = ((n+1)/(2 pi)) * integral of max(0, E_r.u)^n over the light \
-                 (normalised Phong).",
+                 above the horizon, N.u > 0 (normalised Phong).",
             )?;
             Ok::<_, PyErr>(class.unbind())
         })
