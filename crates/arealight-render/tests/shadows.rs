@@ -162,6 +162,115 @@ fn tiled_exact_render_equals_shading_each_pixel_alone() {
     }
 }
 
+/// Scenes with a quad in the light's plane sharing an edge with the
+/// light, and a box that shadows the wall. Pixels seeing that quad lie in
+/// the light's plane up to rounding; in a tile they made the shared volume
+/// a sliver that missed the box. Found by a randomised comparison of
+/// tiled renders against pixels shaded alone.
+const LIGHT_PLANE_NEIGHBOURS: [&str; 2] = [
+    r#"[camera]
+position = [-0.5, 2.2, 3.8]
+look_at = [0.0, 0.8, -1.25]
+up = [0.0, 1.0, 0.0]
+vertical_fov = 60.0
+resolution = [28, 28]
+
+[materials.grey]
+diffuse = [0.5, 0.5, 0.5]
+
+[[objects]]
+type = "quad"
+material = "grey"
+origin = [-2.0, 0.0, -3.0]
+edge_u = [4.0, 0.0, 0.0]
+edge_v = [0.0, 3.0, 0.0]
+
+[[objects]]
+type = "quad"
+material = "grey"
+origin = [0.25, 1.25, -2.25]
+edge_u = [0.5, -0.5, 0.0]
+edge_v = [0.0, -0.5, 0.75]
+
+[[objects]]
+type = "box"
+material = "grey"
+min = [-1.25, 0.0, -3.0]
+max = [-0.75, 1.0, -2.5]
+
+[[lights]]
+type = "quad"
+radiance = [5.0, 5.0, 5.0]
+origin = [-0.25, 1.75, -2.25]
+edge_u = [0.5, -0.5, 0.0]
+edge_v = [0.0, -0.5, 0.75]
+"#,
+    r#"[camera]
+position = [-0.75, 1.6, 4.0]
+look_at = [0.0, 0.2, -1.75]
+up = [0.0, 1.0, 0.0]
+vertical_fov = 55.0
+resolution = [28, 33]
+
+[materials.grey]
+diffuse = [0.5, 0.5, 0.5]
+
+[[objects]]
+type = "quad"
+material = "grey"
+origin = [-2.0, 0.0, -3.0]
+edge_u = [4.0, 0.0, 0.0]
+edge_v = [0.0, 3.0, 0.0]
+
+[[objects]]
+type = "quad"
+material = "grey"
+origin = [0.75, 3.0, -1.5]
+edge_u = [0.5, 0.5, 0.0]
+edge_v = [0.0, -0.75, 0.5]
+
+[[objects]]
+type = "box"
+material = "grey"
+min = [0.05, 2.2, -1.7]
+max = [0.45, 2.6, -1.3]
+
+[[lights]]
+type = "quad"
+radiance = [5.0, 5.0, 5.0]
+origin = [0.25, 2.5, -1.5]
+edge_u = [0.5, 0.5, 0.0]
+edge_v = [0.0, -0.75, 0.5]
+"#,
+];
+
+#[test]
+fn tiles_agree_with_pixels_alone_next_to_a_quad_in_the_lights_plane() {
+    for (i, text) in LIGHT_PLANE_NEIGHBOURS.iter().enumerate() {
+        let scene = load(text).unwrap();
+        let settings = RenderSettings {
+            spp: 1,
+            shadows: ShadowMode::Exact,
+            ..RenderSettings::for_scene(&scene)
+        };
+        let renderer = Renderer::new(&scene, &settings).unwrap();
+        let image = renderer.render(&|_| {}).unwrap().image;
+        let mut shadowed = 0;
+        for y in 0..settings.height {
+            for x in 0..settings.width {
+                let alone = renderer.pixel(x, y);
+                let total = alone.radiance.total();
+                let want = [total.x as f32, total.y as f32, total.z as f32];
+                let got = image.radiance[image.index(x, y)];
+                assert_eq!(got, want, "scene {i}, pixel ({x}, {y})");
+                shadowed += u64::from(alone.stats.booleans + alone.stats.covered > 0);
+            }
+        }
+        // The box's shadow on the wall is there.
+        assert!(shadowed > 0, "scene {i}: no shadow");
+    }
+}
+
 #[test]
 fn culling_the_back_faces_of_closed_meshes_changes_no_shading() {
     // The renderer culls back faces of solids (the room's box) for points

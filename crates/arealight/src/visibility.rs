@@ -612,12 +612,15 @@ pub fn shared_shadow_volume(lights: &[&Region], points: &[DVec3]) -> Option<Vec<
             .iter()
             .map(|&p| (cot(p), p))
             .max_by(|a, b| a.0.total_cmp(&b.0))?;
-        let mut m = e.cross(apex - a).normalize_or_zero();
+        // The plane through the edge and the apex (x, y), its normal
+        // x·n − y·outward turned to the hull's side. Written out rather
+        // than as e × (apex − a) and a sign test: for an apex next to the
+        // lights' plane (y ~ 1e-16) that test reads rounding, and a wrong
+        // turn left a sliver of a volume that missed the tile's occluders.
+        let (x, y) = ((apex - a).dot(outward), height(apex));
+        let m = (x * n - y * outward).normalize_or_zero();
         if m == DVec3::ZERO {
             continue;
-        }
-        if m.dot(-outward) < 0.0 {
-            m = -m;
         }
         planes.push(HalfSpace {
             normal: m,
@@ -2047,7 +2050,11 @@ mod tests {
         // of its length, far above n_t·(P − a) ~ 1e-18, and gave both
         // copies one sign; their shadows, turned opposite ways, cancelled.
         let s = 2e-9;
-        let t = [DVec3::new(s, 0.0, s), DVec3::new(0.0, s, s), DVec3::new(0.3, 0.3, 1.0)];
+        let t = [
+            DVec3::new(s, 0.0, s),
+            DVec3::new(0.0, s, s),
+            DVec3::new(0.3, 0.3, 1.0),
+        ];
         let reversed = [t[2], t[1], t[0]];
         // Its shadow: the triangle (2, 0), (0, 2), (0.6, 0.6) on the light,
         // inside it up to the corner cut off by x = 1 and y = 1.
