@@ -351,7 +351,7 @@ impl ShadowCasters {
     ) {
         out.clear();
         self.query(planes, |id| {
-            if Some(id) != skip && !self.hides_nothing_from(id, apex) {
+            if Some(id) != skip && !self.hides_nothing_from(id, apex, skip) {
                 out.push(id);
             }
         });
@@ -379,7 +379,7 @@ impl ShadowCasters {
     ) {
         out.clear();
         let planes = self.padded(planes);
-        let keep = |id: u32| Some(id) != skip && !self.culled(id, apex);
+        let keep = |id: u32| Some(id) != skip && !self.culled(id, apex, skip);
         let runs = among.ids.chunks(CHUNK).zip(among.tags.chunks(CHUNK));
         for ((run, tags), &(lo, hi)) in runs.zip(&among.boxes) {
             let pairs = run.iter().copied().zip(tags.iter().copied());
@@ -439,22 +439,30 @@ impl ShadowCasters {
     /// pyramid lies in the volume that found `ids` has no candidate at all.
     pub fn hide_nothing(&self, ids: &[u32], apex: DVec3, skip: Option<u32>) -> bool {
         ids.iter()
-            .all(|&id| Some(id) == skip || self.hides_nothing_from(id, apex))
+            .all(|&id| Some(id) == skip || self.hides_nothing_from(id, apex, skip))
     }
 
     /// Whether caster `id` is seen edge-on from `apex`, or is a back face
     /// of a solid that `apex` is outside of (see [`Solid`]).
-    fn hides_nothing_from(&self, id: u32, apex: DVec3) -> bool {
-        seen_edge_on(&self.casters[id as usize].corners, apex) || self.culled(id, apex)
+    fn hides_nothing_from(&self, id: u32, apex: DVec3, receiver: Option<u32>) -> bool {
+        seen_edge_on(&self.casters[id as usize].corners, apex) || self.culled(id, apex, receiver)
     }
 
     /// Whether caster `id` is a back face of a solid that `apex` is outside
-    /// of (see [`Solid`]).
-    fn culled(&self, id: u32, apex: DVec3) -> bool {
-        let solid = match self.solid_of[id as usize] {
-            NO_SOLID => return false,
-            s => &self.solids[s as usize],
-        };
+    /// of (see [`Solid`]), on another solid than the `receiver`'s.
+    ///
+    /// A point on a solid's own surface is never outside it in this sense:
+    /// a segment from it into the solid enters through the receiver's own
+    /// triangle, which is skipped, so the back faces it then meets must
+    /// stay. With interpolated normals such segments reach the light (the
+    /// horizon is the shading normal's, not the face's), and the f32 hit
+    /// point can lie just outside the solid's box.
+    fn culled(&self, id: u32, apex: DVec3, receiver: Option<u32>) -> bool {
+        let index = self.solid_of[id as usize];
+        if index == NO_SOLID || receiver.is_some_and(|r| self.solid_of[r as usize] == index) {
+            return false;
+        }
+        let solid = &self.solids[index as usize];
         let caster = &self.casters[id as usize];
         let inside_box = apex.cmpge(solid.lo).all() && apex.cmple(solid.hi).all();
         !inside_box && solid.outward * facing_from(&caster.corners, apex) < 0.0

@@ -272,6 +272,96 @@ fn tiles_agree_with_pixels_alone_next_to_a_quad_in_the_lights_plane() {
 }
 
 #[test]
+fn a_smooth_closed_mesh_hides_what_lies_behind_its_own_faces() {
+    // A cube with corner normals (interpolated): near an edge the shading
+    // normal's horizon lets in light from behind the face's own plane,
+    // which the cube's far faces hide (the rays agree). Culling the back
+    // faces of the receiver's own solid let that light through: found by a
+    // randomised comparison against shadow rays.
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let mut obj = String::new();
+    for k in 0..8 {
+        let (x, y, z) = (k & 1, (k >> 1) & 1, (k >> 2) & 1);
+        obj += &format!(
+            "v {x} {y} {z}\nvn {} {} {}\n",
+            2 * x - 1,
+            2 * y - 1,
+            2 * z - 1
+        );
+    }
+    for face in [
+        "1 3 4 2", "5 6 8 7", "1 2 6 5", "3 7 8 4", "1 5 7 3", "2 4 8 6",
+    ] {
+        let corners: Vec<String> = face.split(' ').map(|i| format!("{i}//{i}")).collect();
+        obj += &format!("f {}\n", corners.join(" "));
+    }
+    std::fs::write(dir.join("smooth-cube.obj"), obj).unwrap();
+    let scene = Scene::from_toml_str(
+        r#"
+[camera]
+position = [0.0, 1.5, 3.0]
+look_at = [0.0, 0.5, -1.0]
+up = [0.0, 1.0, 0.0]
+vertical_fov = 50.0
+resolution = [32, 24]
+
+[materials.grey]
+diffuse = [0.5, 0.5, 0.5]
+specular = [1.0, 1.0, 1.0]
+kd = 0.5
+ks = 0.5
+exponent = 8.0
+
+[[objects]]
+type = "mesh"
+material = "grey"
+file = "smooth-cube.obj"
+smooth = true
+scale = 0.75
+translate = [-0.375, 0.0, -1.5]
+
+[[lights]]
+type = "quad"
+radiance = [5.0, 5.0, 5.0]
+origin = [-0.5, 2.0, -1.5]
+edge_u = [1.0, 0.0, 0.0]
+edge_v = [0.0, 0.0, 1.0]
+"#,
+        dir,
+        "smooth-cube.toml",
+    )
+    .unwrap();
+    let common::ShadowRenderers {
+        exact,
+        unshadowed,
+        batches,
+    } = common::ShadowRenderers::new(&scene);
+    let mut hidden = 0;
+    for y in 0..24 {
+        for x in 0..32 {
+            let Visible::Surface(point) = exact.trace(x as f64 + 0.5, y as f64 + 0.5) else {
+                continue;
+            };
+            let want = exact.light_factors(&point, 0).unwrap();
+            let free = unshadowed.light_factors(&point, 0).unwrap();
+            hidden += u32::from(want.diffuse < free.diffuse - 1e-9);
+            let estimates: Vec<_> = batches
+                .iter()
+                .map(|r| r.light_factors(&point, 0).unwrap())
+                .collect();
+            common::assert_within_five_standard_errors(
+                want,
+                &estimates,
+                1e-9,
+                &format!("pixel ({x}, {y}), P = {:?}", point.position),
+            );
+        }
+    }
+    // Some points do see the light partly through the cube's own body.
+    assert!(hidden > 0);
+}
+
+#[test]
 fn culling_the_back_faces_of_closed_meshes_changes_no_shading() {
     // The renderer culls back faces of solids (the room's box) for points
     // outside them; the library's shade_occluded gets every triangle of
