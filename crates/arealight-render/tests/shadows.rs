@@ -140,25 +140,47 @@ fn tiled_exact_render_equals_shading_each_pixel_alone() {
             shadows: ShadowMode::Exact,
             ..RenderSettings::for_scene(&scene)
         };
-        let renderer = Renderer::new(&scene, &settings).unwrap();
-        let rendering = renderer.render(&|_| {}).unwrap();
-        let image = &rendering.image;
-        let mut shadowed = 0;
-        for y in 0..height {
-            for x in 0..width {
-                let alone = renderer.pixel(x, y);
-                let total = alone.radiance.total();
-                let want = [total.x as f32, total.y as f32, total.z as f32];
-                assert_eq!(
-                    image.radiance[image.index(x, y)],
-                    want,
-                    "{name}: pixel ({x}, {y})"
-                );
-                shadowed += u64::from(alone.stats.booleans + alone.stats.covered > 0);
-            }
+        let tiled = assert_tiles_equal_pixels_alone(&scene, &settings, name);
+        assert!(
+            tiled.shadowed > 20,
+            "{name}: only {} shadowed pixels",
+            tiled.shadowed
+        );
+        assert!(tiled.booleans > 0, "{name}: no penumbra");
+    }
+}
+
+/// What [`assert_tiles_equal_pixels_alone`] counted.
+struct Tiled {
+    /// Pixels shaded alone that needed a boolean or were wholly hidden.
+    shadowed: u64,
+    /// Booleans of the tiled render.
+    booleans: u64,
+}
+
+/// Renders `scene` with `settings` (exact shadows) and asserts that every
+/// pixel of the tiled image equals, bit for bit, the pixel shaded alone.
+fn assert_tiles_equal_pixels_alone(scene: &Scene, settings: &RenderSettings, name: &str) -> Tiled {
+    let renderer = Renderer::new(scene, settings).unwrap();
+    let rendering = renderer.render(&|_| {}).unwrap();
+    let image = &rendering.image;
+    let mut shadowed = 0;
+    for y in 0..settings.height {
+        for x in 0..settings.width {
+            let alone = renderer.pixel(x, y);
+            let total = alone.radiance.total();
+            let want = [total.x as f32, total.y as f32, total.z as f32];
+            assert_eq!(
+                image.radiance[image.index(x, y)],
+                want,
+                "{name}: pixel ({x}, {y})"
+            );
+            shadowed += u64::from(alone.stats.booleans + alone.stats.covered > 0);
         }
-        assert!(shadowed > 20, "{name}: only {shadowed} shadowed pixels");
-        assert!(rendering.stats.booleans > 0, "{name}: no penumbra");
+    }
+    Tiled {
+        shadowed,
+        booleans: rendering.stats.booleans,
     }
 }
 
@@ -253,21 +275,9 @@ fn tiles_agree_with_pixels_alone_next_to_a_quad_in_the_lights_plane() {
             shadows: ShadowMode::Exact,
             ..RenderSettings::for_scene(&scene)
         };
-        let renderer = Renderer::new(&scene, &settings).unwrap();
-        let image = renderer.render(&|_| {}).unwrap().image;
-        let mut shadowed = 0;
-        for y in 0..settings.height {
-            for x in 0..settings.width {
-                let alone = renderer.pixel(x, y);
-                let total = alone.radiance.total();
-                let want = [total.x as f32, total.y as f32, total.z as f32];
-                let got = image.radiance[image.index(x, y)];
-                assert_eq!(got, want, "scene {i}, pixel ({x}, {y})");
-                shadowed += u64::from(alone.stats.booleans + alone.stats.covered > 0);
-            }
-        }
+        let tiled = assert_tiles_equal_pixels_alone(&scene, &settings, &format!("scene {i}"));
         // The box's shadow on the wall is there.
-        assert!(shadowed > 0, "scene {i}: no shadow");
+        assert!(tiled.shadowed > 0, "scene {i}: no shadow");
     }
 }
 
