@@ -29,7 +29,7 @@ use std::fmt;
 use std::str::FromStr;
 use std::time::Duration;
 
-use arealight::{facing_from, seen_edge_on, HalfSpace, Occluder, OccluderSet};
+use arealight::{seen_edge_on, HalfSpace, Occluder, OccluderSet};
 use glam::{DVec3, UVec2, Vec3A};
 use obvhs::cwbvh::builder::build_cwbvh_from_tris;
 use obvhs::cwbvh::node::{extract_byte64, CwBvhNode};
@@ -463,9 +463,8 @@ impl ShadowCasters {
             return false;
         }
         let solid = &self.solids[index as usize];
-        let caster = &self.casters[id as usize];
         let inside_box = apex.cmpge(solid.lo).all() && apex.cmple(solid.hi).all();
-        !inside_box && solid.outward * facing_from(&caster.corners, apex) < 0.0
+        !inside_box && solid.outward * self.set.facing(id, apex) < 0.0
     }
 
     /// Splits a tile's candidate `ids` (in BVH order) into the band, which

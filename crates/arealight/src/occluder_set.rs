@@ -16,7 +16,7 @@ use glam::{DVec2, DVec3};
 use rustc_hash::FxHashMap;
 
 use crate::error::{Error, Result};
-use crate::visibility::{check_occluders, corner_key, Occluder};
+use crate::visibility::{check_occluders, corner_key, facing_with, Occluder};
 
 /// No neighbour across an edge (or one that runs it the same way).
 pub(crate) const NO_NEIGHBOUR: u32 = u32::MAX;
@@ -163,6 +163,17 @@ impl OccluderSet {
     /// Triangle `t`'s corners.
     pub fn vertices(&self, t: u32) -> &[DVec3; 3] {
         &self.vertices[t as usize]
+    }
+
+    /// [`crate::facing_from`] for triangle `t`, from its stored normal and
+    /// spread: which side of its plane `p` lies on.
+    pub fn facing(&self, t: u32, p: DVec3) -> f64 {
+        let vertices = self.vertices(t);
+        let reach2 = vertices
+            .iter()
+            .map(|&x| (x - p).length_squared())
+            .fold(0.0, f64::max);
+        facing_with(vertices, self.normal(t), self.spread2(t), reach2, p)
     }
 
     /// The ids of triangle `t`'s corners (below
