@@ -2034,13 +2034,11 @@ mod tests {
         })
     }
 
-    /// Corners `near` of each triangle slid 10^5 times farther along their
-    /// rays from the origin: the same central projection, well conditioned.
-    fn slid(triangles: &[[DVec3; 3]], near: &[usize]) -> Vec<[DVec3; 3]> {
-        triangles
-            .iter()
-            .map(|t| std::array::from_fn(|k| if near.contains(&k) { t[k] * 1e5 } else { t[k] }))
-            .collect()
+    /// The corners within 1e-8 of the origin slid 10^5 times farther along
+    /// their rays from it: the same central projection, well conditioned.
+    fn slid(triangles: &[[DVec3; 3]]) -> Vec<[DVec3; 3]> {
+        let slide = |x: DVec3| if x.length() < 1e-8 { x * 1e5 } else { x };
+        triangles.iter().map(|t| t.map(slide)).collect()
     }
 
     #[test]
@@ -2058,7 +2056,7 @@ mod tests {
         let reversed = [t[2], t[1], t[0]];
         // Its shadow: the triangle (2, 0), (0, 2), (0.6, 0.6) on the light,
         // inside it up to the corner cut off by x = 1 and y = 1.
-        let [expected, _] = near_apex_areas(&slid(&[t], &[0, 1]));
+        let [expected, _] = near_apex_areas(&slid(&[t]));
         assert!(expected < 4.0 - 0.1, "{expected}");
         // Corners at the near plane's depth project to ~1e-7 of the
         // light's size (NEAR_APEX); before the fix the pair gave 4.
@@ -2080,15 +2078,8 @@ mod tests {
             DVec3::new(0.4, 0.6, 0.4),
         ];
         let mesh = [[v[1], v[0], v[3]], [v[2], v[1], v[0]]];
-        let well_conditioned = |tris: &[[DVec3; 3]]| {
-            let near: Vec<[DVec3; 3]> = tris
-                .iter()
-                .map(|t| t.map(|x| if x.z < 1e-8 { x * 1e5 } else { x }))
-                .collect();
-            near_apex_areas(&near)[1]
-        };
         for tris in [&mesh[..], &mesh[1..]] {
-            let expected = well_conditioned(tris);
+            let [_, expected] = near_apex_areas(&slid(tris));
             assert!(expected < 4.0 - 0.1, "{expected}");
             for got in near_apex_areas(tris) {
                 assert!((got - expected).abs() < 1e-7, "{got} against {expected}");
