@@ -852,13 +852,14 @@ impl Prepared {
         // inside the box is unchanged, and what lies outside collapses onto
         // its sides).
         stats.boolean_edges = edges.len() as u32;
-        // For several lights, into the group's box first: each light then
-        // maps only what lies near the group.
-        let edges = match lights.len() {
+        // When several lights need one: the shadows' union within the
+        // group's box first, one boolean, whose few edges each light's
+        // boolean then takes (one light maps the edges into its own box).
+        let edges = match needing {
             1 => edges,
             _ => {
                 let (lo, hi) = bounding_box(&pyramid.hull);
-                clamp_edges(&edges, lo, hi)
+                shade_in_box(pyramid, &clamp_edges(&edges, lo, hi), lo, hi)
             }
         };
         let visibilities = decided
@@ -1671,6 +1672,24 @@ impl Grid {
     fn unsnap(&self, p: IntPoint<i32>) -> DVec2 {
         DVec2::new(p.x as f64, p.y as f64) / self.scale + self.centre
     }
+}
+
+/// The shadows' union within the box [lo, hi], once for the lights of a
+/// group that need a boolean: its contours' edges, which bound the same
+/// region {w ≥ 1} inside the box as `edges` (already mapped into it), with
+/// no overlaps, so that each light's boolean takes a few edges.
+fn shade_in_box(pyramid: &Pyramid, edges: &[Segment2], lo: DVec2, hi: DVec2) -> Vec<Segment2> {
+    let frame = [vec![lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)]];
+    let union = overlay(pyramid, &frame, edges, OverlayRule::Intersect);
+    union
+        .iter()
+        .flat_map(|c| {
+            (0..c.len()).map(move |i| Segment2 {
+                a: c[i],
+                b: c[(i + 1) % c.len()],
+            })
+        })
+        .collect()
 }
 
 /// cut L − ∪ shadows (step 4), as contours in plane coordinates.

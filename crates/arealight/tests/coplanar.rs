@@ -54,7 +54,7 @@ fn coplanar_group_matches_each_light_alone() {
     assert_eq!(coplanar_groups(&regions), vec![vec![0, 1, 2]]);
     let kernel = Kernel::new(30.0, Method::Exact).unwrap();
     let mut rng = Pcg64Mcg::seed_from_u64(3);
-    let (mut partial, mut unoccluded, mut compared) = (0, 0, 0);
+    let (mut partial, mut unoccluded, mut compared, mut several) = (0, 0, 0, 0);
     for _ in 0..60 {
         let occluders = weld_triangles(&wavy_sheet(&mut rng)).unwrap();
         let p = DVec3::new(rng.gen_range(-0.5..0.5), rng.gen_range(-0.5..0.5), 0.0);
@@ -62,6 +62,8 @@ fn coplanar_group_matches_each_light_alone() {
         let point = ShadingPoint::new(p, normal, DVec3::new(0.3, 0.2, 1.0)).unwrap();
         let group = visible_regions_coplanar(&regions, &point, &occluders).unwrap();
         assert_eq!(group.visibilities.len(), 3);
+        // Two or three partial lights: the group's union is taken once.
+        several += usize::from(group.visibilities.iter().filter(|v| v.is_partial()).count() >= 2);
         for (light, together) in lights.iter().zip(&group.visibilities) {
             let alone = visible_region(light, &point, &occluders).unwrap();
             let (a, b) = (
@@ -81,10 +83,11 @@ fn coplanar_group_matches_each_light_alone() {
             compared += 1;
         }
     }
-    // Both kinds of cases occur: the comparison means something.
+    // Both kinds of cases occur, and points with several partial lights:
+    // the comparison means something.
     assert!(
-        partial >= 20 && unoccluded >= 10,
-        "{partial} partial, {unoccluded} unoccluded of {compared}"
+        partial >= 20 && unoccluded >= 10 && several >= 10,
+        "{partial} partial, {unoccluded} unoccluded of {compared}; {several} points with several partial"
     );
 }
 
