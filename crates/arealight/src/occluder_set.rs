@@ -68,7 +68,7 @@ impl OccluderSet {
             .iter()
             .map(|&[a, b, c]| (b - a).length_squared() * (c - a).length_squared())
             .collect();
-        let across = occluders
+        let linked: Vec<[u32; 3]> = occluders
             .iter()
             .map(|o| {
                 std::array::from_fn(|k| match o.neighbours[k] {
@@ -77,6 +77,7 @@ impl OccluderSet {
                 })
             })
             .collect();
+        let across = reciprocal_links(&vertices, &linked);
         let corner_ids = (0..occluders.len() as u32)
             .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
             .collect();
@@ -223,6 +224,30 @@ pub(crate) fn runs_opposite(vertices: &[DVec3; 3], k: usize, other: &[DVec3; 3])
     (0..3).any(|e| other[e] == q && other[(e + 1) % 3] == p)
 }
 
+/// The links of `linked` that the neighbour returns: t's edge k (p → q)
+/// keeps neighbour j only if j names t across its own edge q → p. An edge
+/// cancels against its neighbour's only if both cancel, or the shadow's
+/// boundary would not close up: three triangles on one edge, or a link
+/// given one way only, leave it unlinked (its edges are then given by
+/// both triangles, which is always right).
+fn reciprocal_links(vertices: &[[DVec3; 3]], linked: &[[u32; 3]]) -> Vec<[u32; 3]> {
+    let returned = |t: usize, k: usize, j: u32| {
+        let (p, q) = (vertices[t][k], vertices[t][(k + 1) % 3]);
+        let (other, links) = (&vertices[j as usize], &linked[j as usize]);
+        (0..3).any(|e| links[e] == t as u32 && other[e] == q && other[(e + 1) % 3] == p)
+    };
+    linked
+        .iter()
+        .enumerate()
+        .map(|(t, links)| {
+            std::array::from_fn(|k| match links[k] {
+                j if j != NO_NEIGHBOUR && returned(t, k, j) => j,
+                _ => NO_NEIGHBOUR,
+            })
+        })
+        .collect()
+}
+
 /// A per-thread table of one small mark per triangle of a set, valid for
 /// one query: entries stamped with another generation read as 0.
 #[derive(Default)]
@@ -352,6 +377,42 @@ pub(crate) fn with_marks<R>(set: &OccluderSet, f: impl FnOnce(&mut Marks) -> R) 
 mod tests {
     use super::*;
     use crate::visibility::weld_triangles;
+
+    #[test]
+    fn a_link_counts_only_where_the_neighbour_returns_it() {
+        // Three triangles on the edge a b: t and m run a → b, j runs b → a;
+        // t and m both name j, and j names t. Were m's link kept, m's edge
+        // and j's would cancel against t's and each other's unevenly, and
+        // the shadow's edges would not close up.
+        let (a, b) = (DVec3::ZERO, DVec3::Y);
+        let t = Occluder {
+            vertices: [a, b, DVec3::new(-1.0, 0.5, 0.0)],
+            neighbours: [Some(2), None, None],
+        };
+        let m = Occluder {
+            vertices: [a, b, DVec3::new(-1.0, 0.5, 0.5)],
+            neighbours: [Some(2), None, None],
+        };
+        let j = Occluder {
+            vertices: [b, a, DVec3::new(1.0, 0.5, 0.0)],
+            neighbours: [Some(0), None, None],
+        };
+        let set = OccluderSet::new(&[t, m, j]).unwrap();
+        assert_eq!(set.across(0, 0), 2);
+        assert_eq!(set.across(2, 0), 0);
+        assert_eq!(set.across(1, 0), NO_NEIGHBOUR);
+        // A link given one way only is dropped.
+        let lone = Occluder {
+            neighbours: [None; 3],
+            ..j
+        };
+        let t = Occluder {
+            neighbours: [Some(1), None, None],
+            ..t
+        };
+        let set = OccluderSet::new(&[t, lone]).unwrap();
+        assert_eq!(set.across(0, 0), NO_NEIGHBOUR);
+    }
 
     #[test]
     fn neighbours_that_run_an_edge_the_same_way_are_not_kept() {
