@@ -700,6 +700,17 @@ impl<'s> Renderer<'s> {
             }
             match pyramid.visible_among(set, &scratch.ids, rim) {
                 Ok(report) => Some(report.visibilities),
+                // The tile's interior rim left an edge open at this point:
+                // it is never trusted there; the point's own query is.
+                Err(error @ arealight::Error::OpenShadowBoundary { .. }) if !rim.is_empty() => {
+                    log::warn!("tile's interior occluders not used at {apex:?}: {error}");
+                    casters.candidates(planes, apex, receiver, &mut scratch.ids);
+                    pyramid
+                        .visible_among(casters.set(), &scratch.ids, &[])
+                        .map_err(|error| log::error!("shadow query failed: {error}"))
+                        .ok()
+                        .map(|report| report.visibilities)
+                }
                 Err(error) => {
                     // The ids are the set's own, and the groups are
                     // coplanar: this cannot happen.

@@ -141,6 +141,19 @@ pub enum Error {
         /// on its inner side and 0 on its outer side).
         winding: i64,
     },
+    /// The shadows' boundary edges do not close up, so no boolean can
+    /// subtract them: an `interior` occluder of
+    /// [`crate::CoplanarPyramid::visible_among`] has an edge that no
+    /// candidate cancels.
+    #[error(
+        "the shadows' boundary does not close up at {at:?} on the light's plane: an interior \
+         occluder has an edge that no candidate cancels (its neighbour left out of both lists, \
+         clipped by the pyramid, or facing the point the other way)"
+    )]
+    OpenShadowBoundary {
+        /// Where, on the light's plane.
+        at: [f64; 3],
+    },
     /// A parameter of a sampling method is out of range.
     #[error("{what}: {reason}")]
     InvalidParameter {

@@ -319,6 +319,71 @@ mod tests {
     }
 
     #[test]
+    fn listing_only_the_rim_of_the_interior_patch_changes_nothing() {
+        // Interior triangles with no band neighbour need not be listed.
+        let (light, occluders, points) = set_up(6);
+        let interior = interior_of(&light, &points, &occluders);
+        let set = OccluderSet::new(&occluders).unwrap();
+        let all: Vec<u32> = (0..occluders.len() as u32).collect();
+        let band: Vec<u32> = all
+            .iter()
+            .copied()
+            .filter(|&t| !interior[t as usize])
+            .collect();
+        let rim: Vec<u32> = all
+            .iter()
+            .copied()
+            .filter(|&t| interior[t as usize])
+            .filter(|&t| (0..3).any(|k| !interior[set.across(t, k) as usize]))
+            .collect();
+        assert!(!rim.is_empty() && rim.len() < all.len() - band.len());
+        let lights = [&light];
+        for point in &points {
+            let pyramid = CoplanarPyramid::new(&lights, point).unwrap();
+            let whole = pyramid.visible(&occluders).unwrap();
+            let skipped = pyramid.visible_among(&set, &band, &rim).unwrap();
+            assert_eq!(whole.visibilities, skipped.visibilities);
+        }
+    }
+
+    #[test]
+    fn an_interior_list_that_leaves_an_edge_open_is_refused() {
+        // Lists that break visible_among's rule, so that the shadows'
+        // edges do not close up. The alternate one used to send the
+        // boolean into a loop that exhausted memory; now each is an error.
+        let (light, occluders, points) = set_up(6);
+        let set = OccluderSet::new(&occluders).unwrap();
+        let all: Vec<u32> = (0..occluders.len() as u32).collect();
+        let middle = (occluders.len() / 2) as u32;
+        let gap = set.across(middle, 0);
+        let cases: [(&str, Vec<u32>, Vec<u32>); 3] = [
+            (
+                "a neighbour left out of both lists",
+                all.iter()
+                    .copied()
+                    .filter(|t| *t != middle && *t != gap)
+                    .collect(),
+                vec![middle],
+            ),
+            ("a boundary triangle", all[1..].to_vec(), vec![0]),
+            (
+                "every other triangle",
+                all.iter().copied().filter(|t| t % 2 == 1).collect(),
+                all.iter().copied().filter(|t| t % 2 == 0).collect(),
+            ),
+        ];
+        let lights = [&light];
+        let pyramid = CoplanarPyramid::new(&lights, &points[0]).unwrap();
+        for (what, candidates, interior) in cases {
+            let result = pyramid.visible_among(&set, &candidates, &interior);
+            assert!(
+                matches!(result, Err(crate::Error::OpenShadowBoundary { .. })),
+                "{what}: {result:?}"
+            );
+        }
+    }
+
+    #[test]
     fn a_cut_horizon_or_a_far_point_leaves_nothing_interior() {
         let (light, occluders, mut points) = set_up(4);
         // A point tilted so that its horizon cuts the light.

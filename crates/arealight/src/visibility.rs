@@ -118,8 +118,9 @@ pub struct Occluder {
     /// `neighbours[k]`: index, in the same slice, of the triangle sharing
     /// edge `vertices[k] → vertices[(k + 1) % 3]` (the same two corner
     /// values, bit for bit), or `None` at a boundary, a non-manifold edge or
-    /// when adjacency is unknown. Adjacency only saves work: the visible
-    /// region does not depend on it.
+    /// when adjacency is unknown. A link counts only where both triangles
+    /// name each other across that edge, run opposite ways. Adjacency only
+    /// saves work: the visible region does not depend on it.
     pub neighbours: [Option<u32>; 3],
 }
 
@@ -430,10 +431,27 @@ impl HalfSpace {
                 scratch.push(a);
             }
             if (da >= 0.0) != (db >= 0.0) {
-                scratch.push(a + (b - a) * (da / (da - db)));
+                scratch.push(crossing(a, da, b, db));
             }
         }
         std::mem::swap(polygon, scratch);
+    }
+}
+
+/// Where the segment a b crosses a plane, given the corners' signed
+/// distances da and db (of opposite signs). It is taken from the corner
+/// that comes first in (x, y, z) order, so that two triangles that share
+/// the edge, running it opposite ways, get the same point to the last bit:
+/// their clipped shadows then share that corner exactly, and their edges
+/// still close up (see [`check_closed`]).
+fn crossing(a: DVec3, da: f64, b: DVec3, db: f64) -> DVec3 {
+    let a_first =
+        a.x.total_cmp(&b.x)
+            .then(a.y.total_cmp(&b.y))
+            .then(a.z.total_cmp(&b.z));
+    match a_first.is_le() {
+        true => a + (b - a) * (da / (da - db)),
+        false => b + (a - b) * (db / (db - da)),
     }
 }
 
@@ -534,12 +552,21 @@ impl<'a> CoplanarPyramid<'a> {
     /// *interior* at this point, as [`crate::interior_occluders`] finds for a
     /// batch of points: each meets the pyramid with no clip, and shares
     /// each of its edges, run the other way, with a neighbour that is also
-    /// an unclipped candidate facing P the same way. Such a triangle adds
-    /// nothing to the shadow's boundary, so it is not clipped or projected;
-    /// it is listed only so that its neighbours among `candidates` can
-    /// cancel their edges against it. The result equals that for
-    /// `candidates` and `interior` together as candidates. Errors:
-    /// [`Error::InvalidParameter`] for an index outside the set.
+    /// an unclipped candidate (or interior) facing P the same way. Such a
+    /// triangle adds nothing to the shadow's boundary, so it is not clipped
+    /// or projected; it is listed only so that its neighbours among
+    /// `candidates` can cancel their edges against it, and interior
+    /// triangles with no neighbour among `candidates` need not be listed
+    /// at all. The result equals that for `candidates` and the whole
+    /// interior patch together as candidates.
+    ///
+    /// Errors: [`Error::InvalidParameter`] for an index outside the set;
+    /// [`Error::OpenShadowBoundary`] when the shadows' edges do not close
+    /// up where a boolean is needed, which only an `interior` list that
+    /// breaks the rule above can cause (an edge of a listed triangle that
+    /// no candidate cancels). A list that breaks it without opening an
+    /// edge (every triangle of a closed patch listed, none of it inside the
+    /// pyramid) is not detected and gives a wrong region.
     pub fn visible_among(
         &self,
         set: &OccluderSet,
@@ -548,10 +575,10 @@ impl<'a> CoplanarPyramid<'a> {
     ) -> Result<CoplanarReport> {
         set.check_indices(candidates, "candidate occluder")?;
         set.check_indices(interior, "interior occluder")?;
-        Ok(match &self.prepared {
+        match &self.prepared {
             Some(prepared) => prepared.visible(self.lights, set, candidates, interior),
-            None => unoccluded(self.lights.len(), VisibilityStats::default()),
-        })
+            None => Ok(unoccluded(self.lights.len(), VisibilityStats::default())),
+        }
     }
 }
 
@@ -651,7 +678,7 @@ pub fn visible_region_with_stats(
 ) -> Result<VisibilityReport> {
     let light = light.as_ref();
     let set = OccluderSet::unshared(occluders)?;
-    let mut group = visible_in_plane(&[light], point, &set);
+    let mut group = visible_in_plane(&[light], point, &set)?;
     Ok(VisibilityReport {
         visibility: group.visibilities.pop().unwrap_or(Visibility::Unoccluded),
         stats: group.stats,
@@ -725,7 +752,7 @@ pub fn visible_regions_coplanar(
 ) -> Result<CoplanarReport> {
     let set = OccluderSet::unshared(occluders)?;
     check_coplanar(lights)?;
-    Ok(visible_in_plane(lights, point, &set))
+    visible_in_plane(lights, point, &set)
 }
 
 /// An [`Error::InvalidParameter`] naming the first light that is not
@@ -779,12 +806,16 @@ impl Prepared {
 }
 
 /// The shared steps for a coplanar group (validated by the callers).
-fn visible_in_plane(lights: &[&Region], point: &ShadingPoint, set: &OccluderSet) -> CoplanarReport {
+fn visible_in_plane(
+    lights: &[&Region],
+    point: &ShadingPoint,
+    set: &OccluderSet,
+) -> Result<CoplanarReport> {
     let all: Vec<u32> = (0..set.len() as u32).collect();
     // Step 1 per light; the pyramid over all of them (step 2).
     match Prepared::new(lights, point) {
         Some(prepared) => prepared.visible(lights, set, &all, &[]),
-        None => unoccluded(lights.len(), VisibilityStats::default()),
+        None => Ok(unoccluded(lights.len(), VisibilityStats::default())),
     }
 }
 
@@ -798,7 +829,7 @@ impl Prepared {
         set: &OccluderSet,
         candidates: &[u32],
         interior: &[u32],
-    ) -> CoplanarReport {
+    ) -> Result<CoplanarReport> {
         let Prepared {
             frame,
             cuts,
@@ -821,7 +852,7 @@ impl Prepared {
             boolean_edges: 0,
         };
         if !shadows.covers && shadows.whole.is_empty() && shadows.clipped.is_empty() {
-            return unoccluded(lights.len(), stats);
+            return Ok(unoccluded(lights.len(), stats));
         }
         // Each light's cut hull (one light's is the pyramid's), and which
         // lights a shadow reaches: `None` for those that need a boolean.
@@ -842,10 +873,16 @@ impl Prepared {
             .collect();
         let needing = decided.iter().filter(|d| d.is_none()).count();
         if needing == 0 {
-            return CoplanarReport {
+            return Ok(CoplanarReport {
                 visibilities: decided.into_iter().flatten().collect(),
                 stats,
-            };
+            });
+        }
+        // What the boolean needs: edges that close up on its grid.
+        if let Some(at) = open_end(&Grid::new(pyramid), &edges) {
+            return Err(Error::OpenShadowBoundary {
+                at: frame.lift(at).to_array(),
+            });
         }
         // Step 4, per light that needs it: cut L − ∪ shadows, with the
         // shadows' edges first mapped into L's box (the winding number
@@ -875,10 +912,10 @@ impl Prepared {
                 }
             })
             .collect();
-        CoplanarReport {
+        Ok(CoplanarReport {
             visibilities,
             stats,
-        }
+        })
     }
 }
 
@@ -1690,6 +1727,49 @@ fn shade_in_box(pyramid: &Pyramid, edges: &[Segment2], lo: DVec2, hi: DVec2) -> 
             })
         })
         .collect()
+}
+
+/// A grid point where the directed `edges`, snapped to `grid`, do not
+/// close up (more edges leave it than arrive), back in plane coordinates;
+/// `None` when they are a sum of cycles, as the boolean needs. The
+/// shadows' edges always are, unless an `interior` list leaves an edge
+/// uncancelled ([`CoplanarPyramid::visible_among`]): the boolean is then
+/// not run, since on open edges it may not end.
+///
+/// First in O(edges): Σ h(b) − h(a) over the edges, for a hash h of the
+/// grid points, telescopes to 0 when every point has as many edges leaving
+/// as arriving; when one does not, the sum is Σ excess(q)·h(q), which is 0
+/// only by a coincidence of 64-bit hashes. Only then are the ends sorted
+/// to find the point.
+fn open_end(grid: &Grid, edges: &[Segment2]) -> Option<DVec2> {
+    let hash = |q: IntPoint<i32>| {
+        let key = (u64::from(q.x as u32) << 32) | u64::from(q.y as u32);
+        split_mix(key)
+    };
+    let sum = edges.iter().fold(0u64, |sum, e| {
+        sum.wrapping_add(hash(grid.snap(e.b)))
+            .wrapping_sub(hash(grid.snap(e.a)))
+    });
+    if sum == 0 {
+        return None;
+    }
+    let mut ends: Vec<(IntPoint<i32>, i32)> = edges
+        .iter()
+        .flat_map(|e| [(grid.snap(e.a), 1), (grid.snap(e.b), -1)])
+        .collect();
+    ends.sort_unstable_by_key(|&(q, _)| (q.x, q.y));
+    ends.chunk_by(|x, y| x.0 == y.0)
+        .find(|run| run.iter().map(|&(_, d)| d).sum::<i32>() != 0)
+        .map(|run| grid.unsnap(run[0].0))
+}
+
+/// SplitMix64's finaliser (Steele, Lea & Flood 2014): a bijection of u64
+/// that spreads every input bit over the output.
+fn split_mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
 }
 
 /// cut L − ∪ shadows (step 4), as contours in plane coordinates.
