@@ -304,6 +304,14 @@ mod tests {
         let set = OccluderSet::new(&occluders).unwrap();
         let all: Vec<u32> = (0..occluders.len() as u32).collect();
         let (inner, band): (Vec<u32>, Vec<u32>) = all.iter().partition(|&&t| interior[t as usize]);
+        // Interior triangles with no band neighbour need not be listed:
+        // the rim alone gives the same regions.
+        let rim: Vec<u32> = inner
+            .iter()
+            .copied()
+            .filter(|&t| (0..3).any(|k| !interior[set.across(t, k) as usize]))
+            .collect();
+        assert!(!rim.is_empty() && rim.len() < inner.len());
         let lights = [&light];
         for point in &points {
             let pyramid = CoplanarPyramid::new(&lights, point).unwrap();
@@ -315,34 +323,8 @@ mod tests {
                 whole.visibilities[0],
                 crate::Visibility::Partial(_)
             ));
-        }
-    }
-
-    #[test]
-    fn listing_only_the_rim_of_the_interior_patch_changes_nothing() {
-        // Interior triangles with no band neighbour need not be listed.
-        let (light, occluders, points) = set_up(6);
-        let interior = interior_of(&light, &points, &occluders);
-        let set = OccluderSet::new(&occluders).unwrap();
-        let all: Vec<u32> = (0..occluders.len() as u32).collect();
-        let band: Vec<u32> = all
-            .iter()
-            .copied()
-            .filter(|&t| !interior[t as usize])
-            .collect();
-        let rim: Vec<u32> = all
-            .iter()
-            .copied()
-            .filter(|&t| interior[t as usize])
-            .filter(|&t| (0..3).any(|k| !interior[set.across(t, k) as usize]))
-            .collect();
-        assert!(!rim.is_empty() && rim.len() < all.len() - band.len());
-        let lights = [&light];
-        for point in &points {
-            let pyramid = CoplanarPyramid::new(&lights, point).unwrap();
-            let whole = pyramid.visible(&occluders).unwrap();
-            let skipped = pyramid.visible_among(&set, &band, &rim).unwrap();
-            assert_eq!(whole.visibilities, skipped.visibilities);
+            let rim_only = pyramid.visible_among(&set, &band, &rim).unwrap();
+            assert_eq!(whole.visibilities, rim_only.visibilities);
         }
     }
 
