@@ -181,8 +181,9 @@ pub fn point_seed(seed: u64, position: DVec3) -> u64 {
     h
 }
 
-/// SplitMix64's increment and finaliser.
-fn splitmix64(x: u64) -> u64 {
+/// SplitMix64's increment and finaliser (Steele, Lea & Flood 2014): a
+/// bijection of u64 that spreads every input bit over the output.
+pub(crate) fn splitmix64(x: u64) -> u64 {
     let mut z = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);

@@ -1744,7 +1744,7 @@ fn shade_in_box(pyramid: &Pyramid, edges: &[Segment2], lo: DVec2, hi: DVec2) -> 
 fn open_end(grid: &Grid, edges: &[Segment2]) -> Option<DVec2> {
     let hash = |q: IntPoint<i32>| {
         let key = (u64::from(q.x as u32) << 32) | u64::from(q.y as u32);
-        split_mix(key)
+        crate::montecarlo::splitmix64(key)
     };
     let sum = edges.iter().fold(0u64, |sum, e| {
         sum.wrapping_add(hash(grid.snap(e.b)))
@@ -1761,15 +1761,6 @@ fn open_end(grid: &Grid, edges: &[Segment2]) -> Option<DVec2> {
     ends.chunk_by(|x, y| x.0 == y.0)
         .find(|run| run.iter().map(|&(_, d)| d).sum::<i32>() != 0)
         .map(|run| grid.unsnap(run[0].0))
-}
-
-/// SplitMix64's finaliser (Steele, Lea & Flood 2014): a bijection of u64
-/// that spreads every input bit over the output.
-fn split_mix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
 }
 
 /// cut L − ∪ shadows (step 4), as contours in plane coordinates.
