@@ -2342,6 +2342,46 @@ mod tests {
     }
 
     #[test]
+    fn edges_that_do_not_close_up_are_found_at_their_open_end() {
+        let grid = Grid {
+            centre: DVec2::ZERO,
+            scale: 1024.0,
+        };
+        let square =
+            [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)].map(|(x, y)| DVec2::new(x, y));
+        let ring = |points: &[DVec2]| -> Vec<Segment2> {
+            (0..points.len())
+                .map(|i| Segment2 {
+                    a: points[i],
+                    b: points[(i + 1) % points.len()],
+                })
+                .collect()
+        };
+        // Closed: one square, two squares run opposite ways (they cancel),
+        // and a square with one corner a hair off, which snaps back.
+        let mut both = ring(&square);
+        both.extend(ring(&[square[0], square[3], square[2], square[1]]));
+        let mut hair = ring(&square);
+        hair[1].a.x += 1e-9;
+        hair[0].b.x -= 1e-9;
+        for closed in [ring(&square), both, hair] {
+            assert_eq!(open_end(&grid, &closed), None);
+        }
+        // Open: an edge left out leaves its two ends open.
+        let open = ring(&square)[1..].to_vec();
+        let at = open_end(&grid, &open).unwrap();
+        assert!(at == square[0] || at == square[1], "{at:?}");
+        // An edge run twice, the other way: still open at its ends.
+        let mut twice = ring(&square);
+        twice.push(Segment2 {
+            a: square[1],
+            b: square[0],
+        });
+        twice.push(twice[4]);
+        assert!(open_end(&grid, &twice).is_some());
+    }
+
+    #[test]
     fn clamping_edges_to_a_box_keeps_the_winding_inside_it() {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(7);
