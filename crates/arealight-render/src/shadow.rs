@@ -191,6 +191,9 @@ pub struct ShadowCasters {
     pad: f32,
     /// Shadow rays start this far along their direction (scene-relative).
     ray_start: f32,
+    /// The same in f64: how near P a coincident triangle's plane passes
+    /// ([`COINCIDENT_ANGLE`]).
+    coincident: f64,
     /// The closed parts of the meshes.
     solids: Vec<Solid>,
     /// Each caster's solid by global id ([`NO_SOLID`] for none): the
@@ -239,6 +242,16 @@ const PLANE_PAD: f64 = 1e-5;
 /// Shadow rays ignore hits closer than this fraction of the scene's extent
 /// (f32 rounding of the hit point on its own surface).
 const RAY_START: f64 = 1e-6;
+
+/// A triangle parallel to the receiver's, to this angle (radians), whose
+/// plane passes within [`RAY_START`] of the scene's extent of P is a
+/// coincident surface (a face duplicated, two boxes sharing a face): the
+/// f32 hit point lies a hair in front of it or behind it by rounding, and
+/// behind it, it would hide the whole light. It is passed over, as shadow
+/// rays pass over hits closer than their start. Duplicates share their
+/// plane to rounding (~1e-16); a smooth surface's neighbouring triangles
+/// meet at far larger angles than this unless tessellated beyond any use.
+const COINCIDENT_ANGLE: f64 = 1e-6;
 
 impl ShadowCasters {
     /// Welds every mesh (see [`crate::mesh::Mesh::adjacency`]) and builds
@@ -329,6 +342,7 @@ impl ShadowCasters {
             ids,
             pad: (PLANE_PAD * extent) as f32,
             ray_start: (RAY_START * extent) as f32,
+            coincident: RAY_START * extent,
         })
     }
 
@@ -379,7 +393,7 @@ impl ShadowCasters {
     ) {
         out.clear();
         let planes = self.padded(planes);
-        let keep = |id: u32| Some(id) != skip && !self.culled(id, apex, skip);
+        let keep = |id: u32| Some(id) != skip && !self.passed_over(id, apex, skip);
         let runs = among.ids.chunks(CHUNK).zip(among.tags.chunks(CHUNK));
         for ((run, tags), &(lo, hi)) in runs.zip(&among.boxes) {
             let pairs = run.iter().copied().zip(tags.iter().copied());
@@ -445,7 +459,30 @@ impl ShadowCasters {
     /// Whether caster `id` is seen edge-on from `apex`, or is a back face
     /// of a solid that `apex` is outside of (see [`Solid`]).
     fn hides_nothing_from(&self, id: u32, apex: DVec3, receiver: Option<u32>) -> bool {
-        seen_edge_on(&self.casters[id as usize].corners, apex) || self.culled(id, apex, receiver)
+        seen_edge_on(&self.casters[id as usize].corners, apex)
+            || self.passed_over(id, apex, receiver)
+    }
+
+    /// Whether caster `id` is culled for `apex` or coincident with the
+    /// `receiver` there: left out of P's candidates.
+    fn passed_over(&self, id: u32, apex: DVec3, receiver: Option<u32>) -> bool {
+        self.culled(id, apex, receiver) || receiver.is_some_and(|r| self.coincident(id, apex, r))
+    }
+
+    /// Whether caster `id` is coincident with the `receiver`'s triangle at
+    /// `apex` ([`COINCIDENT_ANGLE`]): its plane passes within the rays'
+    /// start of `apex` and is parallel to the receiver's.
+    fn coincident(&self, id: u32, apex: DVec3, receiver: u32) -> bool {
+        let n = self.set.normal(id);
+        // |n·(P − a)| ≤ δ·|n|, squared to spare the root.
+        let d = n.dot(apex - self.set.vertices(id)[0]);
+        if d * d > self.coincident * self.coincident * n.length_squared() {
+            return false;
+        }
+        // |n × n_r| ≤ angle·|n|·|n_r|: parallel, facing either way.
+        let m = self.set.normal(receiver);
+        let sine2 = COINCIDENT_ANGLE * COINCIDENT_ANGLE;
+        n.cross(m).length_squared() <= sine2 * n.length_squared() * m.length_squared()
     }
 
     /// Whether caster `id` is a back face of a solid that `apex` is outside

@@ -282,6 +282,107 @@ fn tiles_agree_with_pixels_alone_next_to_a_quad_in_the_lights_plane() {
 }
 
 #[test]
+fn coincident_surfaces_do_not_shadow_each_other() {
+    // The floor given twice (at height 1, where f32 hit points carry
+    // rounding), a box standing on it (its bottom face in the
+    // floor's plane) and a second box standing on the first (sharing part
+    // of a face). The f32 hit point falls a hair behind the other copy of
+    // its surface about half the time; there the exact shadow was the
+    // whole light, while shadow rays, which skip hits closer than 1e-6 of
+    // the scene, saw it. Triangles parallel to the receiver whose plane
+    // passes that close are passed over in the same way.
+    let scene = Scene::from_toml_str(
+        r#"
+[camera]
+position = [0.0, 3.0, 3.0]
+look_at = [0.0, 1.3, -1.0]
+up = [0.0, 1.0, 0.0]
+vertical_fov = 50.0
+resolution = [32, 24]
+
+[materials.grey]
+diffuse = [0.5, 0.5, 0.5]
+specular = [1.0, 1.0, 1.0]
+kd = 0.5
+ks = 0.5
+exponent = 8.0
+
+[[objects]]
+type = "quad"
+material = "grey"
+origin = [-2.0, 1.0, 1.0]
+edge_u = [4.0, 0.0, 0.0]
+edge_v = [0.0, 0.0, -4.0]
+
+[[objects]]
+type = "quad"
+material = "grey"
+origin = [-2.0, 1.0, 1.0]
+edge_u = [4.0, 0.0, 0.0]
+edge_v = [0.0, 0.0, -4.0]
+
+[[objects]]
+type = "box"
+material = "grey"
+min = [-0.6, 1.0, -1.4]
+max = [0.2, 1.5, -0.6]
+
+[[objects]]
+type = "box"
+material = "grey"
+min = [-0.4, 1.5, -1.2]
+max = [0.0, 1.8, -0.8]
+
+[[lights]]
+type = "quad"
+radiance = [5.0, 5.0, 5.0]
+origin = [-0.2, 3.0, -1.5]
+edge_u = [1.0, 0.0, 0.0]
+edge_v = [0.0, 0.0, 1.0]
+"#,
+        Path::new("."),
+        "coincident.toml",
+    )
+    .unwrap();
+    let common::ShadowRenderers {
+        exact,
+        unshadowed,
+        batches,
+    } = common::ShadowRenderers::new(&scene);
+    let (mut lit, mut hidden) = (0, 0);
+    for y in 0..24 {
+        for x in 0..32 {
+            let Visible::Surface(point) = exact.trace(x as f64 + 0.5, y as f64 + 0.5) else {
+                continue;
+            };
+            let want = exact.light_factors(&point, 0).unwrap();
+            let free = unshadowed.light_factors(&point, 0).unwrap();
+            lit += u32::from(free.diffuse > 0.0 && want.diffuse == free.diffuse);
+            hidden += u32::from(want.diffuse < free.diffuse - 1e-9);
+            let estimates: Vec<_> = batches
+                .iter()
+                .map(|r| r.light_factors(&point, 0).unwrap())
+                .collect();
+            common::assert_within_five_standard_errors(
+                want,
+                &estimates,
+                1e-9,
+                &format!("pixel ({x}, {y}), P = {:?}", point.position),
+            );
+        }
+    }
+    // The boxes do cast shadows, and most of the floor is lit.
+    assert!(hidden > 0 && lit > 200, "{hidden} shadowed, {lit} lit");
+    // Tiles pass the same triangles over.
+    let settings = RenderSettings {
+        spp: 1,
+        shadows: ShadowMode::Exact,
+        ..RenderSettings::for_scene(&scene)
+    };
+    assert_tiles_equal_pixels_alone(&scene, &settings, "coincident");
+}
+
+#[test]
 fn a_smooth_closed_mesh_hides_what_lies_behind_its_own_faces() {
     // A cube with corner normals (interpolated): near an edge the shading
     // normal's horizon lets in light from behind the face's own plane,

@@ -189,7 +189,7 @@ impl OccluderSet {
     }
 
     /// Triangle `t`'s normal (b − a) × (c − a), not normalised.
-    pub(crate) fn normal(&self, t: u32) -> DVec3 {
+    pub fn normal(&self, t: u32) -> DVec3 {
         self.normals[t as usize]
     }
 
