@@ -329,6 +329,34 @@ mod tests {
     }
 
     #[test]
+    fn a_triangle_listed_twice_counts_once() {
+        // Twice among the candidates, or among the candidates and as
+        // interior. A second copy used to cancel its shared edges twice
+        // and leave the boundary open.
+        let (light, occluders, points) = set_up(6);
+        let interior = interior_of(&light, &points, &occluders);
+        let set = OccluderSet::new(&occluders).unwrap();
+        let all: Vec<u32> = (0..occluders.len() as u32).collect();
+        // One triangle of the outline again: it gives its outline edge
+        // twice, its neighbours along the outline theirs once.
+        let edge = all
+            .iter()
+            .find(|&&t| occluders[t as usize].neighbours.iter().any(Option::is_none));
+        let twice: Vec<u32> = all.iter().chain(edge).copied().collect();
+        let (inner, band): (Vec<u32>, Vec<u32>) = all.iter().partition(|&&t| interior[t as usize]);
+        let both: Vec<u32> = band.iter().chain(&inner[..3]).copied().collect();
+        let lights = [&light];
+        for point in &points {
+            let pyramid = CoplanarPyramid::new(&lights, point).unwrap();
+            let once = pyramid.visible(&occluders).unwrap().visibilities;
+            let repeated = pyramid.visible_among(&set, &twice, &[]).unwrap();
+            assert_eq!(repeated.visibilities, once);
+            let overlapping = pyramid.visible_among(&set, &both, &inner).unwrap();
+            assert_eq!(overlapping.visibilities, once);
+        }
+    }
+
+    #[test]
     fn an_interior_list_that_leaves_an_edge_open_is_refused() {
         // Lists that break visible_among's rule, so that the shadows'
         // edges do not close up. The alternate one used to send the

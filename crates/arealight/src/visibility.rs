@@ -442,8 +442,9 @@ impl HalfSpace {
 /// distances da and db (of opposite signs). It is taken from the corner
 /// that comes first in (x, y, z) order, so that two triangles that share
 /// the edge, running it opposite ways, get the same point to the last bit:
-/// their clipped shadows then share that corner exactly, and their edges
-/// still close up (see [`check_closed`]).
+/// their clipped shadows then share that corner exactly, and the two runs
+/// of the shared piece cancel exactly in the boolean instead of leaving a
+/// sliver between points an ulp apart.
 fn crossing(a: DVec3, da: f64, b: DVec3, db: f64) -> DVec3 {
     let a_first =
         a.x.total_cmp(&b.x)
@@ -560,13 +561,17 @@ impl<'a> CoplanarPyramid<'a> {
     /// at all. The result equals that for `candidates` and the whole
     /// interior patch together as candidates.
     ///
+    /// A triangle listed twice, or in both lists, counts once.
+    ///
     /// Errors: [`Error::InvalidParameter`] for an index outside the set;
     /// [`Error::OpenShadowBoundary`] when the shadows' edges do not close
     /// up where a boolean is needed, which only an `interior` list that
     /// breaks the rule above can cause (an edge of a listed triangle that
-    /// no candidate cancels). A list that breaks it without opening an
-    /// edge (every triangle of a closed patch listed, none of it inside the
-    /// pyramid) is not detected and gives a wrong region.
+    /// no candidate cancels): the boolean, which on open edges need not
+    /// end, is then not run. That check is all the list gets: a list that
+    /// breaks the rule can also give a wrong region with no error (for
+    /// example one with no candidates at all, or whose open edges no light
+    /// needs a boolean for, where the winding number decides).
     pub fn visible_among(
         &self,
         set: &OccluderSet,
@@ -699,8 +704,9 @@ pub const COPLANAR_TOLERANCE: f64 = 1e-12;
 pub struct CoplanarReport {
     /// One per light, in the order given.
     pub visibilities: Vec<Visibility>,
-    /// Candidates met by the group's shared pyramid; boolean edges summed
-    /// over the lights that needed a boolean.
+    /// Candidates met by the group's shared pyramid; the shadow edges the
+    /// group's booleans took (counted once, however many lights needed
+    /// one).
     pub stats: VisibilityStats,
 }
 
@@ -889,14 +895,16 @@ impl Prepared {
         // inside the box is unchanged, and what lies outside collapses onto
         // its sides).
         stats.boolean_edges = edges.len() as u32;
-        // When several lights need one: the shadows' union within the
-        // group's box first, one boolean, whose few edges each light's
-        // boolean then takes (one light maps the edges into its own box).
-        let edges = match needing {
+        // For several lights, into the group's box first: each light then
+        // maps only what lies near the group. (Taking the shadows' union in
+        // that box once, for each light to subtract, saves about 1 % but
+        // puts the union's vertices on the grid where it merges collinear
+        // edges, off the f64 edges by up to a grid cell.)
+        let edges = match lights.len() {
             1 => edges,
             _ => {
                 let (lo, hi) = bounding_box(&pyramid.hull);
-                shade_in_box(pyramid, &clamp_edges(&edges, lo, hi), lo, hi)
+                clamp_edges(&edges, lo, hi)
             }
         };
         let visibilities = decided
@@ -1379,10 +1387,14 @@ impl Pyramid {
         };
         let near = frame.height * (1.0 - NEAR_APEX);
         for &t in candidates {
-            debug_assert!(
-                marks.get(t) != INTERIOR,
-                "triangle {t} is both candidate and interior"
-            );
+            // Listed already (twice among the candidates, or also as
+            // interior): one copy is all the union needs, and a second
+            // would cancel its shared edges a second time, leaving the
+            // boundary open. Only unclipped pieces are marked; a clipped
+            // one gives its whole outline, which closes up by itself.
+            if marks.get(t) != 0 {
+                continue;
+            }
             // By reference: a copy of the corners on the stack costs more
             // than the tests below (measured).
             let vertices = set.vertices(t);
@@ -1709,24 +1721,6 @@ impl Grid {
     fn unsnap(&self, p: IntPoint<i32>) -> DVec2 {
         DVec2::new(p.x as f64, p.y as f64) / self.scale + self.centre
     }
-}
-
-/// The shadows' union within the box [lo, hi], once for the lights of a
-/// group that need a boolean: its contours' edges, which bound the same
-/// region {w ≥ 1} inside the box as `edges` (already mapped into it), with
-/// no overlaps, so that each light's boolean takes a few edges.
-fn shade_in_box(pyramid: &Pyramid, edges: &[Segment2], lo: DVec2, hi: DVec2) -> Vec<Segment2> {
-    let frame = [vec![lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)]];
-    let union = overlay(pyramid, &frame, edges, OverlayRule::Intersect);
-    union
-        .iter()
-        .flat_map(|c| {
-            (0..c.len()).map(move |i| Segment2 {
-                a: c[i],
-                b: c[(i + 1) % c.len()],
-            })
-        })
-        .collect()
 }
 
 /// A grid point where the directed `edges`, snapped to `grid`, do not

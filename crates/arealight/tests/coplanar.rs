@@ -9,7 +9,7 @@
 use arealight::{
     coplanar_groups, shadow_pyramid, shadow_pyramid_coplanar, shared_shadow_volume, visible_region,
     visible_regions_coplanar, weld_triangles, CoplanarPyramid, DVec3, Error, Kernel, Method,
-    PolygonLight, Region, ShadingPoint, Visibility,
+    Occluder, PolygonLight, Region, ShadingPoint, Visibility,
 };
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
@@ -217,4 +217,122 @@ fn shared_volume_contains_every_points_pyramid() {
     }
     // No point in front of the lights: nothing to query.
     assert!(shared_shadow_volume(&regions, &[DVec3::new(0.0, 0.0, 3.0)]).is_none());
+}
+
+#[test]
+fn a_group_of_lights_with_holes_matches_each_light_alone_to_rounding() {
+    // Found by a randomised comparison: three stripes with holes, in a
+    // tilted plane, and three triangles near the point. Taking the
+    // shadows' union once for the group, for each light to subtract, put
+    // a corner of light 2's visible part a grid cell (4e-8) off and its D
+    // 1.5e-6 off; each light subtracting the f64 edges matches to 1e-12.
+    let lights: Vec<Region> = vec![
+        Region::new(vec![
+            vec![
+                DVec3::new(
+                    -0.4530720136035445,
+                    2.9493364309705927,
+                    -0.21788078254190338,
+                ),
+                DVec3::new(
+                    -0.4530720136035445,
+                    2.8692648267613268,
+                    -0.40440914886820645,
+                ),
+                DVec3::new(-1.3013998278745433, 2.814062332019018, -0.3807122045512338),
+                DVec3::new(-1.0469014835932438, 2.8706588825463433, -0.2945571046831741),
+                DVec3::new(-1.3013998278745433, 2.894133936228284, -0.19418383822493077),
+            ],
+            vec![
+                DVec3::new(-0.5803211857441943, 2.917034575496467, -0.27028475079224845),
+                DVec3::new(-0.7924031393119441, 2.887219630969036, -0.3016661879782659),
+                DVec3::new(-0.5803211857441943, 2.8850059338127605, -0.3448960973227696),
+            ],
+        ])
+        .unwrap(),
+        Region::new(vec![
+            vec![
+                DVec3::new(
+                    -0.4530720136035445,
+                    2.8685076486083743,
+                    -0.40617301016813817,
+                ),
+                DVec3::new(-0.4530720136035445, 2.7884360443991083, -0.5927013764944412),
+                DVec3::new(-1.3013998278745433, 2.7332335496567994, -0.5690044321774687),
+                DVec3::new(-1.0469014835932438, 2.789830100184125, -0.48284933230940885),
+                DVec3::new(-1.3013998278745433, 2.8133051538660654, -0.3824760658511655),
+            ],
+            vec![
+                DVec3::new(
+                    -0.5803211857441943,
+                    2.8362057931342486,
+                    -0.45857697841848316,
+                ),
+                DVec3::new(
+                    -0.7924031393119441,
+                    2.8063908486068176,
+                    -0.48995841560450065,
+                ),
+                DVec3::new(-0.5803211857441943, 2.804177151450542, -0.5331883249490044),
+            ],
+        ])
+        .unwrap(),
+        Region::new(vec![
+            vec![
+                DVec3::new(-0.4530720136035445, 2.787678866246156, -0.5944652377943729),
+                DVec3::new(-0.4530720136035445, 2.70760726203689, -0.780993604120676),
+                DVec3::new(-1.3013998278745433, 2.652404767294581, -0.7572966598037034),
+                DVec3::new(-1.3013998278745433, 2.732476371503847, -0.5707682934774003),
+            ],
+            vec![
+                DVec3::new(-0.638664508043178, 2.75808434271981, -0.6300886009276845),
+                DVec3::new(-1.0870460235411479, 2.7289072040766604, -0.6175636410869585),
+                DVec3::new(-1.0870460235411479, 2.6846891152872896, -0.7205705427895512),
+                DVec3::new(-0.638664508043178, 2.7138662539304392, -0.7330955026302772),
+            ],
+        ])
+        .unwrap(),
+    ];
+    let point = ShadingPoint::new(
+        DVec3::new(-1.3200057811347001, 3.872665925867157, -0.41446184805111347),
+        DVec3::new(-0.10605450338221976, -0.5679968470496216, 0.816169114861644),
+        DVec3::new(
+            0.36113492831215654,
+            -0.9324742378079166,
+            -0.00856500890359853,
+        ),
+    )
+    .unwrap();
+    let occluders: Vec<Occluder> = vec![
+        Occluder::triangle([
+            DVec3::new(-0.9995575153317376, 3.527366122616968, -0.46222363151344303),
+            DVec3::new(-1.169356133490911, 3.7129250185248006, -0.7057092785588199),
+            DVec3::new(-1.150568835926566, 3.5285193580911405, -0.4627186844443547),
+        ]),
+        Occluder::triangle([
+            DVec3::new(-1.3327097023110102, 2.662508871926499, -0.4830983049819351),
+            DVec3::new(-1.5089704071334242, 2.9537871314215596, -0.7770637807964662),
+            DVec3::new(-1.0611611952808664, 3.4766954763162516, -0.5274403681629204),
+        ]),
+        Occluder::triangle([
+            DVec3::new(-1.3327097023110102, 2.662508871926499, -0.4830983049819351),
+            DVec3::new(-1.0611611952808664, 3.4766954763162516, -0.5274403681629204),
+            DVec3::new(-0.8849004904584524, 3.185417216821191, -0.23347489234838928),
+        ]),
+    ];
+    let regions: Vec<&Region> = lights.iter().collect();
+    let kernel = Kernel::new(10.0, Method::Exact).unwrap();
+    let group = visible_regions_coplanar(&regions, &point, &occluders).unwrap();
+    for (i, light) in regions.iter().enumerate() {
+        let alone = visible_region(*light, &point, &occluders).unwrap();
+        assert!(alone.is_partial(), "light {i}");
+        let a = kernel.shade_visibility(*light, &point, &alone);
+        let b = kernel.shade_visibility(*light, &point, &group.visibilities[i]);
+        for (what, x, y) in [("D", a.diffuse, b.diffuse), ("S", a.specular, b.specular)] {
+            assert!(
+                (x - y).abs() <= 1e-10 * x.abs(),
+                "light {i}, {what}: alone {x}, in the group {y}"
+            );
+        }
+    }
 }
