@@ -62,7 +62,7 @@ fn coplanar_group_matches_each_light_alone() {
         let point = ShadingPoint::new(p, normal, DVec3::new(0.3, 0.2, 1.0)).unwrap();
         let group = visible_regions_coplanar(&regions, &point, &occluders).unwrap();
         assert_eq!(group.visibilities.len(), 3);
-        // Two or three partial lights: the group's union is taken once.
+        // Two or three partial lights: booleans for several lights at once.
         several += usize::from(group.visibilities.iter().filter(|v| v.is_partial()).count() >= 2);
         for (light, together) in lights.iter().zip(&group.visibilities) {
             let alone = visible_region(light, &point, &occluders).unwrap();
