@@ -281,6 +281,46 @@ fn tiles_agree_with_pixels_alone_next_to_a_quad_in_the_lights_plane() {
     }
 }
 
+/// How many pixels of [`assert_every_pixel_agrees_with_rays`] were fully
+/// lit by light 0 and how many were partly or wholly hidden from it.
+struct Agreement {
+    lit: u32,
+    hidden: u32,
+}
+
+/// Checks that at every pixel centre of `scene` (light 0) the exact D and S
+/// lie within 5 standard errors of 32 batches of 256 shadow rays.
+fn assert_every_pixel_agrees_with_rays(scene: &Scene) -> Agreement {
+    let common::ShadowRenderers {
+        exact,
+        unshadowed,
+        batches,
+    } = common::ShadowRenderers::new(scene);
+    let mut agreement = Agreement { lit: 0, hidden: 0 };
+    for y in 0..scene.resolution.height {
+        for x in 0..scene.resolution.width {
+            let Visible::Surface(point) = exact.trace(x as f64 + 0.5, y as f64 + 0.5) else {
+                continue;
+            };
+            let want = exact.light_factors(&point, 0).unwrap();
+            let free = unshadowed.light_factors(&point, 0).unwrap();
+            agreement.lit += u32::from(free.diffuse > 0.0 && want.diffuse == free.diffuse);
+            agreement.hidden += u32::from(want.diffuse < free.diffuse - 1e-9);
+            let estimates: Vec<_> = batches
+                .iter()
+                .map(|r| r.light_factors(&point, 0).unwrap())
+                .collect();
+            common::assert_within_five_standard_errors(
+                want,
+                &estimates,
+                1e-9,
+                &format!("pixel ({x}, {y}), P = {:?}", point.position),
+            );
+        }
+    }
+    agreement
+}
+
 #[test]
 fn coincident_surfaces_do_not_shadow_each_other() {
     // The floor given twice (at height 1, where f32 hit points carry
@@ -344,33 +384,7 @@ edge_v = [0.0, 0.0, 1.0]
         "coincident.toml",
     )
     .unwrap();
-    let common::ShadowRenderers {
-        exact,
-        unshadowed,
-        batches,
-    } = common::ShadowRenderers::new(&scene);
-    let (mut lit, mut hidden) = (0, 0);
-    for y in 0..24 {
-        for x in 0..32 {
-            let Visible::Surface(point) = exact.trace(x as f64 + 0.5, y as f64 + 0.5) else {
-                continue;
-            };
-            let want = exact.light_factors(&point, 0).unwrap();
-            let free = unshadowed.light_factors(&point, 0).unwrap();
-            lit += u32::from(free.diffuse > 0.0 && want.diffuse == free.diffuse);
-            hidden += u32::from(want.diffuse < free.diffuse - 1e-9);
-            let estimates: Vec<_> = batches
-                .iter()
-                .map(|r| r.light_factors(&point, 0).unwrap())
-                .collect();
-            common::assert_within_five_standard_errors(
-                want,
-                &estimates,
-                1e-9,
-                &format!("pixel ({x}, {y}), P = {:?}", point.position),
-            );
-        }
-    }
+    let Agreement { lit, hidden } = assert_every_pixel_agrees_with_rays(&scene);
     // The boxes do cast shadows, and most of the floor is lit.
     assert!(hidden > 0 && lit > 200, "{hidden} shadowed, {lit} lit");
     // Tiles pass the same triangles over.
@@ -442,32 +456,7 @@ edge_v = [0.0, 0.0, 1.0]
         "smooth-cube.toml",
     )
     .unwrap();
-    let common::ShadowRenderers {
-        exact,
-        unshadowed,
-        batches,
-    } = common::ShadowRenderers::new(&scene);
-    let mut hidden = 0;
-    for y in 0..24 {
-        for x in 0..32 {
-            let Visible::Surface(point) = exact.trace(x as f64 + 0.5, y as f64 + 0.5) else {
-                continue;
-            };
-            let want = exact.light_factors(&point, 0).unwrap();
-            let free = unshadowed.light_factors(&point, 0).unwrap();
-            hidden += u32::from(want.diffuse < free.diffuse - 1e-9);
-            let estimates: Vec<_> = batches
-                .iter()
-                .map(|r| r.light_factors(&point, 0).unwrap())
-                .collect();
-            common::assert_within_five_standard_errors(
-                want,
-                &estimates,
-                1e-9,
-                &format!("pixel ({x}, {y}), P = {:?}", point.position),
-            );
-        }
-    }
+    let Agreement { hidden, .. } = assert_every_pixel_agrees_with_rays(&scene);
     // Some points do see the light partly through the cube's own body.
     assert!(hidden > 0);
 }
