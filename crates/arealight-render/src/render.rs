@@ -672,7 +672,8 @@ impl<'s> Renderer<'s> {
             .iter()
             .map(|&l| self.scene.lights[l].polygon.region())
             .collect();
-        SCRATCH.with(|scratch| {
+        let rimmed = among.is_some_and(|(_, rim, _)| !rim.is_empty());
+        let found = SCRATCH.with(|scratch| {
             let scratch = &mut *scratch.borrow_mut();
             let pyramid = match CoplanarPyramid::new(&regions, point) {
                 Ok(pyramid) => pyramid,
@@ -680,12 +681,12 @@ impl<'s> Renderer<'s> {
                     // The groups are coplanar by construction
                     // (`coplanar_groups`): this cannot happen.
                     log::error!("shadow pyramid failed: {error}");
-                    return None;
+                    return Ok(None);
                 }
             };
             let planes = pyramid.planes();
             if planes.is_empty() {
-                return None;
+                return Ok(None);
             }
             let apex = point.position();
             match among {
@@ -696,29 +697,26 @@ impl<'s> Renderer<'s> {
             }
             let (rim, set) = among.map_or((&[][..], casters.set()), |(_, rim, set)| (rim, set));
             if scratch.ids.is_empty() && rim.is_empty() {
-                return None;
+                return Ok(None);
             }
-            match pyramid.visible_among(set, &scratch.ids, rim) {
-                Ok(report) => Some(report.visibilities),
-                // The tile's interior rim left an edge open at this point:
-                // it is never trusted there; the point's own query is.
-                Err(error @ arealight::Error::OpenShadowBoundary { .. }) if !rim.is_empty() => {
-                    log::warn!("tile's interior occluders not used at {apex:?}: {error}");
-                    casters.candidates(planes, apex, receiver, &mut scratch.ids);
-                    pyramid
-                        .visible_among(casters.set(), &scratch.ids, &[])
-                        .map_err(|error| log::error!("shadow query failed: {error}"))
-                        .ok()
-                        .map(|report| report.visibilities)
-                }
-                Err(error) => {
-                    // The ids are the set's own, and the groups are
-                    // coplanar: this cannot happen.
-                    log::error!("shadow query failed: {error}");
-                    None
-                }
+            let report = pyramid.visible_among(set, &scratch.ids, rim)?;
+            Ok(Some(report.visibilities))
+        });
+        match found {
+            Ok(visibilities) => visibilities,
+            // The tile's interior rim left an edge open at this point: it
+            // is never trusted there; the point's own query is.
+            Err(error @ arealight::Error::OpenShadowBoundary { .. }) if rimmed => {
+                log::warn!("tile's interior occluders not used at {point:?}: {error}");
+                self.group_visibility(casters, group, point, receiver, None)
             }
-        })
+            Err(error) => {
+                // The ids are the set's own, and the groups are coplanar:
+                // this cannot happen.
+                log::error!("shadow query failed: {error}");
+                None
+            }
+        }
     }
 
     /// The shared candidate queries of a tile whose camera rays found the
