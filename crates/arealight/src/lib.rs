@@ -85,6 +85,7 @@ mod light;
 mod lobe;
 mod method;
 mod montecarlo;
+mod noding;
 mod occluder_set;
 mod points;
 mod region;

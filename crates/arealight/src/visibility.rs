@@ -24,7 +24,10 @@
 //!    hull: ~4e-9 of its size), given the shadow's boundary edges mapped
 //!    into L's box first (`clamp_edges`: the winding number inside the box
 //!    is unchanged, and what lies beside it collapses onto a few segments
-//!    along its sides). Vertices of the result are then put back in f64:
+//!    along its sides). On the grid each edge is split at the other edges'
+//!    ends that lie within two cells of it (`split_at_near_ends`), which
+//!    keeps the boolean to one round where many edges fall on one line.
+//!    Vertices of the result are then put back in f64:
 //!    input vertices exactly, new crossings by intersecting the two f64
 //!    source edges, so the region is accurate to rounding, not to the grid.
 //!    Whether a light needs the boolean at all is read off the same edges:
@@ -65,6 +68,7 @@ use crate::error::{Error, Result};
 use crate::frame::ShadingPoint;
 use crate::geometry::newell_normal;
 use crate::kernel::{diffuse, Kernel};
+use crate::noding::{split_at_near_ends, GridEdge};
 use crate::occluder_set::{with_marks, Marks, OccluderSet, SeenCorner, NO_NEIGHBOUR};
 use crate::region::Region;
 use crate::shading::Shading;
@@ -1938,33 +1942,41 @@ fn overlay(
     rule: OverlayRule,
 ) -> Vec<Vec<DVec2>> {
     let grid = Grid::new(pyramid);
-    let mut sources: Vec<Segment2> = Vec::with_capacity(shadow_edges.len() + 16);
     let light_edges = cut.iter().flat_map(|c| {
         (0..c.len()).map(move |i| Segment2 {
             a: c[i],
             b: c[(i + 1) % c.len()],
         })
     });
-    let mut overlay = EdgeOverlay::<i32, SourceEdge>::new(shadow_edges.len() + 16);
+    let sources: Vec<Segment2> = light_edges.chain(shadow_edges.iter().copied()).collect();
+    let subjects = sources.len() - shadow_edges.len();
+    let snapped: Vec<GridEdge<SourceEdge>> = sources
+        .iter()
+        .enumerate()
+        .map(|(i, segment)| GridEdge {
+            a: grid.snap(segment.a),
+            b: grid.snap(segment.b),
+            data: SourceEdge(i as u32),
+        })
+        .collect();
+    let is_subject = |source: SourceEdge| (source.0 as usize) < subjects;
+    let mut overlay = EdgeOverlay::<i32, SourceEdge>::new(snapped.len() + 16);
     overlay.options.preserve_output_collinear = false;
-    let mut add = |segment: Segment2, shape: ShapeType| {
-        let (a, b) = (grid.snap(segment.a), grid.snap(segment.b));
+    // Split at nearby ends first, or the boolean may take many rounds.
+    split_at_near_ends(&snapped, |piece| {
+        let shape = match is_subject(piece.data) {
+            true => ShapeType::Subject,
+            false => ShapeType::Clip,
+        };
         overlay.add_edge(
             InputEdge {
-                a,
-                b,
-                data: SourceEdge(sources.len() as u32),
+                a: piece.a,
+                b: piece.b,
+                data: piece.data,
             },
             shape,
         );
-        sources.push(segment);
-    };
-    for segment in light_edges {
-        add(segment, ShapeType::Subject);
-    }
-    for &segment in shadow_edges {
-        add(segment, ShapeType::Clip);
-    }
+    });
     let shapes = overlay.build_vector_shapes(rule, FillRule::NonZero);
     shapes
         .iter()
