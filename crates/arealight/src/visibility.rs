@@ -68,7 +68,7 @@ use crate::error::{Error, Result};
 use crate::frame::ShadingPoint;
 use crate::geometry::newell_normal;
 use crate::kernel::{diffuse, Kernel};
-use crate::noding::{split_at_near_ends, GridEdge};
+use crate::noding::{split_at_near_ends, GridEdge, NEAR_END_CELLS};
 use crate::occluder_set::{with_marks, Marks, OccluderSet, SeenCorner, NO_NEIGHBOUR};
 use crate::region::Region;
 use crate::shading::Shading;
@@ -1995,7 +1995,8 @@ fn overlay(
 
 /// A vertex of the boolean's output back in f64: an end of the f64 source
 /// edges meeting there that snapped to it, else their crossing (when it
-/// lies within two grid cells), else the grid point.
+/// lies as near as the grid can have moved it), else the grid point, moved
+/// onto the source line when both sides run along one.
 fn recover(
     grid: &Grid,
     sources: &[Segment2],
@@ -2014,10 +2015,18 @@ fn recover(
     let (d1, d2) = (s.b - s.a, t.b - t.a);
     let det = d1.perp_dot(d2);
     if det.abs() <= 1e-12 * d1.length() * d2.length() {
-        return snapped;
+        // The boundary runs straight on through a point of one line (the
+        // same source on both sides, split at a nearby end): the point of
+        // that line nearest the grid point.
+        return s.a + d1 * ((snapped - s.a).dot(d1) / d1.length_squared());
     }
     let crossing = s.a + d1 * ((t.a - s.a).perp_dot(d2) / det);
-    if (crossing - snapped).length() * grid.scale <= 2.0 {
+    // How far the grid may have put the crossing: its edges may each run
+    // up to NEAR_END_CELLS (split at a nearby end) plus a rounding off
+    // their source lines, which moves their crossing by that over sin θ.
+    let sin = det.abs() / (d1.length() * d2.length());
+    let reach = 2.0 + 2.0 * (NEAR_END_CELLS as f64 + 1.0) / sin;
+    if (crossing - snapped).length() * grid.scale <= reach {
         crossing
     } else {
         snapped

@@ -147,6 +147,133 @@ fn welded_sphere_uses_its_silhouette_and_matches_ray_casting() {
     );
 }
 
+/// The visible area of the unit square light at height 2 seen from the
+/// origin past `triangles` (all between heights 0 and 2), by slabs: the
+/// shadows' corners, their edges' crossings with each other and with the
+/// light's sides cut x into slabs in which
+/// every shadow's cross-section, clipped to the light, is an interval
+/// whose ends move linearly and in the same order, so the uncovered length
+/// is linear in x and the midpoint rule is exact. Independent of the boolean and its grid.
+fn slab_area(triangles: &[[DVec3; 3]]) -> f64 {
+    let shadows: Vec<[[f64; 2]; 3]> = triangles
+        .iter()
+        .map(|t| t.map(|q| [2.0 * q.x / q.z, 2.0 * q.y / q.z]))
+        .collect();
+    let edges: Vec<[[f64; 2]; 2]> = shadows
+        .iter()
+        .flat_map(|s| (0..3).map(move |i| [s[i], s[(i + 1) % 3]]))
+        .collect();
+    let mut cuts: Vec<f64> = vec![-0.5, 0.5];
+    cuts.extend(shadows.iter().flatten().map(|q| q[0]));
+    // Where an edge crosses the light's sides y = ±0.5, the clipped
+    // cross-section bends.
+    for [a, b] in &edges {
+        for side in [-0.5, 0.5] {
+            let t = (side - a[1]) / (b[1] - a[1]);
+            if (0.0..=1.0).contains(&t) {
+                cuts.push(a[0] + t * (b[0] - a[0]));
+            }
+        }
+    }
+    for (i, [a, b]) in edges.iter().enumerate() {
+        for [c, d] in &edges[i + 1..] {
+            let (r, s) = ([b[0] - a[0], b[1] - a[1]], [d[0] - c[0], d[1] - c[1]]);
+            let det = r[0] * s[1] - r[1] * s[0];
+            if det == 0.0 {
+                continue;
+            }
+            let w = [c[0] - a[0], c[1] - a[1]];
+            let (t, u) = (
+                (w[0] * s[1] - w[1] * s[0]) / det,
+                (w[0] * r[1] - w[1] * r[0]) / det,
+            );
+            if (0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u) {
+                cuts.push(a[0] + t * r[0]);
+            }
+        }
+    }
+    cuts.retain(|x| (-0.5..=0.5).contains(x));
+    cuts.sort_by(f64::total_cmp);
+    cuts.windows(2)
+        .map(|w| (w[1] - w[0]) * uncovered_length(&shadows, 0.5 * (w[0] + w[1])))
+        .sum()
+}
+
+/// The length of the light's cross-section at `x` (y in [−0.5, 0.5]) that
+/// no shadow covers.
+fn uncovered_length(shadows: &[[[f64; 2]; 3]], x: f64) -> f64 {
+    let mut spans: Vec<[f64; 2]> = shadows
+        .iter()
+        .filter_map(|s| {
+            let ys: Vec<f64> = (0..3)
+                .filter_map(|i| {
+                    let (a, b) = (s[i], s[(i + 1) % 3]);
+                    let t = (x - a[0]) / (b[0] - a[0]);
+                    (0.0..=1.0).contains(&t).then(|| a[1] + t * (b[1] - a[1]))
+                })
+                .collect();
+            let lo = ys.iter().copied().fold(f64::INFINITY, f64::min).max(-0.5);
+            let hi = ys
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max)
+                .min(0.5);
+            (lo < hi).then_some([lo, hi])
+        })
+        .collect();
+    spans.sort_by(|p, q| p[0].total_cmp(&q[0]));
+    let (mut covered, mut reach) = (0.0, -0.5);
+    for [lo, hi] in spans {
+        if hi > reach {
+            covered += hi - lo.max(reach);
+            reach = hi;
+        }
+    }
+    1.0 - covered
+}
+
+/// Triangles that each have one edge in a plane through P: all those
+/// edges' shadows fall on one line of the light's plane, and the grid puts
+/// their ends up to half a cell to either side of it. Before the edges
+/// were split at nearby ends, the boolean's rounds multiplied the pieces
+/// there: 35 s for this case, a region of 229,003 edges (134 now) and an
+/// area off by 1.9e-8 relative.
+#[test]
+fn many_edges_on_one_line_through_the_point_give_the_slab_area() {
+    let mut rng = Pcg64Mcg::seed_from_u64(17);
+    // The plane through P = 0 spanned by (1, 0.3, 0) and z; its normal n.
+    let along = |s: f64, z: f64| DVec3::new(s, 0.3 * s, z);
+    let n = DVec3::new(-0.3, 1.0, 0.0).normalize();
+    let triangles: Vec<[DVec3; 3]> = (0..50)
+        .map(|_| {
+            let mut corner = || along(rng.gen_range(-0.25..0.25), rng.gen_range(0.8..1.6));
+            let (a, b) = (corner(), corner());
+            let off = 0.5 * (a + b)
+                + rng.gen_range(0.05..0.3) * n
+                + 0.2 * DVec3::X * rng.gen_range(-1.0..1.0);
+            [a, b, off]
+        })
+        .collect();
+    let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::Z).unwrap();
+    let soup: Vec<Occluder> = triangles.iter().map(|&t| Occluder::triangle(t)).collect();
+    let light = PolygonLight::new(light()).unwrap();
+    let Visibility::Partial(region) = visible_region(&light, &point, &soup).unwrap() else {
+        panic!("the triangles cover part of the light");
+    };
+    let reference = slab_area(&triangles);
+    assert!(
+        (region.area() - reference).abs() < 1e-12,
+        "boolean {}, slabs {reference}",
+        region.area()
+    );
+    // 150 shadow edges and the light's 4 cross at most 11,781 times.
+    assert!(
+        region.edge_count() < 2 * (154 + 11_781),
+        "{} edges",
+        region.edge_count()
+    );
+}
+
 /// The visible region of the unit square light at height 2 behind the
 /// square occluder [a, b]² at height 1, seen from P on the floor: the
 /// central projection from P = (p, q, 0) maps (x, y, 1) to (2x − p, 2y − q, 2),
