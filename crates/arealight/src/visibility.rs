@@ -96,6 +96,13 @@ pub const PLANE_THROUGH_APEX: f64 = 1e-12;
 /// within ±2^27·(1 + margin), well inside i32's boolean range of ±2^30.
 const GRID_HALF_CELLS: f64 = 134_217_728.0; // 2^27
 
+/// The farthest, in grid cells, that an output vertex may lie from the
+/// crossing of its two f64 source edges for the crossing to be taken
+/// (`recover`). Edges crossing at θ ≥ 6° stay within their own bound below
+/// it; more nearly parallel ones give up the crossing for a point on one
+/// line rather than trust a crossing that may be far along both.
+const CROSSING_REACH_CELLS: f64 = 64.0;
+
 /// Projections are clamped to the hull's box enlarged by this fraction of
 /// its half extent (they lie inside the hull up to rounding).
 const BOX_MARGIN: f64 = 1e-6;
@@ -1995,8 +2002,8 @@ fn overlay(
 
 /// A vertex of the boolean's output back in f64: an end of the f64 source
 /// edges meeting there that snapped to it, else their crossing (when it
-/// lies as near as the grid can have moved it), else the grid point, moved
-/// onto the source line when both sides run along one.
+/// lies as near as the grid can have moved it), else the grid point moved
+/// onto the first source line when it lies within a split's reach of it.
 fn recover(
     grid: &Grid,
     sources: &[Segment2],
@@ -2014,23 +2021,29 @@ fn recover(
     let snapped = grid.unsnap(at);
     let (d1, d2) = (s.b - s.a, t.b - t.a);
     let det = d1.perp_dot(d2);
-    if det.abs() <= 1e-12 * d1.length() * d2.length() {
-        // The boundary runs straight on through a point of one line (the
-        // same source on both sides, split at a nearby end): the point of
-        // that line nearest the grid point.
-        return s.a + d1 * ((snapped - s.a).dot(d1) / d1.length_squared());
+    if det.abs() > 1e-12 * d1.length() * d2.length() {
+        let crossing = s.a + d1 * ((t.a - s.a).perp_dot(d2) / det);
+        // How far the grid may have put the crossing: its edges may each
+        // run up to NEAR_END_CELLS (split at a nearby end) plus a rounding
+        // off their source lines, which moves their crossing by that over
+        // sin θ; capped, since nearly parallel lines also meet at points
+        // that are not their crossing (a run split at a nearby end).
+        let sin = det.abs() / (d1.length() * d2.length());
+        let reach = (2.0 + 2.0 * (NEAR_END_CELLS as f64 + 1.0) / sin).min(CROSSING_REACH_CELLS);
+        if (crossing - snapped).length() * grid.scale <= reach {
+            return crossing;
+        }
     }
-    let crossing = s.a + d1 * ((t.a - s.a).perp_dot(d2) / det);
-    // How far the grid may have put the crossing: its edges may each run
-    // up to NEAR_END_CELLS (split at a nearby end) plus a rounding off
-    // their source lines, which moves their crossing by that over sin θ.
-    let sin = det.abs() / (d1.length() * d2.length());
-    let reach = 2.0 + 2.0 * (NEAR_END_CELLS as f64 + 1.0) / sin;
-    if (crossing - snapped).length() * grid.scale <= reach {
-        crossing
-    } else {
-        snapped
+    // The boundary runs on along s through a nearby end (or a crossing too
+    // far to trust): the point of s's line nearest the grid point, which
+    // is nearer the true vertex when that lies on s.
+    if d1.length_squared() > 0.0 {
+        let on_s = s.a + d1 * ((snapped - s.a).dot(d1) / d1.length_squared());
+        if (on_s - snapped).length() * grid.scale <= NEAR_END_CELLS as f64 + 1.0 {
+            return on_s;
+        }
     }
+    snapped
 }
 
 #[cfg(test)]
