@@ -7,10 +7,10 @@
 //! line, each round's rounding makes new near-crossings among them, and the
 //! rounds multiply the pieces: one call with 483 edges, whose ends shared
 //! 72 grid points, went through 22 rounds and 650,000 pieces (2.6 s), and
-//! one with 1,282 edges took 51 s. Such runs are the shadows of occluder
-//! edges that lie in one plane through the apex, for example the edges of
-//! a triangle soup that share corners; the grid puts their projections up
-//! to a cell apart.
+//! one with 1,282 edges took 51 s (both from a randomised check with soups
+//! of triangles that share corners). The shadows of occluder edges that lie
+//! in one plane through the apex make such runs too: they fall on one line,
+//! and the grid puts their ends up to a cell to either side of it.
 //!
 //! Splitting each edge at the ends that lie that close turns such a run
 //! into pieces between the same grid points, which the boolean merges
