@@ -274,6 +274,98 @@ fn many_edges_on_one_line_through_the_point_give_the_slab_area() {
     );
 }
 
+/// Random soups against the slab integration: triangles with an edge in
+/// one of a few planes through P, triangles whose corners come from a
+/// small shared pool, and free triangles, all between heights 0.3 and 1.95
+/// (so their shadows need no clipping in the reference). Before the edges
+/// were split at nearby ends, 20 of these 60 cases missed the slab area by
+/// more than 1e-12 (by up to 9.0e-10), and 18 took over a second (up to
+/// 30 s; 131 s in all).
+#[test]
+fn random_soups_with_shared_corners_and_lines_give_the_slab_area() {
+    let light = PolygonLight::new(light()).unwrap();
+    let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::Z).unwrap();
+    for case in 0..60 {
+        let mut rng = Pcg64Mcg::seed_from_u64(1000 + case);
+        let triangles = random_soup(&mut rng);
+        let soup: Vec<Occluder> = triangles.iter().map(|&t| Occluder::triangle(t)).collect();
+        let area = match visible_region(&light, &point, &soup).unwrap() {
+            Visibility::Unoccluded => 1.0,
+            Visibility::Covered => 0.0,
+            Visibility::Partial(region) => region.area(),
+        };
+        let reference = slab_area(&triangles);
+        assert!(
+            (area - reference).abs() < 1e-12,
+            "case {case}: boolean {area}, slabs {reference}"
+        );
+    }
+}
+
+/// 10 to 150 triangles of the three kinds the test above names.
+fn random_soup(rng: &mut Pcg64Mcg) -> Vec<[DVec3; 3]> {
+    let planes: Vec<DVec3> = (0..rng.gen_range(1..4))
+        .map(|_| {
+            let a: f64 = rng.gen_range(0.0..std::f64::consts::PI);
+            DVec3::new(a.cos(), a.sin(), 0.0)
+        })
+        .collect();
+    let pool: Vec<DVec3> = (0..rng.gen_range(6..30))
+        .map(|_| {
+            DVec3::new(
+                rng.gen_range(-0.35..0.35),
+                rng.gen_range(-0.35..0.35),
+                rng.gen_range(0.5..1.8),
+            )
+        })
+        .collect();
+    let n = rng.gen_range(10..150);
+    let mut triangles = Vec::with_capacity(n);
+    while triangles.len() < n {
+        let t = match rng.gen_range(0..3) {
+            0 => {
+                // Two corners in the plane through P spanned by d and z.
+                let d = planes[rng.gen_range(0..planes.len())];
+                let mut corner =
+                    || d * rng.gen_range(-0.3..0.3) + DVec3::Z * rng.gen_range(0.5..1.8);
+                let (a, b) = (corner(), corner());
+                let side = if rng.gen_bool(0.5) { 1.0 } else { -1.0 };
+                let off = side * rng.gen_range(0.02..0.3) * DVec3::new(-d.y, d.x, 0.0);
+                [
+                    a,
+                    b,
+                    0.5 * (a + b) + off + DVec3::Z * rng.gen_range(-0.2..0.2),
+                ]
+            }
+            1 => {
+                let k = [0; 3].map(|_| rng.gen_range(0..pool.len()));
+                if k[0] == k[1] || k[1] == k[2] || k[0] == k[2] {
+                    continue;
+                }
+                k.map(|i| pool[i])
+            }
+            _ => {
+                let c = DVec3::new(
+                    rng.gen_range(-0.4..0.4),
+                    rng.gen_range(-0.4..0.4),
+                    rng.gen_range(0.5..1.8),
+                );
+                [0; 3].map(|_| {
+                    c + DVec3::new(
+                        rng.gen_range(-0.2..0.2),
+                        rng.gen_range(-0.2..0.2),
+                        rng.gen_range(-0.2..0.2),
+                    )
+                })
+            }
+        };
+        if t.iter().all(|v| v.z > 0.3 && v.z < 1.95) {
+            triangles.push(t);
+        }
+    }
+    triangles
+}
+
 /// The visible region of the unit square light at height 2 behind the
 /// square occluder [a, b]² at height 1, seen from P on the floor: the
 /// central projection from P = (p, q, 0) maps (x, y, 1) to (2x − p, 2y − q, 2),
