@@ -108,8 +108,9 @@ impl Ends {
 /// `edges`, each split at every other end within [`NEAR_END_CELLS`] of
 /// it, given to `emit` in order: a split edge as a chain through those ends
 /// in order along it, each piece keeping the edge's data; an edge near no
-/// end as it is. A split edge and its reverse are split at the same
-/// points, so they still cancel.
+/// end as it is. A split edge and its reverse get the same chain run
+/// backwards, so they still cancel: the ends are ordered along the edge
+/// taken from its lower end (by x, then y), also where two lie level.
 pub(crate) fn split_at_near_ends<D: Copy>(
     edges: &[GridEdge<D>],
     mut emit: impl FnMut(GridEdge<D>),
@@ -120,8 +121,16 @@ pub(crate) fn split_at_near_ends<D: Copy>(
             emit(*edge);
             continue;
         }
+        let near = match key(edge.a) < key(edge.b) {
+            true => ends.near(edge.a, edge.b),
+            false => {
+                let mut backwards = ends.near(edge.b, edge.a);
+                backwards.reverse();
+                backwards
+            }
+        };
         let mut from = edge.a;
-        for (_, to) in ends.near(edge.a, edge.b) {
+        for (_, to) in near {
             emit(GridEdge {
                 a: from,
                 b: to,
@@ -239,6 +248,24 @@ mod tests {
             ((1000, 7), (0, 0)),
             ((400, 4), (400, 90)),
             ((700, 4), (700, -90)),
+        ]);
+        let out = split(&input);
+        let forward = chain(&out, 0);
+        let mut backward: Vec<Cells> = chain(&out, 1).iter().map(|&(a, b)| (b, a)).collect();
+        backward.reverse();
+        assert_eq!(forward.len(), 3);
+        assert_eq!(forward, backward);
+    }
+
+    #[test]
+    fn ends_level_along_an_edge_are_taken_in_the_same_order_both_ways() {
+        // (50, 1) and (50, −1) lie at the same distance along the edge:
+        // the reverse must still run the same chain backwards.
+        let input = edges(&[
+            ((0, 0), (100, 0)),
+            ((100, 0), (0, 0)),
+            ((50, 1), (50, 90)),
+            ((50, -1), (50, -90)),
         ]);
         let out = split(&input);
         let forward = chain(&out, 0);
