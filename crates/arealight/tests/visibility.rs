@@ -283,17 +283,12 @@ fn many_edges_on_one_line_through_the_point_give_the_slab_area() {
 /// 30 s; 131 s in all).
 #[test]
 fn random_soups_with_shared_corners_and_lines_give_the_slab_area() {
-    let light = PolygonLight::new(light()).unwrap();
     let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::Z).unwrap();
     for case in 0..60 {
         let mut rng = Pcg64Mcg::seed_from_u64(1000 + case);
         let triangles = random_soup(&mut rng);
         let soup: Vec<Occluder> = triangles.iter().map(|&t| Occluder::triangle(t)).collect();
-        let area = match visible_region(&light, &point, &soup).unwrap() {
-            Visibility::Unoccluded => 1.0,
-            Visibility::Covered => 0.0,
-            Visibility::Partial(region) => region.area(),
-        };
+        let area = visible_area(&point, &soup);
         let reference = slab_area(&triangles);
         assert!(
             (area - reference).abs() < 1e-12,
