@@ -2021,14 +2021,15 @@ fn recover(
     let snapped = grid.unsnap(at);
     let (d1, d2) = (s.b - s.a, t.b - t.a);
     let det = d1.perp_dot(d2);
-    if det.abs() > 1e-12 * d1.length() * d2.length() {
+    let lengths = d1.length() * d2.length();
+    if det.abs() > 1e-12 * lengths {
         let crossing = s.a + d1 * ((t.a - s.a).perp_dot(d2) / det);
         // How far the grid may have put the crossing: its edges may each
         // run up to NEAR_END_CELLS (split at a nearby end) plus a rounding
         // off their source lines, which moves their crossing by that over
         // sin θ; capped, since nearly parallel lines also meet at points
         // that are not their crossing (a run split at a nearby end).
-        let sin = det.abs() / (d1.length() * d2.length());
+        let sin = det.abs() / lengths;
         let reach = (2.0 + 2.0 * (NEAR_END_CELLS as f64 + 1.0) / sin).min(CROSSING_REACH_CELLS);
         if (crossing - snapped).length() * grid.scale <= reach {
             return crossing;
