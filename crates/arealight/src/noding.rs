@@ -241,15 +241,10 @@ mod tests {
         assert!(out.len() > input.len());
     }
 
-    #[test]
-    fn an_edge_and_its_reverse_are_split_alike() {
-        let input = edges(&[
-            ((0, 0), (1000, 7)),
-            ((1000, 7), (0, 0)),
-            ((400, 4), (400, 90)),
-            ((700, 4), (700, -90)),
-        ]);
-        let out = split(&input);
+    /// Edge 0 of `list` and its reverse, edge 1, split into the same three
+    /// pieces, the reverse's run backwards.
+    fn assert_reverse_runs_backwards(list: &[Cells]) {
+        let out = split(&edges(list));
         let forward = chain(&out, 0);
         let mut backward: Vec<Cells> = chain(&out, 1).iter().map(|&(a, b)| (b, a)).collect();
         backward.reverse();
@@ -258,21 +253,25 @@ mod tests {
     }
 
     #[test]
+    fn an_edge_and_its_reverse_are_split_alike() {
+        assert_reverse_runs_backwards(&[
+            ((0, 0), (1000, 7)),
+            ((1000, 7), (0, 0)),
+            ((400, 4), (400, 90)),
+            ((700, 4), (700, -90)),
+        ]);
+    }
+
+    #[test]
     fn ends_level_along_an_edge_are_taken_in_the_same_order_both_ways() {
         // (50, 1) and (50, −1) lie at the same distance along the edge:
         // the reverse must still run the same chain backwards.
-        let input = edges(&[
+        assert_reverse_runs_backwards(&[
             ((0, 0), (100, 0)),
             ((100, 0), (0, 0)),
             ((50, 1), (50, 90)),
             ((50, -1), (50, -90)),
         ]);
-        let out = split(&input);
-        let forward = chain(&out, 0);
-        let mut backward: Vec<Cells> = chain(&out, 1).iter().map(|&(a, b)| (b, a)).collect();
-        backward.reverse();
-        assert_eq!(forward.len(), 3);
-        assert_eq!(forward, backward);
     }
 
     #[test]
