@@ -1128,3 +1128,78 @@ impl<'s> Renderer<'s> {
         (rows, stats)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A floor, a small square occluder (two triangles) halfway up and a
+    /// unit square light above it.
+    const PENUMBRA: &str = r#"[camera]
+position = [0.0, 3.0, 3.0]
+look_at = [0.0, 0.0, 0.0]
+up = [0.0, 1.0, 0.0]
+vertical_fov = 50.0
+resolution = [8, 8]
+
+[materials.grey]
+diffuse = [0.5, 0.5, 0.5]
+
+[[objects]]
+type = "quad"
+material = "grey"
+origin = [-2.0, 0.0, 2.0]
+edge_u = [4.0, 0.0, 0.0]
+edge_v = [0.0, 0.0, -4.0]
+
+[[objects]]
+type = "quad"
+material = "grey"
+origin = [-0.1, 1.0, 0.1]
+edge_u = [0.2, 0.0, 0.0]
+edge_v = [0.0, 0.0, -0.2]
+
+[[lights]]
+type = "quad"
+radiance = [1.0, 1.0, 1.0]
+origin = [-0.5, 2.0, -0.5]
+edge_u = [1.0, 0.0, 0.0]
+edge_v = [0.0, 0.0, 1.0]
+"#;
+
+    #[test]
+    fn a_rim_that_leaves_the_boundary_open_falls_back_to_the_points_own_query() {
+        let scene = Scene::from_toml_str(PENUMBRA, ".", "penumbra.toml").unwrap();
+        let mut settings = RenderSettings::for_scene(&scene);
+        settings.shadows = ShadowMode::Exact;
+        let renderer = Renderer::new(&scene, &settings).unwrap();
+        let casters = renderer.casters.as_ref().unwrap();
+        let group = &renderer.light_groups[0];
+        // Under the occluder, whose shadow from P on the light's plane
+        // (2X − P) is a hole in the light's middle, so a boolean is needed.
+        let point = ShadingPoint::new(DVec3::ZERO, DVec3::Y, DVec3::Y).unwrap();
+        // A broken tile list: the occluder's first triangle as interior
+        // rim, though its neighbour is the only candidate, so that nothing
+        // runs its two outer edges: the boundary is open.
+        let ids = vec![casters.id(1, 0), casters.id(1, 1)];
+        let set = casters.set().subset(&ids).unwrap();
+        let band = casters.chunked_as(vec![ids[1]], vec![1]);
+        let rim = vec![0];
+        let regions = [scene.lights[group[0]].polygon.region()];
+        let pyramid = CoplanarPyramid::new(&regions, &point).unwrap();
+        assert!(matches!(
+            pyramid.visible_among(&set, &[1], &rim),
+            Err(arealight::Error::OpenShadowBoundary { .. })
+        ));
+        // The renderer drops the list and queries the point on its own.
+        let own = renderer.group_visibility(casters, group, &point, None, None);
+        let fallen_back =
+            renderer.group_visibility(casters, group, &point, None, Some((&band, &rim, &set)));
+        assert_eq!(fallen_back, own);
+        let own = own.expect("the occluder meets the pyramid");
+        let visible = own[0].region(regions[0]).expect("partly visible");
+        // Visible: the light less the 0.4 × 0.4 square hole.
+        assert!(own[0].is_partial());
+        assert!((visible.area() - 0.84).abs() < 1e-12, "{}", visible.area());
+    }
+}
