@@ -1,34 +1,34 @@
-//! Edges on the boolean's grid split at every other edge's end that lies
-//! within [`NEAR_END_CELLS`] of them, before the boolean runs.
+//! Snap rounding of the boolean's edges on its grid, before the boolean
+//! runs: every edge is split at each *hot pixel* it passes through, the
+//! grid points of the edges' ends and of their crossings (Hobby 1999;
+//! Guibas & Marimont 1998).
 //!
 //! `i_overlay` rounds each crossing it finds to the grid, then looks for
 //! crossings again among the pieces, widening its snapping radius every
 //! round until none is left. Where several edges run within a cell of one
-//! line, each round's rounding makes new near-crossings among them, and the
-//! rounds multiply the pieces: one call with 483 edges, whose ends shared
-//! 72 grid points, went through 22 rounds and 650,000 pieces (2.6 s), and
-//! one with 1,282 edges took 51 s (both from a randomised check with soups
-//! of triangles that share corners). The shadows of occluder edges that lie
-//! in one plane through the apex make such runs too: they fall on one line,
-//! and the grid puts their ends up to a cell to either side of it.
+//! line, or cross at small angles, each round's rounding makes new
+//! near-crossings among them, and the rounds multiply the pieces:
+//! measured, one call with 483 edges whose ends shared 72 grid points went
+//! through 22 rounds and 650,000 pieces (2.6 s); 135 edges of a fan of thin
+//! triangles through nearly one point, 640,000 pieces (9 s); a bundle of
+//! 630 nearly parallel crossing edges, over four minutes.
 //!
-//! Splitting each edge at the ends that lie that close turns such a run
-//! into pieces between the same grid points, which the boolean merges
-//! exactly in its first round. It is the vertex part of snap rounding's
-//! "hot pixels" (Hobby 1999). On the grid the region moves by at most
-//! [`NEAR_END_CELLS`] cells; the result's vertices are then put back on
-//! the f64 source edges as before (`recover` in the visibility module),
-//! which allows for that move.
+//! Snap rounding ends that: once each edge runs through the centre of
+//! every hot pixel (the unit square about a hot grid point) it meets, two
+//! pieces either share their ends, overlap along one line, or are apart
+//! (the theorem of snap rounding), so the boolean finds every crossing at
+//! a grid point in its first round and merges what overlaps. On the grid
+//! each piece lies within half a diagonal (√2/2 cell) of its source edge;
+//! the result's vertices are then put back on the f64 source edges (`recover`
+//! in the visibility module), which allows for [`SNAP_REACH_CELLS`].
 
 use i_overlay::i_float::int::point::IntPoint;
 use smallvec::SmallVec;
 
-/// How close, in grid cells, an end must be to an edge for the edge to be
-/// split there. Rounding a crossing to the grid moves it by up to √2/2 of
-/// a cell, so ends within one cell are the ones the boolean's rounds trip
-/// over; two cells leaves a margin. It bounds how far the split moves an
-/// edge, so it must stay a few cells (the grid is ~4e-9 of the light).
-pub(crate) const NEAR_END_CELLS: i64 = 2;
+/// How far, in grid cells, snap rounding may move a piece off its source
+/// edge, as `recover` allows for it: √2/2 cell at most, so 2 leaves a
+/// margin for the rounding of the f64 ends to the grid.
+pub(crate) const SNAP_REACH_CELLS: i64 = 2;
 
 /// A directed edge between two grid points, carrying `data`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,9 +41,12 @@ pub(crate) struct GridEdge<D> {
     pub data: D,
 }
 
-/// The ends of a set of edges, sorted by x then y, so that an edge looks
-/// only at the ends in the band of x it spans.
-struct Ends {
+/// The hot pixels an edge meets, with their distances along it.
+type Met = SmallVec<[(i64, IntPoint<i32>); 4]>;
+
+/// The hot pixels of a set of edges, sorted by x then y, so that an edge
+/// looks only at the ones in the band of x it spans.
+struct HotPixels {
     by_x: SmallVec<[u64; 256]>,
 }
 
@@ -59,24 +62,95 @@ fn point(key: u64) -> IntPoint<i32> {
     IntPoint::new(unbiased(key >> 32), unbiased(key))
 }
 
-impl Ends {
+/// (b − a) × (c − a), exactly.
+fn orient(a: IntPoint<i32>, b: IntPoint<i32>, c: IntPoint<i32>) -> i128 {
+    let (ux, uy) = (
+        i128::from(b.x) - i128::from(a.x),
+        i128::from(b.y) - i128::from(a.y),
+    );
+    let (vx, vy) = (
+        i128::from(c.x) - i128::from(a.x),
+        i128::from(c.y) - i128::from(a.y),
+    );
+    ux * vy - uy * vx
+}
+
+/// n / d rounded to the nearest integer (d > 0), exactly.
+fn div_round(n: i128, d: i128) -> i128 {
+    debug_assert!(d > 0);
+    (2 * n + d).div_euclid(2 * d)
+}
+
+/// The grid point nearest the crossing of `e` and `f` when they cross
+/// properly (each has its ends strictly on either side of the other's
+/// line); `None` otherwise (apart, touching, or on one line: ends that lie
+/// on the other edge are hot pixels already).
+fn crossing<D>(e: &GridEdge<D>, f: &GridEdge<D>) -> Option<IntPoint<i32>> {
+    let (d1, d2) = (orient(f.a, f.b, e.a), orient(f.a, f.b, e.b));
+    if (d1 > 0) == (d2 > 0) || d1 == 0 || d2 == 0 {
+        return None;
+    }
+    let (d3, d4) = (orient(e.a, e.b, f.a), orient(e.a, e.b, f.b));
+    if (d3 > 0) == (d4 > 0) || d3 == 0 || d4 == 0 {
+        return None;
+    }
+    // e.a + (e.b − e.a)·d1/(d1 − d2), with d1/(d1 − d2) in (0, 1).
+    let (n, d) = match d1 > 0 {
+        true => (d1, d1 - d2),
+        false => (-d1, d2 - d1),
+    };
+    let along = |from: i32, to: i32| {
+        let offset = div_round((i128::from(to) - i128::from(from)) * n, d);
+        // Between the edge's own ends, so it fits.
+        (i128::from(from) + offset) as i32
+    };
+    Some(IntPoint::new(along(e.a.x, e.b.x), along(e.a.y, e.b.y)))
+}
+
+/// Every proper crossing's grid point, by a sweep in x over the edges'
+/// boxes: only edges whose boxes overlap are tested.
+fn crossings<D>(edges: &[GridEdge<D>], out: &mut SmallVec<[u64; 256]>) {
+    let span = |e: &GridEdge<D>| (e.a.x.min(e.b.x), e.a.x.max(e.b.x));
+    let mut order: SmallVec<[u32; 256]> = (0..edges.len() as u32).collect();
+    order.sort_unstable_by_key(|&i| span(&edges[i as usize]).0);
+    let mut active: SmallVec<[u32; 64]> = SmallVec::new();
+    for &i in &order {
+        let e = &edges[i as usize];
+        let (x_lo, _) = span(e);
+        let (y_lo, y_hi) = (e.a.y.min(e.b.y), e.a.y.max(e.b.y));
+        active.retain(|j| span(&edges[*j as usize]).1 >= x_lo);
+        for &j in &active {
+            let f = &edges[j as usize];
+            if f.a.y.max(f.b.y) < y_lo || f.a.y.min(f.b.y) > y_hi {
+                continue;
+            }
+            if let Some(q) = crossing(e, f) {
+                out.push(key(q));
+            }
+        }
+        active.push(i);
+    }
+}
+
+impl HotPixels {
+    /// The ends of `edges` and the grid points of their crossings.
     fn of<D>(edges: &[GridEdge<D>]) -> Self {
         let mut by_x: SmallVec<[u64; 256]> =
             edges.iter().flat_map(|e| [key(e.a), key(e.b)]).collect();
+        crossings(edges, &mut by_x);
         by_x.sort_unstable();
         by_x.dedup();
         Self { by_x }
     }
 
-    /// The ends strictly between `a` and `b` along the edge and within
-    /// [`NEAR_END_CELLS`] of its line, each with its distance along it (in
-    /// units of |b − a|²), in order from `a`.
-    fn near(&self, a: IntPoint<i32>, b: IntPoint<i32>) -> SmallVec<[(i64, IntPoint<i32>); 4]> {
+    /// The hot pixels other than `a` and `b` whose closed unit square the
+    /// edge a → b meets, strictly between its ends along it, each with its
+    /// distance along it (in units of |b − a|²), in order from `a`.
+    fn met(&self, a: IntPoint<i32>, b: IntPoint<i32>) -> Met {
         let d = (i64::from(b.x - a.x), i64::from(b.y - a.y));
         let length2 = d.0 * d.0 + d.1 * d.1;
-        let reach = NEAR_END_CELLS as i32;
-        let (x_lo, x_hi) = (a.x.min(b.x) - reach, a.x.max(b.x) + reach);
-        let (y_lo, y_hi) = (a.y.min(b.y) - reach, a.y.max(b.y) + reach);
+        let (x_lo, x_hi) = (a.x.min(b.x) - 1, a.x.max(b.x) + 1);
+        let (y_lo, y_hi) = (a.y.min(b.y) - 1, a.y.max(b.y) + 1);
         let start = self
             .by_x
             .partition_point(|&k| k < key(IntPoint::new(x_lo, i32::MIN)));
@@ -88,55 +162,97 @@ impl Ends {
             if p.y < y_lo || p.y > y_hi || p == a || p == b {
                 continue;
             }
-            // t = (p − a)·d along the edge, c = d × (p − a) across it:
-            // inside when 0 < t < |d|² and c² ≤ reach²·|d|².
             let w = (i64::from(p.x - a.x), i64::from(p.y - a.y));
             let t = w.0 * d.0 + w.1 * d.1;
-            if t <= 0 || t >= length2 {
+            if t <= 0 || t >= length2 || !meets_square(a, b, p) {
                 continue;
             }
-            let c = i128::from(d.0 * w.1 - d.1 * w.0);
-            if c * c <= i128::from(NEAR_END_CELLS.pow(2)) * i128::from(length2) {
-                found.push((t, p));
-            }
+            found.push((t, p));
         }
         found.sort_unstable_by_key(|&(t, p)| (t, key(p)));
         found
     }
 }
 
-/// `edges`, each split at every other end within [`NEAR_END_CELLS`] of
-/// it, given to `emit` in order: a split edge as a chain through those ends
-/// in order along it, each piece keeping the edge's data; an edge near no
-/// end as it is. A split edge and its reverse get the same chain run
-/// backwards, so they still cancel: the ends are ordered along the edge
+/// Whether the segment a → b meets the closed unit square about `p` (in
+/// doubled coordinates, its corners 2p ± (1, 1)): their boxes overlap
+/// (checked by the caller, to a cell) and the square's corners are not all
+/// strictly on one side of the segment's line.
+fn meets_square(a: IntPoint<i32>, b: IntPoint<i32>, p: IntPoint<i32>) -> bool {
+    let double = |q: IntPoint<i32>| (2 * i128::from(q.x), 2 * i128::from(q.y));
+    let ((ax, ay), (bx, by), (px, py)) = (double(a), double(b), double(p));
+    let (x_lo, x_hi) = (ax.min(bx), ax.max(bx));
+    let (y_lo, y_hi) = (ay.min(by), ay.max(by));
+    if x_hi < px - 1 || x_lo > px + 1 || y_hi < py - 1 || y_lo > py + 1 {
+        return false;
+    }
+    let side = |cx: i128, cy: i128| ((bx - ax) * (cy - ay) - (by - ay) * (cx - ax)).signum();
+    let sides = [
+        side(px - 1, py - 1),
+        side(px + 1, py - 1),
+        side(px + 1, py + 1),
+        side(px - 1, py + 1),
+    ];
+    !(sides.iter().all(|&s| s > 0) || sides.iter().all(|&s| s < 0))
+}
+
+/// `edges` snap-rounded: each split at every hot pixel (an end or a
+/// crossing's grid point) whose unit square it meets, given to `emit` in
+/// order: a split edge as a chain through those points in order along it,
+/// each piece keeping the edge's data; an edge through no other hot pixel
+/// as it is. A split edge and its reverse get the same chain run
+/// backwards, so they still cancel: the points are ordered along the edge
 /// taken from its lower end (by x, then y), also where two lie level.
-pub(crate) fn split_at_near_ends<D: Copy>(
-    edges: &[GridEdge<D>],
-    mut emit: impl FnMut(GridEdge<D>),
-) {
-    let ends = Ends::of(edges);
-    for edge in edges {
-        if edge.a == edge.b {
-            emit(*edge);
-            continue;
+///
+/// Copies of one edge (either way round; mapping shadows into a light's
+/// box gives a side's segment once per layer of shadow beyond it) are
+/// rounded once.
+pub(crate) fn snap_round<D: Copy>(edges: &[GridEdge<D>], mut emit: impl FnMut(GridEdge<D>)) {
+    // Each distinct edge from its lower end, and which one each edge is.
+    let mut keyed: Vec<(u64, u64, u32)> = edges
+        .iter()
+        .enumerate()
+        .map(|(i, e)| {
+            let (ka, kb) = (key(e.a), key(e.b));
+            (ka.min(kb), ka.max(kb), i as u32)
+        })
+        .collect();
+    keyed.sort_unstable();
+    let mut distinct: Vec<GridEdge<()>> = Vec::new();
+    let mut which = vec![0u32; edges.len()];
+    for (k, &(lo, hi, i)) in keyed.iter().enumerate() {
+        if k == 0 || (keyed[k - 1].0, keyed[k - 1].1) != (lo, hi) {
+            distinct.push(GridEdge {
+                a: point(lo),
+                b: point(hi),
+                data: (),
+            });
         }
-        let near = match key(edge.a) < key(edge.b) {
-            true => ends.near(edge.a, edge.b),
-            false => {
-                let mut backwards = ends.near(edge.b, edge.a);
-                backwards.reverse();
-                backwards
-            }
-        };
+        which[i as usize] = distinct.len() as u32 - 1;
+    }
+    let hot = HotPixels::of(&distinct);
+    let met: Vec<Met> = distinct
+        .iter()
+        .map(|e| match e.a == e.b {
+            true => SmallVec::new(),
+            false => hot.met(e.a, e.b),
+        })
+        .collect();
+    for (edge, &d) in edges.iter().zip(&which) {
+        let through = &met[d as usize];
+        let forwards = key(edge.a) <= key(edge.b);
         let mut from = edge.a;
-        for (_, to) in near {
+        let mut step = |to: IntPoint<i32>| {
             emit(GridEdge {
                 a: from,
                 b: to,
                 data: edge.data,
             });
             from = to;
+        };
+        match forwards {
+            true => through.iter().for_each(|&(_, to)| step(to)),
+            false => through.iter().rev().for_each(|&(_, to)| step(to)),
         }
         emit(GridEdge { a: from, ..*edge });
     }
@@ -145,6 +261,8 @@ pub(crate) fn split_at_near_ends<D: Copy>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64Mcg;
 
     type Cells = ((i32, i32), (i32, i32));
 
@@ -162,7 +280,7 @@ mod tests {
 
     fn split(input: &[GridEdge<usize>]) -> Vec<GridEdge<usize>> {
         let mut out = Vec::new();
-        split_at_near_ends(input, |piece| out.push(piece));
+        snap_round(input, |piece| out.push(piece));
         out
     }
 
@@ -175,24 +293,124 @@ mod tests {
     }
 
     #[test]
-    fn an_edge_is_split_at_ends_beside_it_and_only_there() {
-        // The edge runs along y = 0; ends 1 and 2 cells beside it split
-        // it, one 3 cells off and ones past its ends do not.
+    fn an_edge_is_split_at_the_hot_pixels_it_meets_and_only_there() {
+        // Edge 0 runs along y = 0. Hot pixels on it: the end (30, 0) of
+        // edge 1, and the crossings with edges 4 (at (75, 0) exactly) and
+        // 5 (at x = 41.36…, rounded to (41, 0)). An end one cell beside it
+        // (edge 2) or past its end (edge 3) is not met.
         let input = edges(&[
             ((0, 0), (100, 0)),
-            ((30, 1), (30, 50)),
-            ((60, -2), (60, -50)),
-            ((80, 3), (80, 50)),
+            ((30, 0), (30, 50)),
+            ((60, 1), (60, 50)),
             ((-1, 0), (-1, 9)),
-            ((101, 1), (101, 9)),
+            ((70, -5), (80, 5)),
+            ((40, -5), (43, 6)),
         ]);
         let out = split(&input);
         assert_eq!(
             chain(&out, 0),
-            [((0, 0), (30, 1)), ((30, 1), (60, -2)), ((60, -2), (100, 0))]
+            [
+                ((0, 0), (30, 0)),
+                ((30, 0), (41, 0)),
+                ((41, 0), (75, 0)),
+                ((75, 0), (100, 0))
+            ]
         );
-        // The others are near no end but their own, and keep their place.
-        assert_eq!(&out[3..], &input[1..]);
+        // The crossing edges run through their crossing's pixel too.
+        assert_eq!(chain(&out, 4), [((70, -5), (75, 0)), ((75, 0), (80, 5))]);
+        assert_eq!(chain(&out, 5), [((40, -5), (41, 0)), ((41, 0), (43, 6))]);
+        // The others meet no hot pixel but their own ends.
+        for (i, e) in input.iter().enumerate().take(4).skip(1) {
+            assert_eq!(chain(&out, i), [((e.a.x, e.a.y), (e.b.x, e.b.y))]);
+        }
+    }
+
+    /// Whether pieces p and q cross properly (each has its ends strictly
+    /// on either side of the other's line).
+    fn cross_properly(p: &GridEdge<usize>, q: &GridEdge<usize>) -> bool {
+        let opposite = |x: i128, y: i128| (x > 0 && y < 0) || (x < 0 && y > 0);
+        opposite(orient(q.a, q.b, p.a), orient(q.a, q.b, p.b))
+            && opposite(orient(p.a, p.b, q.a), orient(p.a, p.b, q.b))
+    }
+
+    /// A pencil of long edges through nearly one point, at angles a few
+    /// 1e-7 rad apart, with their ends and the point jittered by a few
+    /// cells: the shadows of a fan of thin triangles whose crossings the
+    /// boolean's own rounds kept re-rounding (a fan of 45 such triangles
+    /// took 9 s; a bundle of 210, over four minutes).
+    fn pencil(rng: &mut Pcg64Mcg, count: usize) -> Vec<GridEdge<usize>> {
+        let centre = (rng.gen_range(-1e6..1e6_f64), rng.gen_range(-1e6..1e6_f64));
+        let base = rng.gen_range(0.0..std::f64::consts::PI);
+        (0..count)
+            .map(|i| {
+                let angle = base + 3e-7 * rng.gen_range(-1.0..1.0);
+                let (sin, cos) = angle.sin_cos();
+                let reach = |rng: &mut Pcg64Mcg| rng.gen_range(2e7..3e8_f64);
+                let jitter = |rng: &mut Pcg64Mcg| rng.gen_range(-3.0..3.0_f64);
+                let (r0, r1) = (reach(rng), reach(rng));
+                let at = |r: f64, rng: &mut Pcg64Mcg| {
+                    IntPoint::new(
+                        (centre.0 + r * cos + jitter(rng)).round() as i32,
+                        (centre.1 + r * sin + jitter(rng)).round() as i32,
+                    )
+                };
+                GridEdge {
+                    a: at(-r0, rng),
+                    b: at(r1, rng),
+                    data: i,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn snap_rounded_pieces_never_cross_and_stay_near_their_edges() {
+        // The theorem of snap rounding, checked on pencils: two pieces
+        // share ends, overlap along one line or are apart; and each piece
+        // lies within √2/2 cell of its edge's line.
+        let mut rng = Pcg64Mcg::seed_from_u64(17);
+        for _ in 0..20 {
+            let input = pencil(&mut rng, 30);
+            let out = split(&input);
+            for (i, p) in out.iter().enumerate() {
+                for q in &out[i + 1..] {
+                    assert!(!cross_properly(p, q), "{p:?} crosses {q:?}");
+                }
+                let e = &input[p.data];
+                let length2 = {
+                    let (dx, dy) = (i128::from(e.b.x - e.a.x), i128::from(e.b.y - e.a.y));
+                    dx * dx + dy * dy
+                };
+                for end in [p.a, p.b] {
+                    // (distance to the line)² ≤ 1/2 cell², in integers.
+                    let c = orient(e.a, e.b, end);
+                    assert!(2 * c * c <= length2, "{end:?} is off {e:?}");
+                }
+            }
+            for (i, e) in input.iter().enumerate() {
+                let pieces = chain(&out, i);
+                assert_eq!(pieces.first().unwrap().0, (e.a.x, e.a.y));
+                assert_eq!(pieces.last().unwrap().1, (e.b.x, e.b.y));
+                assert!(pieces.windows(2).all(|w| w[0].1 == w[1].0));
+            }
+        }
+    }
+
+    #[test]
+    fn copies_of_an_edge_either_way_are_rounded_alike() {
+        let input = edges(&[
+            ((0, 0), (100, 3)),
+            ((100, 3), (0, 0)),
+            ((0, 0), (100, 3)),
+            ((50, -20), (52, 30)),
+        ]);
+        let out = split(&input);
+        let forward = chain(&out, 0);
+        assert_eq!(forward.len(), 2);
+        assert_eq!(chain(&out, 2), forward);
+        let mut backward: Vec<Cells> = chain(&out, 1).iter().map(|&(a, b)| (b, a)).collect();
+        backward.reverse();
+        assert_eq!(backward, forward);
     }
 
     #[test]
@@ -254,23 +472,26 @@ mod tests {
 
     #[test]
     fn an_edge_and_its_reverse_are_split_alike() {
+        // The edge passes (400, 2.8) and (700, 4.9): through the pixels
+        // of the ends (400, 3) and (700, 5).
         assert_reverse_runs_backwards(&[
             ((0, 0), (1000, 7)),
             ((1000, 7), (0, 0)),
-            ((400, 4), (400, 90)),
-            ((700, 4), (700, -90)),
+            ((400, 3), (400, 90)),
+            ((700, 5), (700, -90)),
         ]);
     }
 
     #[test]
     fn ends_level_along_an_edge_are_taken_in_the_same_order_both_ways() {
-        // (50, 1) and (50, −1) lie at the same distance along the edge:
-        // the reverse must still run the same chain backwards.
+        // (50, −51) and (51, −50) lie at the same distance along the
+        // edge, their pixels meeting it at their shared corner (50.5,
+        // −50.5): the reverse must still run the same chain backwards.
         assert_reverse_runs_backwards(&[
-            ((0, 0), (100, 0)),
-            ((100, 0), (0, 0)),
-            ((50, 1), (50, 90)),
-            ((50, -1), (50, -90)),
+            ((0, 0), (100, -100)),
+            ((100, -100), (0, 0)),
+            ((50, -51), (50, -90)),
+            ((51, -50), (90, -50)),
         ]);
     }
 

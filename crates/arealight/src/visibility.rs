@@ -24,12 +24,16 @@
 //!    hull: ~4e-9 of its size), given the shadow's boundary edges mapped
 //!    into L's box first (`clamp_edges`: the winding number inside the box
 //!    is unchanged, and what lies beside it collapses onto a few segments
-//!    along its sides). On the grid each edge is split at the other edges'
-//!    ends that lie within two cells of it (`split_at_near_ends`), which
-//!    keeps the boolean to one round where many edges fall on one line.
-//!    Vertices of the result are then put back in f64:
-//!    input vertices exactly, new crossings by intersecting the two f64
-//!    source edges, so the region is accurate to rounding, not to the grid.
+//!    along its sides). On the grid the edges are snap-rounded first
+//!    (`snap_round`: each split at every end and crossing whose cell it
+//!    passes through), which keeps the boolean to one round where many
+//!    edges fall on one line or cross at small angles. Vertices of the
+//!    result are then put back in f64: input vertices exactly, new
+//!    crossings by intersecting the two f64 source edges, so the region is
+//!    accurate to rounding, not to the grid, except where edges cross at
+//!    angles so small (below ~1e-6 rad) that the grid cannot tell where
+//!    along them they cross: there a vertex stays within a few cells of its
+//!    edges.
 //!    Whether a light needs the boolean at all is read off the same edges:
 //!    when none meets its hull, the hull is wholly inside the shadow or
 //!    wholly outside, and the winding number at one point tells which.
@@ -68,7 +72,7 @@ use crate::error::{Error, Result};
 use crate::frame::ShadingPoint;
 use crate::geometry::newell_normal;
 use crate::kernel::{diffuse, Kernel};
-use crate::noding::{split_at_near_ends, GridEdge, NEAR_END_CELLS};
+use crate::noding::{snap_round, GridEdge, SNAP_REACH_CELLS};
 use crate::occluder_set::{with_marks, Marks, OccluderSet, SeenCorner, NO_NEIGHBOUR};
 use crate::region::Region;
 use crate::shading::Shading;
@@ -1969,8 +1973,8 @@ fn overlay(
     let is_subject = |source: SourceEdge| (source.0 as usize) < subjects;
     let mut overlay = EdgeOverlay::<i32, SourceEdge>::new(snapped.len() + 16);
     overlay.options.preserve_output_collinear = false;
-    // Split at nearby ends first, or the boolean may take many rounds.
-    split_at_near_ends(&snapped, |piece| {
+    // Snap-rounded first, or the boolean may take many rounds.
+    snap_round(&snapped, |piece| {
         let shape = match is_subject(piece.data) {
             true => ShapeType::Subject,
             false => ShapeType::Clip,
@@ -2025,22 +2029,23 @@ fn recover(
     if det.abs() > 1e-12 * lengths {
         let crossing = s.a + d1 * ((t.a - s.a).perp_dot(d2) / det);
         // How far the grid may have put the crossing: its edges may each
-        // run up to NEAR_END_CELLS (split at a nearby end) plus a rounding
-        // off their source lines, which moves their crossing by that over
-        // sin θ; capped, since nearly parallel lines also meet at points
-        // that are not their crossing (a run split at a nearby end).
+        // run up to SNAP_REACH_CELLS off their source lines (snap
+        // rounding, and the rounding of their ends), which moves their
+        // crossing by that over sin θ; capped, since nearly parallel lines
+        // also meet at points that are not their crossing (a hot pixel
+        // both pass through).
         let sin = det.abs() / lengths;
-        let reach = (2.0 + 2.0 * (NEAR_END_CELLS as f64 + 1.0) / sin).min(CROSSING_REACH_CELLS);
+        let reach = (2.0 + 2.0 * (SNAP_REACH_CELLS as f64 + 1.0) / sin).min(CROSSING_REACH_CELLS);
         if (crossing - snapped).length() * grid.scale <= reach {
             return crossing;
         }
     }
-    // The boundary runs on along s through a nearby end (or a crossing too
+    // The boundary runs on along s through a hot pixel (or a crossing too
     // far to trust): the point of s's line nearest the grid point, which
     // is nearer the true vertex when that lies on s.
     if d1.length_squared() > 0.0 {
         let on_s = s.a + d1 * ((snapped - s.a).dot(d1) / d1.length_squared());
-        if (on_s - snapped).length() * grid.scale <= NEAR_END_CELLS as f64 + 1.0 {
+        if (on_s - snapped).length() * grid.scale <= SNAP_REACH_CELLS as f64 + 1.0 {
             return on_s;
         }
     }
