@@ -243,6 +243,14 @@ const PLANE_PAD: f64 = 1e-5;
 /// (f32 rounding of the hit point on its own surface).
 const RAY_START: f64 = 1e-6;
 
+/// Relative rounding of an f32 hit distance near a shadow ray's end (f32
+/// carries ~6e-8; the hit point's own rounding adds as much again): hits
+/// within this fraction of the end are placed again in f64
+/// ([`ShadowCasters::occluded`]), so that a triangle lying in the light's
+/// plane (a ceiling the light is set into) does not block it, and one just
+/// in front of the light does.
+const RAY_END_ROUNDING: f64 = 1e-5;
+
 /// A triangle parallel to the receiver's, to this angle (radians), whose
 /// plane passes within [`RAY_START`] of the scene's extent of P is a
 /// coincident surface (a face duplicated, two boxes sharing a face): the
@@ -651,7 +659,12 @@ impl ShadowCasters {
     }
 
     /// Whether any caster other than `skip` blocks the segment from
-    /// `origin` along the unit `direction` to distance `distance`.
+    /// `origin` along the unit `direction` to distance `distance` (to a
+    /// light's surface). A triangle blocks it only in front of the end by
+    /// more than [`arealight::ON_LIGHT_PLANE`] of `distance`, as exact
+    /// shadows drop what lies on a light's plane: a hit within
+    /// [`RAY_END_ROUNDING`] of the end, where the f32 distance cannot
+    /// tell, is placed again in f64 on the triangle's own plane.
     pub fn occluded(
         &self,
         origin: DVec3,
@@ -664,7 +677,15 @@ impl ShadowCasters {
         };
         let to_f32 = |v: DVec3| Vec3A::new(v.x as f32, v.y as f32, v.z as f32);
         let (o, d) = (to_f32(origin), to_f32(direction));
-        let t_max = (distance as f32) * (1.0 - 1e-5);
+        let t_max = (distance * (1.0 + RAY_END_ROUNDING)) as f32;
+        let t_sure = (distance * (1.0 - RAY_END_ROUNDING)) as f32;
+        // In front of the end, placed in f64 on the triangle's plane.
+        let in_front = |id: u32| {
+            let [a, b, c] = self.casters[id as usize].corners;
+            let normal = (b - a).cross(c - a);
+            let t = normal.dot(a - origin) / normal.dot(direction);
+            t < distance * (1.0 - arealight::ON_LIGHT_PLANE)
+        };
         let ray = Ray::new(o, d, 0.0, t_max);
         let test = WatertightRay::new(o, d);
         let mut state = bvh.new_traversal(d);
@@ -677,10 +698,11 @@ impl ShadowCasters {
             node.intersect_ray(&ray, state.oct_inv4),
             {
                 let primitive = state.primitive_id as usize;
-                if Some(self.ids[primitive]) != skip {
+                let id = self.ids[primitive];
+                if Some(id) != skip {
                     let [a, b, c] = self.primitives[primitive];
                     if let Some(h) = test.intersect(a, b, c, t_max) {
-                        if h.t > self.ray_start {
+                        if h.t > self.ray_start && (h.t < t_sure || in_front(id)) {
                             hit = true;
                             break;
                         }
@@ -858,6 +880,42 @@ mod tests {
         let mut flipped = cube(false);
         flipped[5].swap(1, 2);
         assert!(find_solids(&mut casters(&flipped)).is_empty());
+    }
+
+    #[test]
+    fn shadow_rays_stop_at_the_lights_plane_as_exact_shadows_do() {
+        // A light at height 2 set into a ceiling (a quad in its plane), and
+        // small plates 2e-6 and 2e-4 below it (1e-6 and 1e-4 of the
+        // distance from the floor).
+        let plate = |x: f64, below: f64| {
+            format!(
+                "[[objects]]\ntype = \"quad\"\nmaterial = \"grey\"\norigin = [{}, {}, 0.05]\n\
+                 edge_u = [0.1, 0.0, 0.0]\nedge_v = [0.0, 0.0, -0.1]\n",
+                x - 0.05,
+                2.0 - below
+            )
+        };
+        let text = format!(
+            "[camera]\nposition = [0.0, 1.0, 3.0]\nlook_at = [0.0, 1.0, 0.0]\nup = [0.0, 1.0, 0.0]\n\
+             vertical_fov = 50.0\nresolution = [4, 4]\n\n[materials.grey]\ndiffuse = [0.5, 0.5, 0.5]\n\n\
+             [[objects]]\ntype = \"quad\"\nmaterial = \"grey\"\norigin = [-2.0, 2.0, 2.0]\n\
+             edge_u = [4.0, 0.0, 0.0]\nedge_v = [0.0, 0.0, -4.0]\n\n{}\n{}\n\
+             [[lights]]\ntype = \"quad\"\nradiance = [1.0, 1.0, 1.0]\norigin = [-0.5, 2.0, -0.5]\n\
+             edge_u = [1.0, 0.0, 0.0]\nedge_v = [0.0, 0.0, 1.0]\n",
+            plate(-0.2, 2e-6),
+            plate(0.2, 2e-4)
+        );
+        let scene = Scene::from_toml_str(&text, ".", "ceiling.toml").unwrap();
+        let casters = ShadowCasters::build(&scene).unwrap();
+        let up = |x: f64| {
+            let origin = DVec3::new(x, 0.0, 0.0);
+            casters.occluded(origin, DVec3::Y, 2.0, None)
+        };
+        // Each plate blocks the ray to the light above it; the ceiling,
+        // in the light's plane, blocks neither that nor the ray between.
+        assert!(up(-0.2));
+        assert!(up(0.2));
+        assert!(!up(0.0));
     }
 
     #[test]
