@@ -31,9 +31,11 @@
 //!    result are then put back in f64: input vertices exactly, new
 //!    crossings by intersecting the two f64 source edges, so the region is
 //!    accurate to rounding, not to the grid, except where edges cross at
-//!    angles so small (below ~1e-6 rad) that the grid cannot tell where
-//!    along them they cross: there a vertex stays within a few cells of its
-//!    edges.
+//!    angles so small that the grid cannot tell where along them they
+//!    cross, or bound shadows a few cells wide: there a vertex stays within
+//!    a few cells of its edges (measured on randomised bundles of slivers
+//!    within 1e-9 to 1e-4 rad of parallel: visible area too large by up to
+//!    7e-7 of the light's).
 //!    Whether a light needs the boolean at all is read off the same edges:
 //!    when none meets its hull, the hull is wholly inside the shadow or
 //!    wholly outside, and the winding number at one point tells which.
