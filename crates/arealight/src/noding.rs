@@ -14,7 +14,8 @@
 //! 630 nearly parallel crossing edges, over four minutes.
 //!
 //! Snap rounding ends that: once each edge runs through the centre of
-//! every hot pixel (the unit square about a hot grid point) it meets, two
+//! every hot pixel (the half-open unit square about a hot grid point, the
+//! points that round to it) it meets, two
 //! pieces either share their ends, overlap along one line, or are apart
 //! (the theorem of snap rounding), so the boolean finds every crossing at
 //! a grid point in its first round and merges what overlaps. On the grid
@@ -143,8 +144,8 @@ impl HotPixels {
         Self { by_x }
     }
 
-    /// The hot pixels other than `a` and `b` whose closed unit square the
-    /// edge a → b meets, strictly between its ends along it, each with its
+    /// The hot pixels other than `a` and `b` whose pixel the edge a → b
+    /// meets ([`meets_square`]), strictly between its ends along it, each with its
     /// distance along it (in units of |b − a|²), in order from `a`.
     fn met(&self, a: IntPoint<i32>, b: IntPoint<i32>) -> Met {
         let d = (i64::from(b.x - a.x), i64::from(b.y - a.y));
@@ -174,10 +175,11 @@ impl HotPixels {
     }
 }
 
-/// Whether the segment a → b meets the closed unit square about `p` (in
-/// doubled coordinates, its corners 2p ± (1, 1)): their boxes overlap
-/// (checked by the caller, to a cell) and the square's corners are not all
-/// strictly on one side of the segment's line.
+/// Whether the segment a → b meets the pixel of `p`, the half-open unit
+/// square [p − ½, p + ½)² (in doubled coordinates, its corners 2p ± (1, 1)):
+/// their boxes overlap and the square's corners are not all strictly on
+/// one side of the segment's line, nor all but its lower-left one, which
+/// the line then only touches.
 fn meets_square(a: IntPoint<i32>, b: IntPoint<i32>, p: IntPoint<i32>) -> bool {
     let double = |q: IntPoint<i32>| (2 * i128::from(q.x), 2 * i128::from(q.y));
     let ((ax, ay), (bx, by), (px, py)) = (double(a), double(b), double(p));
@@ -187,17 +189,30 @@ fn meets_square(a: IntPoint<i32>, b: IntPoint<i32>, p: IntPoint<i32>) -> bool {
         return false;
     }
     let side = |cx: i128, cy: i128| ((bx - ax) * (cy - ay) - (by - ay) * (cx - ax)).signum();
+    // Lower left, lower right, upper right, upper left.
     let sides = [
         side(px - 1, py - 1),
         side(px + 1, py - 1),
         side(px + 1, py + 1),
         side(px - 1, py + 1),
     ];
-    !(sides.iter().all(|&s| s > 0) || sides.iter().all(|&s| s < 0))
+    let (above, below) = (
+        sides.iter().filter(|&&s| s > 0).count(),
+        sides.iter().filter(|&&s| s < 0).count(),
+    );
+    match (above, below) {
+        (4, _) | (_, 4) => false,
+        // Through one corner only: the pixel is half-open, [p − ½, p + ½)²
+        // (a crossing rounds half up), so it holds only its lower-left
+        // corner. Counting all four pixels at a corner routes the edge
+        // round two it does not enter, and such pieces can still cross.
+        (3, 0) | (0, 3) => sides[0] == 0,
+        _ => true,
+    }
 }
 
 /// `edges` snap-rounded: each split at every hot pixel (an end or a
-/// crossing's grid point) whose unit square it meets, given to `emit` in
+/// crossing's grid point) whose pixel it meets, given to `emit` in
 /// order: a split edge as a chain through those points in order along it,
 /// each piece keeping the edge's data; an edge through no other hot pixel
 /// as it is. A split edge and its reverse get the same chain run
@@ -397,6 +412,30 @@ mod tests {
     }
 
     #[test]
+    fn snap_rounded_pieces_on_small_grids_never_cross() {
+        // Edges between the points of 6 × 6 and 20 × 20 grids: many pass
+        // exactly through pixel corners, cross at half-integer points, run
+        // along one line or share ends.
+        let mut rng = Pcg64Mcg::seed_from_u64(23);
+        for case in 0..1000 {
+            let size = if case % 2 == 0 { 6 } else { 20 };
+            let count = rng.gen_range(2..20);
+            let list: Vec<Cells> = (0..count)
+                .map(|_| {
+                    let mut at = || (rng.gen_range(0..size), rng.gen_range(0..size));
+                    (at(), at())
+                })
+                .collect();
+            let out = split(&edges(&list));
+            for (i, p) in out.iter().enumerate() {
+                for q in &out[i + 1..] {
+                    assert!(!cross_properly(p, q), "case {case}: {p:?} crosses {q:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn copies_of_an_edge_either_way_are_rounded_alike() {
         let input = edges(&[
             ((0, 0), (100, 3)),
@@ -459,14 +498,14 @@ mod tests {
         assert!(out.len() > input.len());
     }
 
-    /// Edge 0 of `list` and its reverse, edge 1, split into the same three
-    /// pieces, the reverse's run backwards.
-    fn assert_reverse_runs_backwards(list: &[Cells]) {
+    /// Edge 0 of `list` and its reverse, edge 1, split into the same
+    /// `pieces` pieces, the reverse's run backwards.
+    fn assert_reverse_runs_backwards(list: &[Cells], pieces: usize) {
         let out = split(&edges(list));
         let forward = chain(&out, 0);
         let mut backward: Vec<Cells> = chain(&out, 1).iter().map(|&(a, b)| (b, a)).collect();
         backward.reverse();
-        assert_eq!(forward.len(), 3);
+        assert_eq!(forward.len(), pieces);
         assert_eq!(forward, backward);
     }
 
@@ -474,25 +513,55 @@ mod tests {
     fn an_edge_and_its_reverse_are_split_alike() {
         // The edge passes (400, 2.8) and (700, 4.9): through the pixels
         // of the ends (400, 3) and (700, 5).
-        assert_reverse_runs_backwards(&[
-            ((0, 0), (1000, 7)),
-            ((1000, 7), (0, 0)),
-            ((400, 3), (400, 90)),
-            ((700, 5), (700, -90)),
-        ]);
+        assert_reverse_runs_backwards(
+            &[
+                ((0, 0), (1000, 7)),
+                ((1000, 7), (0, 0)),
+                ((400, 3), (400, 90)),
+                ((700, 5), (700, -90)),
+            ],
+            3,
+        );
     }
 
     #[test]
-    fn ends_level_along_an_edge_are_taken_in_the_same_order_both_ways() {
-        // (50, −51) and (51, −50) lie at the same distance along the
-        // edge, their pixels meeting it at their shared corner (50.5,
-        // −50.5): the reverse must still run the same chain backwards.
-        assert_reverse_runs_backwards(&[
+    fn an_edge_through_a_pixel_corner_takes_only_the_pixel_that_holds_it() {
+        // The diagonal runs through (50.5, −50.5), the upper-right corner
+        // of (50, −51)'s pixel and the lower-left one of (51, −50)'s: only
+        // the second holds it, both ways round.
+        assert_reverse_runs_backwards(
+            &[
+                ((0, 0), (100, -100)),
+                ((100, -100), (0, 0)),
+                ((50, -51), (50, -90)),
+                ((51, -50), (90, -50)),
+            ],
+            2,
+        );
+        let out = split(&edges(&[
             ((0, 0), (100, -100)),
-            ((100, -100), (0, 0)),
             ((50, -51), (50, -90)),
             ((51, -50), (90, -50)),
-        ]);
+        ]));
+        assert_eq!(
+            chain(&out, 0),
+            [((0, 0), (51, -50)), ((51, -50), (100, -100))]
+        );
+    }
+
+    #[test]
+    fn diagonals_crossing_at_a_pixel_corner_meet_at_its_pixel() {
+        // They cross at (2.5, 3.5), which rounds (half up) to (3, 4), the
+        // end of edge 0: edge 1 runs through it, and no pieces cross.
+        let input = edges(&[((2, 3), (3, 4)), ((3, 3), (2, 4))]);
+        let out = split(&input);
+        assert_eq!(chain(&out, 0), [((2, 3), (3, 4))]);
+        assert_eq!(chain(&out, 1), [((3, 3), (3, 4)), ((3, 4), (2, 4))]);
+        for (i, p) in out.iter().enumerate() {
+            for q in &out[i + 1..] {
+                assert!(!cross_properly(p, q), "{p:?} crosses {q:?}");
+            }
+        }
     }
 
     #[test]
