@@ -248,7 +248,11 @@ const RAY_START: f64 = 1e-6;
 /// within this fraction of the end are placed again in f64
 /// ([`ShadowCasters::occluded`]), so that a triangle lying in the light's
 /// plane (a ceiling the light is set into) does not block it, and one just
-/// in front of the light does.
+/// in front of the light does. The f32 rounding of the corners scales with
+/// their coordinates, not with the ray's length: where the coordinates
+/// exceed about 100 times the ray's length (a wall point just beside a
+/// ceiling light far from the origin), a coplanar ceiling can still block
+/// a ray, as it could before.
 const RAY_END_ROUNDING: f64 = 1e-5;
 
 /// A triangle parallel to the receiver's, to this angle (radians), whose
