@@ -144,9 +144,9 @@ impl HotPixels {
         Self { by_x }
     }
 
-    /// The hot pixels other than `a` and `b` whose pixel the edge a → b
-    /// meets ([`meets_square`]), strictly between its ends along it, each with its
-    /// distance along it (in units of |b − a|²), in order from `a`.
+    /// The hot pixels whose pixel the edge a → b meets ([`meets_square`]),
+    /// strictly between its ends along it (so not `a` or `b`), each with
+    /// its distance along it (in units of |b − a|²), in order from `a`.
     fn met(&self, a: IntPoint<i32>, b: IntPoint<i32>) -> Met {
         let d = (i64::from(b.x - a.x), i64::from(b.y - a.y));
         let length2 = d.0 * d.0 + d.1 * d.1;
@@ -160,7 +160,7 @@ impl HotPixels {
             if p.x > x_hi {
                 break;
             }
-            if p.y < y_lo || p.y > y_hi || p == a || p == b {
+            if p.y < y_lo || p.y > y_hi {
                 continue;
             }
             let w = (i64::from(p.x - a.x), i64::from(p.y - a.y));
