@@ -181,14 +181,16 @@ impl HotPixels {
 /// one side of the segment's line, nor all but its lower-left one, which
 /// the line then only touches.
 fn meets_square(a: IntPoint<i32>, b: IntPoint<i32>, p: IntPoint<i32>) -> bool {
-    let double = |q: IntPoint<i32>| (2 * i128::from(q.x), 2 * i128::from(q.y));
-    let ((ax, ay), (bx, by), (px, py)) = (double(a), double(b), double(p));
-    let (x_lo, x_hi) = (ax.min(bx), ax.max(bx));
-    let (y_lo, y_hi) = (ay.min(by), ay.max(by));
+    // Doubled, the grid's coordinates (within ±2^28) still fit i32.
+    let double = |x: i32, y: i32| IntPoint::new(2 * x, 2 * y);
+    let (a2, b2) = (double(a.x, a.y), double(b.x, b.y));
+    let (x_lo, x_hi) = (a2.x.min(b2.x), a2.x.max(b2.x));
+    let (y_lo, y_hi) = (a2.y.min(b2.y), a2.y.max(b2.y));
+    let (px, py) = (2 * p.x, 2 * p.y);
     if x_hi < px - 1 || x_lo > px + 1 || y_hi < py - 1 || y_lo > py + 1 {
         return false;
     }
-    let side = |cx: i128, cy: i128| ((bx - ax) * (cy - ay) - (by - ay) * (cx - ax)).signum();
+    let side = |cx: i32, cy: i32| orient(a2, b2, IntPoint::new(cx, cy)).signum();
     // Lower left, lower right, upper right, upper left.
     let sides = [
         side(px - 1, py - 1),
