@@ -2009,7 +2009,8 @@ fn overlay(
 /// A vertex of the boolean's output back in f64: an end of the f64 source
 /// edges meeting there that snapped to it, else their crossing (when it
 /// lies as near as the grid can have moved it), else the grid point moved
-/// onto the first source line when it lies within a split's reach of it.
+/// onto the first source line when it lies within snap rounding's reach
+/// of it ([`SNAP_REACH_CELLS`] + 1 cells).
 fn recover(
     grid: &Grid,
     sources: &[Segment2],
