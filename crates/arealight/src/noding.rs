@@ -46,9 +46,35 @@ pub(crate) struct GridEdge<D> {
 type Met = SmallVec<[(i64, IntPoint<i32>); 4]>;
 
 /// The hot pixels of a set of edges, sorted by x then y, so that an edge
-/// looks only at the ones in the band of x it spans.
+/// looks only at the ones in the band of x it spans; past
+/// [`INDEXED_HOT_PIXELS`] of them, also filed in buckets, so that it looks
+/// only at the ones in the buckets along it.
 struct HotPixels {
     by_x: SmallVec<[u64; 256]>,
+    buckets: Option<Buckets>,
+}
+
+/// From this many hot pixels on, an edge finds the ones it meets through
+/// [`Buckets`] instead of scanning every one in its band of x: a long edge
+/// across a dense shadow otherwise tests each of thousands of pixels.
+/// Below it, filing them costs more than the scans save (measured on the
+/// shadowed Fig. 9, whose queries mostly have a few dozen; the dense soup
+/// of `benches/slivers.rs` has about 30,000).
+const INDEXED_HOT_PIXELS: usize = 1024;
+
+/// Hot pixels filed in a grid of about as many buckets as pixels over
+/// their box: bucket (i, j) covers x in `x0 + i·sx ..` `x0 + (i + 1)·sx`,
+/// and likewise in y; its pixels are `points[starts[k]..starts[k + 1]]`
+/// for k = j·nx + i.
+struct Buckets {
+    x0: i64,
+    y0: i64,
+    sx: i64,
+    sy: i64,
+    nx: i64,
+    ny: i64,
+    starts: Vec<u32>,
+    points: Vec<IntPoint<i32>>,
 }
 
 /// A grid point as a key that sorts by x, then y.
@@ -141,37 +167,149 @@ impl HotPixels {
         crossings(edges, &mut by_x);
         by_x.sort_unstable();
         by_x.dedup();
-        Self { by_x }
+        let buckets = (by_x.len() >= INDEXED_HOT_PIXELS).then(|| Buckets::of(&by_x));
+        Self { by_x, buckets }
     }
 
     /// The hot pixels whose pixel the edge a → b meets ([`meets_square`]),
     /// strictly between its ends along it (so not `a` or `b`), each with
     /// its distance along it (in units of |b − a|²), in order from `a`.
     fn met(&self, a: IntPoint<i32>, b: IntPoint<i32>) -> Met {
-        let d = (i64::from(b.x - a.x), i64::from(b.y - a.y));
-        let length2 = d.0 * d.0 + d.1 * d.1;
+        let mut found = SmallVec::new();
+        let mut test = |p: IntPoint<i32>| {
+            if let Some(t) = strictly_met(a, b, p) {
+                found.push((t, p));
+            }
+        };
+        match &self.buckets {
+            Some(buckets) => buckets.along(a, b, test),
+            None => self.band(a, b).for_each(&mut test),
+        }
+        found.sort_unstable_by_key(|&(t, p)| (t, key(p)));
+        found
+    }
+
+    /// The hot pixels in the edge a → b's box widened by one cell, and
+    /// others in its band of x.
+    fn band(&self, a: IntPoint<i32>, b: IntPoint<i32>) -> impl Iterator<Item = IntPoint<i32>> + '_ {
         let (x_lo, x_hi) = (a.x.min(b.x) - 1, a.x.max(b.x) + 1);
         let (y_lo, y_hi) = (a.y.min(b.y) - 1, a.y.max(b.y) + 1);
         let start = self
             .by_x
             .partition_point(|&k| k < key(IntPoint::new(x_lo, i32::MIN)));
-        let mut found = SmallVec::new();
-        for p in self.by_x[start..].iter().map(|&k| point(k)) {
-            if p.x > x_hi {
-                break;
-            }
-            if p.y < y_lo || p.y > y_hi {
-                continue;
-            }
-            let w = (i64::from(p.x - a.x), i64::from(p.y - a.y));
-            let t = w.0 * d.0 + w.1 * d.1;
-            if t <= 0 || t >= length2 || !meets_square(a, b, p) {
-                continue;
-            }
-            found.push((t, p));
+        self.by_x[start..]
+            .iter()
+            .map(|&k| point(k))
+            .take_while(move |p| p.x <= x_hi)
+            .filter(move |p| (y_lo..=y_hi).contains(&p.y))
+    }
+}
+
+/// For hot pixel `p` whose pixel the edge a → b meets ([`meets_square`])
+/// strictly between its ends along it, its distance along it (in units of
+/// |b − a|²); `None` otherwise.
+fn strictly_met(a: IntPoint<i32>, b: IntPoint<i32>, p: IntPoint<i32>) -> Option<i64> {
+    let d = (i64::from(b.x - a.x), i64::from(b.y - a.y));
+    let w = (i64::from(p.x - a.x), i64::from(p.y - a.y));
+    let t = w.0 * d.0 + w.1 * d.1;
+    let length2 = d.0 * d.0 + d.1 * d.1;
+    (t > 0 && t < length2 && meets_square(a, b, p)).then_some(t)
+}
+
+impl Buckets {
+    /// Files the hot pixels of `by_x` (not empty): √H × √H buckets over
+    /// their box, for H pixels.
+    fn of(by_x: &[u64]) -> Self {
+        debug_assert!(!by_x.is_empty());
+        let points: Vec<IntPoint<i32>> = by_x.iter().map(|&k| point(k)).collect();
+        let (x0, x1) = (
+            i64::from(points[0].x),
+            i64::from(points[points.len() - 1].x),
+        );
+        let (y0, y1) = points.iter().fold((i64::MAX, i64::MIN), |(lo, hi), p| {
+            (lo.min(i64::from(p.y)), hi.max(i64::from(p.y)))
+        });
+        let side = (points.len() as f64).sqrt().ceil() as i64;
+        let (sx, sy) = ((x1 - x0) / side + 1, (y1 - y0) / side + 1);
+        let (nx, ny) = ((x1 - x0) / sx + 1, (y1 - y0) / sy + 1);
+        let mut buckets = Self {
+            x0,
+            y0,
+            sx,
+            sy,
+            nx,
+            ny,
+            starts: vec![0; (nx * ny + 1) as usize],
+            points: Vec::new(),
+        };
+        // Counting sort by bucket.
+        let index = |b: &Self, p: &IntPoint<i32>| b.bucket(i64::from(p.x), i64::from(p.y)) as usize;
+        for p in &points {
+            let k = index(&buckets, p);
+            buckets.starts[k + 1] += 1;
         }
-        found.sort_unstable_by_key(|&(t, p)| (t, key(p)));
-        found
+        for k in 1..buckets.starts.len() {
+            buckets.starts[k] += buckets.starts[k - 1];
+        }
+        let mut next = buckets.starts.clone();
+        let mut filed = vec![IntPoint::new(0, 0); points.len()];
+        for p in &points {
+            let k = index(&buckets, p);
+            filed[next[k] as usize] = *p;
+            next[k] += 1;
+        }
+        buckets.points = filed;
+        buckets
+    }
+
+    /// The bucket of a grid point inside the box.
+    fn bucket(&self, x: i64, y: i64) -> i64 {
+        ((y - self.y0) / self.sy) * self.nx + (x - self.x0) / self.sx
+    }
+
+    /// Every hot pixel in the buckets that the edge a → b, widened by one
+    /// cell each way, passes through (each bucket once): column by column
+    /// of buckets, the rows its band of y spans over the column.
+    fn along(&self, a: IntPoint<i32>, b: IntPoint<i32>, mut visit: impl FnMut(IntPoint<i32>)) {
+        let (ax, ay, bx, by) = (
+            i64::from(a.x),
+            i64::from(a.y),
+            i64::from(b.x),
+            i64::from(b.y),
+        );
+        let (x_lo, x_hi) = (ax.min(bx) - 1, ax.max(bx) + 1);
+        let column = |x: i64| ((x - self.x0).div_euclid(self.sx)).clamp(0, self.nx - 1);
+        let row = |y: i64| ((y - self.y0).div_euclid(self.sy)).clamp(0, self.ny - 1);
+        if x_hi < self.x0 || x_lo > self.x0 + self.nx * self.sx {
+            return;
+        }
+        for i in column(x_lo)..=column(x_hi) {
+            // The column's x, within the widened edge's, and the edge's y
+            // over it (one more cell each way for the pixel's half-width
+            // and the rounding of the f64 line).
+            let cx_lo = (self.x0 + i * self.sx).max(x_lo);
+            let cx_hi = (self.x0 + (i + 1) * self.sx - 1).min(x_hi);
+            let (y_from, y_to) = match ax == bx {
+                true => (ay.min(by), ay.max(by)),
+                false => {
+                    let y_at = |x: i64| {
+                        let x = x.clamp(ax.min(bx), ax.max(bx));
+                        ay as f64 + (x - ax) as f64 * (by - ay) as f64 / (bx - ax) as f64
+                    };
+                    let (u, v) = (y_at(cx_lo - 1), y_at(cx_hi + 1));
+                    (u.min(v).floor() as i64, u.max(v).ceil() as i64)
+                }
+            };
+            let (r_lo, r_hi) = (y_from - 2, y_to + 2);
+            if r_hi < self.y0 || r_lo > self.y0 + self.ny * self.sy {
+                continue;
+            }
+            for j in row(r_lo)..=row(r_hi) {
+                let k = (j * self.nx + i) as usize;
+                let (from, to) = (self.starts[k] as usize, self.starts[k + 1] as usize);
+                self.points[from..to].iter().copied().for_each(&mut visit);
+            }
+        }
     }
 }
 
@@ -411,6 +549,96 @@ mod tests {
                 assert!(pieces.windows(2).all(|w| w[0].1 == w[1].0));
             }
         }
+    }
+
+    /// The hot pixels of `edges`, once scanned by band and once filed in
+    /// buckets, whatever their number.
+    fn both_ways(edges: &[GridEdge<usize>]) -> (HotPixels, HotPixels) {
+        let scanned = HotPixels {
+            buckets: None,
+            ..HotPixels::of(edges)
+        };
+        let filed = HotPixels {
+            buckets: Some(Buckets::of(&scanned.by_x)),
+            by_x: scanned.by_x.clone(),
+        };
+        (scanned, filed)
+    }
+
+    #[test]
+    fn buckets_find_the_same_hot_pixels_as_the_scan() {
+        // Small grids (edges through pixel corners, along bucket sides,
+        // vertical and horizontal), a wide flat box (one row of buckets),
+        // pencils of nearly parallel edges across a huge grid, and edges
+        // that reach past the hot pixels' box.
+        let mut rng = Pcg64Mcg::seed_from_u64(41);
+        let mut checked = 0;
+        for case in 0..600 {
+            let list: Vec<GridEdge<usize>> = match case % 3 {
+                0 | 1 => {
+                    let (w, h) = match case % 3 {
+                        0 => (rng.gen_range(2..40), rng.gen_range(2..40)),
+                        _ => (rng.gen_range(1000..100_000), rng.gen_range(1..4)),
+                    };
+                    let count = rng.gen_range(1..60);
+                    (0..count)
+                        .map(|i| {
+                            let mut at = || IntPoint::new(rng.gen_range(0..w), rng.gen_range(0..h));
+                            let mut e = GridEdge {
+                                a: at(),
+                                b: at(),
+                                data: i,
+                            };
+                            match i % 5 {
+                                0 => e.b.x = e.a.x,
+                                1 => e.b.y = e.a.y,
+                                _ => {}
+                            }
+                            e
+                        })
+                        .collect()
+                }
+                _ => {
+                    let count = rng.gen_range(2..40);
+                    pencil(&mut rng, count)
+                }
+            };
+            let (scanned, filed) = both_ways(&list);
+            let (lo, hi) = scanned.by_x.iter().map(|&k| point(k)).fold(
+                ((i32::MAX, i32::MAX), (i32::MIN, i32::MIN)),
+                |(lo, hi), p| {
+                    (
+                        (lo.0.min(p.x), lo.1.min(p.y)),
+                        (hi.0.max(p.x), hi.1.max(p.y)),
+                    )
+                },
+            );
+            // The edges themselves, and others between random points of
+            // the box widened by a few cells (or by a quarter for pencils).
+            let pad = |span: i32| 3.max(span / 4);
+            let (px, py) = (pad(hi.0 - lo.0), pad(hi.1 - lo.1));
+            let mut probes: Vec<(IntPoint<i32>, IntPoint<i32>)> =
+                list.iter().map(|e| (e.a, e.b)).collect();
+            for _ in 0..40 {
+                let mut at = || {
+                    IntPoint::new(
+                        rng.gen_range(lo.0 - px..=hi.0 + px),
+                        rng.gen_range(lo.1 - py..=hi.1 + py),
+                    )
+                };
+                probes.push((at(), at()));
+            }
+            for (a, b) in probes {
+                if a == b {
+                    continue;
+                }
+                let (s, f) = (scanned.met(a, b), filed.met(a, b));
+                assert_eq!(s, f, "case {case}: edge {a:?} → {b:?}");
+                checked += usize::from(!s.is_empty());
+            }
+        }
+        // Most probes meet some hot pixel, so the comparison means something.
+        assert!(checked > 5000, "only {checked} probes met a hot pixel");
     }
 
     #[test]
