@@ -248,12 +248,16 @@ const RAY_START: f64 = 1e-6;
 /// within this fraction of the end are placed again in f64
 /// ([`ShadowCasters::occluded`]), so that a triangle lying in the light's
 /// plane (a ceiling the light is set into) does not block it, and one just
-/// in front of the light does. The f32 rounding of the corners scales with
-/// their coordinates, not with the ray's length: where the coordinates
-/// exceed about 100 times the ray's length (a wall point just beside a
-/// ceiling light far from the origin), a coplanar ceiling can still block
-/// a ray, as it could before.
+/// in front of the light does.
 const RAY_END_ROUNDING: f64 = 1e-5;
+
+/// The same for the f32 rounding of the coordinates themselves, relative to
+/// their magnitude at the ray's ends: it moves a triangle's f32 plane, and
+/// the ray's f32 origin, by ~6e-8 of the coordinates whatever the ray's
+/// length, which far from the origin (a wall point beside a ceiling light,
+/// thousands of ray lengths away) exceeds [`RAY_END_ROUNDING`] of the ray.
+/// The window placed again in f64 is the wider of the two.
+const RAY_END_COORD_ROUNDING: f64 = 1e-5;
 
 /// A triangle parallel to the receiver's, to this angle (radians), whose
 /// plane passes within [`RAY_START`] of the scene's extent of P is a
@@ -667,8 +671,9 @@ impl ShadowCasters {
     /// light's surface). A triangle blocks it only in front of the end by
     /// more than [`arealight::ON_LIGHT_PLANE`] of `distance`, as exact
     /// shadows drop what lies on a light's plane: a hit within
-    /// [`RAY_END_ROUNDING`] of the end, where the f32 distance cannot
-    /// tell, is placed again in f64 on the triangle's own plane.
+    /// [`RAY_END_ROUNDING`] of the end, or [`RAY_END_COORD_ROUNDING`] of
+    /// the ends' coordinates, where the f32 distance cannot tell, is placed
+    /// again in f64 on the triangle's own plane.
     pub fn occluded(
         &self,
         origin: DVec3,
@@ -681,8 +686,12 @@ impl ShadowCasters {
         };
         let to_f32 = |v: DVec3| Vec3A::new(v.x as f32, v.y as f32, v.z as f32);
         let (o, d) = (to_f32(origin), to_f32(direction));
-        let t_max = (distance * (1.0 + RAY_END_ROUNDING)) as f32;
-        let t_sure = (distance * (1.0 - RAY_END_ROUNDING)) as f32;
+        // The end's window: rounding of the distance or of the coordinates.
+        let end = origin + distance * direction;
+        let magnitude = origin.abs().max(end.abs()).max_element();
+        let window = (RAY_END_ROUNDING * distance).max(RAY_END_COORD_ROUNDING * magnitude);
+        let t_max = (distance + window) as f32;
+        let t_sure = (distance - window) as f32;
         // In front of the end, placed in f64 on the triangle's plane.
         let in_front = |id: u32| {
             let [a, b, c] = self.casters[id as usize].corners;
@@ -886,40 +895,74 @@ mod tests {
         assert!(find_solids(&mut casters(&flipped)).is_empty());
     }
 
-    #[test]
-    fn shadow_rays_stop_at_the_lights_plane_as_exact_shadows_do() {
-        // A light at height 2 set into a ceiling (a quad in its plane), and
-        // small plates 2e-6 and 2e-4 below it (1e-6 and 1e-4 of the
-        // distance from the floor).
+    /// A light at height 2 above `shift` set into a ceiling (a quad in its
+    /// plane), and small plates 2e-6 and 2e-4 below it (1e-6 and 1e-4 of
+    /// the distance from the floor), x = −0.2 and 0.2 from the middle.
+    fn ceiling_with_plates(shift: DVec3) -> ShadowCasters {
+        let at = |x: f64, y: f64, z: f64| {
+            let v = shift + DVec3::new(x, y, z);
+            format!("[{}, {}, {}]", v.x, v.y, v.z)
+        };
         let plate = |x: f64, below: f64| {
             format!(
-                "[[objects]]\ntype = \"quad\"\nmaterial = \"grey\"\norigin = [{}, {}, 0.05]\n\
+                "[[objects]]\ntype = \"quad\"\nmaterial = \"grey\"\norigin = {}\n\
                  edge_u = [0.1, 0.0, 0.0]\nedge_v = [0.0, 0.0, -0.1]\n",
-                x - 0.05,
-                2.0 - below
+                at(x - 0.05, 2.0 - below, 0.05)
             )
         };
         let text = format!(
-            "[camera]\nposition = [0.0, 1.0, 3.0]\nlook_at = [0.0, 1.0, 0.0]\nup = [0.0, 1.0, 0.0]\n\
+            "[camera]\nposition = {}\nlook_at = {}\nup = [0.0, 1.0, 0.0]\n\
              vertical_fov = 50.0\nresolution = [4, 4]\n\n[materials.grey]\ndiffuse = [0.5, 0.5, 0.5]\n\n\
-             [[objects]]\ntype = \"quad\"\nmaterial = \"grey\"\norigin = [-2.0, 2.0, 2.0]\n\
+             [[objects]]\ntype = \"quad\"\nmaterial = \"grey\"\norigin = {}\n\
              edge_u = [4.0, 0.0, 0.0]\nedge_v = [0.0, 0.0, -4.0]\n\n{}\n{}\n\
-             [[lights]]\ntype = \"quad\"\nradiance = [1.0, 1.0, 1.0]\norigin = [-0.5, 2.0, -0.5]\n\
+             [[lights]]\ntype = \"quad\"\nradiance = [1.0, 1.0, 1.0]\norigin = {}\n\
              edge_u = [1.0, 0.0, 0.0]\nedge_v = [0.0, 0.0, 1.0]\n",
+            at(0.0, 1.0, 3.0),
+            at(0.0, 1.0, 0.0),
+            at(-2.0, 2.0, 2.0),
             plate(-0.2, 2e-6),
-            plate(0.2, 2e-4)
+            plate(0.2, 2e-4),
+            at(-0.5, 2.0, -0.5)
         );
         let scene = Scene::from_toml_str(&text, ".", "ceiling.toml").unwrap();
-        let casters = ShadowCasters::build(&scene).unwrap();
-        let up = |x: f64| {
-            let origin = DVec3::new(x, 0.0, 0.0);
-            casters.occluded(origin, DVec3::Y, 2.0, None)
-        };
+        ShadowCasters::build(&scene).unwrap()
+    }
+
+    /// Whether the rays up from height `start` under the two plates and
+    /// between them reach the light's plane at height 2.
+    fn rays_up(casters: &ShadowCasters, shift: DVec3, start: f64) -> [bool; 3] {
+        [-0.2, 0.2, 0.0].map(|x| {
+            let origin = shift + DVec3::new(x, start, 0.0);
+            casters.occluded(origin, DVec3::Y, 2.0 - start, None)
+        })
+    }
+
+    #[test]
+    fn shadow_rays_stop_at_the_lights_plane_as_exact_shadows_do() {
         // Each plate blocks the ray to the light above it; the ceiling,
         // in the light's plane, blocks neither that nor the ray between.
-        assert!(up(-0.2));
-        assert!(up(0.2));
-        assert!(!up(0.0));
+        let casters = ceiling_with_plates(DVec3::ZERO);
+        assert_eq!(rays_up(&casters, DVec3::ZERO, 0.0), [true, true, false]);
+    }
+
+    #[test]
+    fn shadow_rays_far_from_the_origin_stop_at_the_lights_plane_too() {
+        // The same, 3000 to 12,000 times the ray's length from the origin:
+        // there f32 rounds the corners by ~1e-4 of the ray's length, so the
+        // ceiling's f32 hit lies off the light's plane by that much, and
+        // the plate 1e-6 below it shares its f32 plane.
+        // Rays start at several heights, so that their ends and starts round
+        // differently.
+        for shift in [
+            DVec3::new(0.0, 6000.3, 0.0),
+            DVec3::new(-24_000.7, 12_000.1, 9000.0),
+        ] {
+            let casters = ceiling_with_plates(shift);
+            for start in [0.0, 0.37, 0.6180339887, 1.1] {
+                let seen = rays_up(&casters, shift, start);
+                assert_eq!(seen, [true, true, false], "at {shift}, from {start}");
+            }
+        }
     }
 
     #[test]
