@@ -56,10 +56,12 @@ struct HotPixels {
 
 /// From this many hot pixels on, an edge finds the ones it meets through
 /// [`Buckets`] instead of scanning every one in its band of x: a long edge
-/// across a dense shadow otherwise tests each of thousands of pixels.
-/// Below it, filing them costs more than the scans save (measured on the
-/// shadowed Fig. 9, whose queries mostly have a few dozen; the dense soup
-/// of `benches/slivers.rs` has about 30,000).
+/// across a dense shadow otherwise tests each of thousands of pixels (the
+/// dense soup of `benches/slivers.rs`: 1383 edges, 17,977 hot pixels; the
+/// buckets take its query from 45 ms to 28 ms). Below it, filing them
+/// costs more than the scans save: measured (cachegrind, shadowed Fig. 9
+/// at 192 × 144), 3.125 G instructions with the threshold at 64 against
+/// 3.108 G at 1024.
 const INDEXED_HOT_PIXELS: usize = 1024;
 
 /// Hot pixels filed in a grid of about as many buckets as pixels over
