@@ -526,3 +526,44 @@ fn non_finite_occluders_are_named() {
         other => panic!("expected a non-finite error, got {other:?}"),
     }
 }
+
+/// Dense soups against the slab integration: 200 to 400 small triangles
+/// over the light's middle, whose shadows overlap many times over: 585 to
+/// 1216 boundary edges with 1553 to 4941 hot pixels (ends and crossings,
+/// measured), so snap rounding finds each edge's hot pixels through its
+/// bucket grid (from 1024 on).
+#[test]
+fn dense_soups_give_the_slab_area() {
+    let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::Z).unwrap();
+    for case in 0..4 {
+        let mut rng = Pcg64Mcg::seed_from_u64(2000 + case);
+        let count = 200 + 70 * case as usize;
+        let triangles: Vec<[DVec3; 3]> = (0..count)
+            .map(|_| {
+                let c = DVec3::new(
+                    rng.gen_range(-0.3..0.3),
+                    rng.gen_range(-0.3..0.3),
+                    rng.gen_range(0.8..1.6),
+                );
+                [0; 3].map(|_| {
+                    c + DVec3::new(
+                        rng.gen_range(-0.06..0.06),
+                        rng.gen_range(-0.06..0.06),
+                        rng.gen_range(-0.05..0.05),
+                    )
+                })
+            })
+            .collect();
+        let soup: Vec<Occluder> = triangles.iter().map(|&t| Occluder::triangle(t)).collect();
+        let area = visible_area(&point, &soup);
+        let reference = slab_area(&triangles);
+        assert!(
+            area > 0.05 && area < 0.95,
+            "case {case}: the soup covers part of the light ({area})"
+        );
+        assert!(
+            (area - reference).abs() < 1e-12,
+            "case {case}: boolean {area}, slabs {reference}"
+        );
+    }
+}
