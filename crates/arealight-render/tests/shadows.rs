@@ -321,6 +321,73 @@ fn assert_every_pixel_agrees_with_rays(scene: &Scene) -> Agreement {
     agreement
 }
 
+/// A room 4 × 3 × 4 with a box on its floor and a quad light set into its
+/// ceiling (in the ceiling's plane, overlapping it), every point moved by
+/// `shift`.
+fn room_with_a_ceiling_light(shift: [f64; 3]) -> Scene {
+    let at =
+        |x: f64, y: f64, z: f64| format!("[{}, {}, {}]", x + shift[0], y + shift[1], z + shift[2]);
+    let quad = |origin: String, u: &str, v: &str| {
+        format!(
+            "[[objects]]\ntype = \"quad\"\nmaterial = \"grey\"\norigin = {origin}\n\
+             edge_u = {u}\nedge_v = {v}\n\n"
+        )
+    };
+    let mut text = format!(
+        "[camera]\nposition = {}\nlook_at = {}\nup = [0.0, 1.0, 0.0]\nvertical_fov = 70.0\n\
+         resolution = [12, 9]\n\n[render]\nshadows = \"exact\"\n\n\
+         [materials.grey]\ndiffuse = [0.6, 0.6, 0.6]\nspecular = [1.0, 1.0, 1.0]\n\
+         kd = 0.7\nks = 0.3\nexponent = 10.0\n\n",
+        at(0.0, 1.5, 1.9),
+        at(0.0, 1.2, -2.0)
+    );
+    // Floor, ceiling (facing down), back and side walls.
+    text += &quad(at(-2.0, 0.0, 2.0), "[4.0, 0.0, 0.0]", "[0.0, 0.0, -4.0]");
+    text += &quad(at(-2.0, 3.0, -2.0), "[4.0, 0.0, 0.0]", "[0.0, 0.0, 4.0]");
+    text += &quad(at(-2.0, 0.0, -2.0), "[4.0, 0.0, 0.0]", "[0.0, 3.0, 0.0]");
+    text += &quad(at(-2.0, 0.0, 2.0), "[0.0, 0.0, -4.0]", "[0.0, 3.0, 0.0]");
+    text += &quad(at(2.0, 0.0, -2.0), "[0.0, 0.0, 4.0]", "[0.0, 3.0, 0.0]");
+    text += &format!(
+        "[[objects]]\ntype = \"box\"\nmaterial = \"grey\"\nmin = {}\nmax = {}\n\n\
+         [[lights]]\ntype = \"quad\"\nradiance = [5.0, 5.0, 5.0]\norigin = {}\n\
+         edge_u = [1.0, 0.0, 0.0]\nedge_v = [0.0, 0.0, 1.0]\n",
+        at(-0.4, 0.0, -0.9),
+        at(0.4, 0.9, -0.1),
+        at(-0.5, 3.0, -1.5)
+    );
+    Scene::from_toml_str(
+        &text,
+        Path::new(env!("CARGO_TARGET_TMPDIR")),
+        "ceiling.toml",
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_ceiling_around_its_light_does_not_shadow_it_far_from_the_origin() {
+    // The ceiling lies in the light's plane: exact shadows drop it, and
+    // shadow rays must stop short of it too. Near the origin and 2000 to
+    // 4000 room sizes away, where f32 rounds the ceiling off the light's
+    // plane by ~1e-4 (before the rays' end window grew with the
+    // coordinates, the shifted room's rays were blocked by the ceiling at
+    // most pixels), every pixel's exact D and S lie within 5 standard
+    // errors of the shadow rays', and most of the room is lit.
+    for shift in [[0.0, 0.0, 0.0], [3000.3, 2000.7, -4000.1]] {
+        let scene = room_with_a_ceiling_light(shift);
+        let agreement = assert_every_pixel_agrees_with_rays(&scene);
+        assert!(
+            agreement.lit > 40,
+            "{shift:?}: {} pixels fully lit",
+            agreement.lit
+        );
+        assert!(
+            agreement.hidden > 3,
+            "{shift:?}: {} pixels in shadow",
+            agreement.hidden
+        );
+    }
+}
+
 #[test]
 fn coincident_surfaces_do_not_shadow_each_other() {
     // The floor given twice (at height 1, where f32 hit points carry
