@@ -339,26 +339,35 @@ fn random_soup(rng: &mut Pcg64Mcg) -> Vec<[DVec3; 3]> {
                 }
                 k.map(|i| pool[i])
             }
-            _ => {
-                let c = DVec3::new(
-                    rng.gen_range(-0.4..0.4),
-                    rng.gen_range(-0.4..0.4),
-                    rng.gen_range(0.5..1.8),
-                );
-                [0; 3].map(|_| {
-                    c + DVec3::new(
-                        rng.gen_range(-0.2..0.2),
-                        rng.gen_range(-0.2..0.2),
-                        rng.gen_range(-0.2..0.2),
-                    )
-                })
-            }
+            _ => triangle_about(rng, 0.4, 0.5..1.8, DVec3::splat(0.2)),
         };
         if t.iter().all(|v| v.z > 0.3 && v.z < 1.95) {
             triangles.push(t);
         }
     }
     triangles
+}
+
+/// A triangle whose corners lie within `spread` (per axis) of a centre
+/// drawn with |x|, |y| < `reach` and z in `heights`.
+fn triangle_about(
+    rng: &mut Pcg64Mcg,
+    reach: f64,
+    heights: std::ops::Range<f64>,
+    spread: DVec3,
+) -> [DVec3; 3] {
+    let c = DVec3::new(
+        rng.gen_range(-reach..reach),
+        rng.gen_range(-reach..reach),
+        rng.gen_range(heights),
+    );
+    [0; 3].map(|_| {
+        c + DVec3::new(
+            rng.gen_range(-spread.x..spread.x),
+            rng.gen_range(-spread.y..spread.y),
+            rng.gen_range(-spread.z..spread.z),
+        )
+    })
 }
 
 /// The visible region of the unit square light at height 2 behind the
@@ -538,21 +547,9 @@ fn dense_soups_give_the_slab_area() {
     for case in 0..4 {
         let mut rng = Pcg64Mcg::seed_from_u64(2000 + case);
         let count = 200 + 70 * case as usize;
+        let spread = DVec3::new(0.06, 0.06, 0.05);
         let triangles: Vec<[DVec3; 3]> = (0..count)
-            .map(|_| {
-                let c = DVec3::new(
-                    rng.gen_range(-0.3..0.3),
-                    rng.gen_range(-0.3..0.3),
-                    rng.gen_range(0.8..1.6),
-                );
-                [0; 3].map(|_| {
-                    c + DVec3::new(
-                        rng.gen_range(-0.06..0.06),
-                        rng.gen_range(-0.06..0.06),
-                        rng.gen_range(-0.05..0.05),
-                    )
-                })
-            })
+            .map(|_| triangle_about(&mut rng, 0.3, 0.8..1.6, spread))
             .collect();
         let soup: Vec<Occluder> = triangles.iter().map(|&t| Occluder::triangle(t)).collect();
         let area = visible_area(&point, &soup);
