@@ -4,9 +4,11 @@
 //! the edges were snap-rounded, the pencil took 9.4 s and the bundle
 //! 0.53 s per query).
 //!
-//! A third case is a dense soup: hundreds of overlapping triangles whose
-//! shadows give thousands of boundary edges and tens of thousands of
-//! crossings, where finding each edge's hot pixels dominates the rounding.
+//! Two more are drawn from a seeded generator: a dense soup, hundreds of
+//! overlapping triangles whose shadows give over a thousand boundary edges
+//! and some 18,000 hot pixels, and a pencil of 200 slivers through nearly
+//! one point, whose crossings crowd about it; on both, finding each long
+//! edge's hot pixels dominated the rounding before the k-d tree.
 //!
 //! `cargo bench -p arealight --bench slivers` (single thread). The light
 //! is the square (±1, ±1, 4) facing down, the point the origin with normal
@@ -98,4 +100,30 @@ fn soup(count: usize) -> Vec<Occluder> {
 #[divan::bench(sample_count = 10)]
 fn soup_400(bencher: Bencher) {
     query_among(bencher, soup(400));
+}
+
+/// `count` slivers 2 to 3 long and 1e-7 to 1e-5 wide at height 3, each
+/// through a point within 1e-4 of one centre, in directions within 0.3 rad
+/// (seeded).
+fn pencil(count: usize) -> Vec<Occluder> {
+    let mut rng = Pcg64Mcg::seed_from_u64(2);
+    let centre = DVec3::new(0.3, -0.2, 3.0);
+    (0..count)
+        .map(|_| {
+            let angle: f64 = rng.gen_range(0.0..0.3);
+            let d = DVec3::new(angle.cos(), angle.sin(), 0.0);
+            let n = DVec3::new(-d.y, d.x, 0.0);
+            let jitter = DVec3::new(rng.gen_range(-1e-4..1e-4), rng.gen_range(-1e-4..1e-4), 0.0);
+            let length = rng.gen_range(2.0..3.0);
+            let width = rng.gen_range(1e-7..1e-5);
+            let start = centre + jitter - d * rng.gen_range(0.0..1.0);
+            Occluder::triangle([start, start + d * length, start + d * length + n * width])
+        })
+        .collect()
+}
+
+/// 200 slivers through nearly one point (generated).
+#[divan::bench(sample_count = 5)]
+fn pencil_200(bencher: Bencher) {
+    query_among(bencher, pencil(200));
 }

@@ -25,6 +25,7 @@
 
 use i_overlay::i_float::int::point::IntPoint;
 use smallvec::SmallVec;
+use std::cell::OnceCell;
 
 /// How far, in grid cells, snap rounding may move a piece off its source
 /// edge, as `recover` allows for it: √2/2 cell at most, so 2 leaves a
@@ -46,37 +47,51 @@ pub(crate) struct GridEdge<D> {
 type Met = SmallVec<[(i64, IntPoint<i32>); 4]>;
 
 /// The hot pixels of a set of edges, sorted by x then y, so that an edge
-/// looks only at the ones in the band of x it spans; past
-/// [`INDEXED_HOT_PIXELS`] of them, also filed in buckets, so that it looks
-/// only at the ones in the buckets along it.
+/// looks only at the ones in the band of x it spans; where that band holds
+/// more than `band_limit` of them, it looks through a k-d tree instead
+/// (filed on first need), only at the ones in the boxes it passes near.
 struct HotPixels {
     by_x: SmallVec<[u64; 256]>,
-    buckets: Option<Buckets>,
+    tree: OnceCell<HotPixelTree>,
+    band_limit: usize,
 }
 
-/// From this many hot pixels on, an edge finds the ones it meets through
-/// [`Buckets`] instead of scanning every one in its band of x: a long edge
-/// across a dense shadow otherwise tests each of thousands of pixels (the
-/// dense soup of `benches/slivers.rs`: 1383 edges, 17,977 hot pixels; the
-/// buckets take its query from 45 ms to 28 ms). Below it, filing them
-/// costs more than the scans save: measured (cachegrind, shadowed Fig. 9
-/// at 192 × 144), 3.125 G instructions with the threshold at 64 against
-/// 3.108 G at 1024.
-const INDEXED_HOT_PIXELS: usize = 1024;
+/// An edge whose band of x holds more hot pixels than this finds the ones
+/// it meets through a [`HotPixelTree`] instead of testing each in the band:
+/// a long edge across a dense shadow or through a pencil's crossings
+/// otherwise tests thousands. A short edge's band is cheaper to scan than
+/// the tree is to descend. Measured on random soups of 120 to 1400 edges
+/// (223 to 4597 hot pixels), against scanning every band: always through
+/// the tree, up to 2.3× the time; through it past 256 in a band, up to
+/// 1.7×; past 1024, 0.93–1.06× (noise). The slivers bench's dense soup
+/// and pencils are where the tree pays.
+const BAND_SCAN_LIMIT: usize = 1024;
 
-/// Hot pixels filed in a grid of about as many buckets as pixels over
-/// their box: bucket (i, j) covers x in `x0 + i·sx ..` `x0 + (i + 1)·sx`,
-/// and likewise in y; its pixels are `points[starts[k]..starts[k + 1]]`
-/// for k = j·nx + i.
-struct Buckets {
-    x0: i64,
-    y0: i64,
-    sx: i64,
-    sy: i64,
-    nx: i64,
-    ny: i64,
-    starts: Vec<u32>,
+/// Bound on the grid's coordinates for [`orient_near`]'s i64 products
+/// (the boolean's grid stays within ±2^27 and a margin).
+const NEAR_COORDINATE_BOUND: u32 = 1 << 29;
+
+/// Hot pixels per leaf of a [`HotPixelTree`].
+const TREE_LEAF: usize = 8;
+
+/// Hot pixels filed in a k-d tree: each node holds the pixels
+/// `points[start..end]` and their bounding box, and a split node's two
+/// halves (split at the median along the box's longer side) follow as
+/// nodes `left` and `left + 1`.
+struct HotPixelTree {
     points: Vec<IntPoint<i32>>,
+    nodes: Vec<TreeNode>,
+}
+
+/// One node of a [`HotPixelTree`].
+#[derive(Clone, Copy)]
+struct TreeNode {
+    lo: IntPoint<i32>,
+    hi: IntPoint<i32>,
+    start: u32,
+    end: u32,
+    /// The first of the two halves; 0 for a leaf (the root is no one's).
+    left: u32,
 }
 
 /// A grid point as a key that sorts by x, then y.
@@ -169,8 +184,11 @@ impl HotPixels {
         crossings(edges, &mut by_x);
         by_x.sort_unstable();
         by_x.dedup();
-        let buckets = (by_x.len() >= INDEXED_HOT_PIXELS).then(|| Buckets::of(&by_x));
-        Self { by_x, buckets }
+        Self {
+            by_x,
+            tree: OnceCell::new(),
+            band_limit: BAND_SCAN_LIMIT,
+        }
     }
 
     /// The hot pixels whose pixel the edge a → b meets ([`meets_square`]),
@@ -183,27 +201,34 @@ impl HotPixels {
                 found.push((t, p));
             }
         };
-        match &self.buckets {
-            Some(buckets) => buckets.along(a, b, test),
-            None => self.band(a, b).for_each(&mut test),
-        }
-        found.sort_unstable_by_key(|&(t, p)| (t, key(p)));
-        found
-    }
-
-    /// The hot pixels in the edge a → b's box widened by one cell, and
-    /// others in its band of x.
-    fn band(&self, a: IntPoint<i32>, b: IntPoint<i32>) -> impl Iterator<Item = IntPoint<i32>> + '_ {
+        // The band of x of the edge's box widened by one cell.
         let (x_lo, x_hi) = (a.x.min(b.x) - 1, a.x.max(b.x) + 1);
         let (y_lo, y_hi) = (a.y.min(b.y) - 1, a.y.max(b.y) + 1);
         let start = self
             .by_x
             .partition_point(|&k| k < key(IntPoint::new(x_lo, i32::MIN)));
-        self.by_x[start..]
-            .iter()
-            .map(|&k| point(k))
-            .take_while(move |p| p.x <= x_hi)
-            .filter(move |p| (y_lo..=y_hi).contains(&p.y))
+        // The band's end is looked for only when all that follows its start
+        // could make it too long to scan.
+        let long = self.by_x.len() - start > self.band_limit && {
+            let end = self
+                .by_x
+                .partition_point(|&k| k <= key(IntPoint::new(x_hi, i32::MAX)));
+            end - start > self.band_limit
+        };
+        match long {
+            true => self
+                .tree
+                .get_or_init(|| HotPixelTree::of(&self.by_x))
+                .near(a, b, test),
+            false => self.by_x[start..]
+                .iter()
+                .map(|&k| point(k))
+                .take_while(|p| p.x <= x_hi)
+                .filter(|p| (y_lo..=y_hi).contains(&p.y))
+                .for_each(&mut test),
+        }
+        found.sort_unstable_by_key(|&(t, p)| (t, key(p)));
+        found
     }
 }
 
@@ -218,101 +243,129 @@ fn strictly_met(a: IntPoint<i32>, b: IntPoint<i32>, p: IntPoint<i32>) -> Option<
     (t > 0 && t < length2 && meets_square(a, b, p)).then_some(t)
 }
 
-impl Buckets {
-    /// Files the hot pixels of `by_x` (not empty): √H × √H buckets over
-    /// their box, for H pixels.
+impl HotPixelTree {
+    /// Files the hot pixels of `by_x` (not empty).
     fn of(by_x: &[u64]) -> Self {
         debug_assert!(!by_x.is_empty());
-        let points: Vec<IntPoint<i32>> = by_x.iter().map(|&k| point(k)).collect();
-        let (x0, x1) = (
-            i64::from(points[0].x),
-            i64::from(points[points.len() - 1].x),
-        );
-        let (y0, y1) = points.iter().fold((i64::MAX, i64::MIN), |(lo, hi), p| {
-            (lo.min(i64::from(p.y)), hi.max(i64::from(p.y)))
-        });
-        let side = (points.len() as f64).sqrt().ceil() as i64;
-        let (sx, sy) = ((x1 - x0) / side + 1, (y1 - y0) / side + 1);
-        let (nx, ny) = ((x1 - x0) / sx + 1, (y1 - y0) / sy + 1);
-        let mut buckets = Self {
-            x0,
-            y0,
-            sx,
-            sy,
-            nx,
-            ny,
-            starts: vec![0; (nx * ny + 1) as usize],
-            points: Vec::new(),
+        debug_assert!(by_x.iter().all(|&k| within_near_bound(&point(k))));
+        let mut tree = Self {
+            points: by_x.iter().map(|&k| point(k)).collect(),
+            nodes: Vec::with_capacity(2 * by_x.len() / TREE_LEAF + 1),
         };
-        // Counting sort by bucket.
-        let index = |b: &Self, p: &IntPoint<i32>| b.bucket(i64::from(p.x), i64::from(p.y)) as usize;
-        for p in &points {
-            let k = index(&buckets, p);
-            buckets.starts[k + 1] += 1;
+        tree.nodes.push(tree.node(0, by_x.len()));
+        // Split the nodes in the order they were made: each split appends
+        // its two halves.
+        let mut next = 0;
+        while next < tree.nodes.len() {
+            let node = tree.nodes[next];
+            let (start, end) = (node.start as usize, node.end as usize);
+            if end - start > TREE_LEAF {
+                let mid = start + (end - start) / 2;
+                let along_x = node.hi.x - node.lo.x >= node.hi.y - node.lo.y;
+                let run = &mut tree.points[start..end];
+                match along_x {
+                    true => run.select_nth_unstable_by_key(mid - start, |p| (p.x, p.y)),
+                    false => run.select_nth_unstable_by_key(mid - start, |p| (p.y, p.x)),
+                };
+                tree.nodes[next].left = tree.nodes.len() as u32;
+                let (left, right) = (tree.node(start, mid), tree.node(mid, end));
+                tree.nodes.extend([left, right]);
+            }
+            next += 1;
         }
-        for k in 1..buckets.starts.len() {
-            buckets.starts[k] += buckets.starts[k - 1];
-        }
-        let mut next = buckets.starts.clone();
-        let mut filed = vec![IntPoint::new(0, 0); points.len()];
-        for p in &points {
-            let k = index(&buckets, p);
-            filed[next[k] as usize] = *p;
-            next[k] += 1;
-        }
-        buckets.points = filed;
-        buckets
+        tree
     }
 
-    /// The bucket of a grid point inside the box.
-    fn bucket(&self, x: i64, y: i64) -> i64 {
-        ((y - self.y0) / self.sy) * self.nx + (x - self.x0) / self.sx
-    }
-
-    /// Every hot pixel in the buckets that the edge a → b, widened by one
-    /// cell each way, passes through (each bucket once): column by column
-    /// of buckets, the rows its band of y spans over the column.
-    fn along(&self, a: IntPoint<i32>, b: IntPoint<i32>, mut visit: impl FnMut(IntPoint<i32>)) {
-        let (ax, ay, bx, by) = (
-            i64::from(a.x),
-            i64::from(a.y),
-            i64::from(b.x),
-            i64::from(b.y),
+    /// A leaf over `points[start..end]` with their bounding box.
+    fn node(&self, start: usize, end: usize) -> TreeNode {
+        let run = &self.points[start..end];
+        let (lo, hi) = run.iter().fold(
+            (
+                IntPoint::new(i32::MAX, i32::MAX),
+                IntPoint::new(i32::MIN, i32::MIN),
+            ),
+            |(lo, hi), p| {
+                (
+                    IntPoint::new(lo.x.min(p.x), lo.y.min(p.y)),
+                    IntPoint::new(hi.x.max(p.x), hi.y.max(p.y)),
+                )
+            },
         );
-        let (x_lo, x_hi) = (ax.min(bx) - 1, ax.max(bx) + 1);
-        let column = |x: i64| ((x - self.x0).div_euclid(self.sx)).clamp(0, self.nx - 1);
-        let row = |y: i64| ((y - self.y0).div_euclid(self.sy)).clamp(0, self.ny - 1);
-        if x_hi < self.x0 || x_lo > self.x0 + self.nx * self.sx {
-            return;
+        TreeNode {
+            lo,
+            hi,
+            start: start as u32,
+            end: end as u32,
+            left: 0,
         }
-        for i in column(x_lo)..=column(x_hi) {
-            // The column's x, within the widened edge's, and the edge's y
-            // over it (one more cell each way for the pixel's half-width
-            // and the rounding of the f64 line).
-            let cx_lo = (self.x0 + i * self.sx).max(x_lo);
-            let cx_hi = (self.x0 + (i + 1) * self.sx - 1).min(x_hi);
-            let (y_from, y_to) = match ax == bx {
-                true => (ay.min(by), ay.max(by)),
-                false => {
-                    let y_at = |x: i64| {
-                        let x = x.clamp(ax.min(bx), ax.max(bx));
-                        ay as f64 + (x - ax) as f64 * (by - ay) as f64 / (bx - ax) as f64
-                    };
-                    let (u, v) = (y_at(cx_lo - 1), y_at(cx_hi + 1));
-                    (u.min(v).floor() as i64, u.max(v).ceil() as i64)
-                }
-            };
-            let (r_lo, r_hi) = (y_from - 2, y_to + 2);
-            if r_hi < self.y0 || r_lo > self.y0 + self.ny * self.sy {
+    }
+
+    /// Every hot pixel in the leaves whose boxes, widened by one cell,
+    /// the edge a → b meets: a pixel whose square (half a cell about it)
+    /// the edge meets is among them.
+    fn near(&self, a: IntPoint<i32>, b: IntPoint<i32>, mut visit: impl FnMut(IntPoint<i32>)) {
+        debug_assert!([a, b].iter().all(within_near_bound));
+        let mut stack: SmallVec<[u32; 64]> = smallvec::smallvec![0];
+        while let Some(k) = stack.pop() {
+            let node = &self.nodes[k as usize];
+            let widened = (
+                IntPoint::new(node.lo.x - 1, node.lo.y - 1),
+                IntPoint::new(node.hi.x + 1, node.hi.y + 1),
+            );
+            if !segment_meets_box(a, b, widened.0, widened.1) {
                 continue;
             }
-            for j in row(r_lo)..=row(r_hi) {
-                let k = (j * self.nx + i) as usize;
-                let (from, to) = (self.starts[k] as usize, self.starts[k + 1] as usize);
-                self.points[from..to].iter().copied().for_each(&mut visit);
+            match node.left {
+                0 => self.points[node.start as usize..node.end as usize]
+                    .iter()
+                    .copied()
+                    .for_each(&mut visit),
+                left => stack.extend([left, left + 1]),
             }
         }
     }
+}
+
+/// Whether both coordinates are within [`NEAR_COORDINATE_BOUND`].
+fn within_near_bound(p: &IntPoint<i32>) -> bool {
+    p.x.unsigned_abs() < NEAR_COORDINATE_BOUND && p.y.unsigned_abs() < NEAR_COORDINATE_BOUND
+}
+
+/// (b − a) × (c − a) in i64, exactly for points within
+/// [`NEAR_COORDINATE_BOUND`] widened by a cell (each difference is below
+/// 2^30 + 2 and the cross product below 2^62).
+fn orient_near(a: IntPoint<i32>, b: IntPoint<i32>, c: IntPoint<i32>) -> i64 {
+    let (ux, uy) = (
+        i64::from(b.x) - i64::from(a.x),
+        i64::from(b.y) - i64::from(a.y),
+    );
+    let (vx, vy) = (
+        i64::from(c.x) - i64::from(a.x),
+        i64::from(c.y) - i64::from(a.y),
+    );
+    ux * vy - uy * vx
+}
+
+/// Whether the segment a → b meets the closed box [lo, hi], exactly: their
+/// boxes overlap and the box's corners are not all strictly on one side of
+/// the segment's line (the separating axes of a segment and a box).
+fn segment_meets_box(
+    a: IntPoint<i32>,
+    b: IntPoint<i32>,
+    lo: IntPoint<i32>,
+    hi: IntPoint<i32>,
+) -> bool {
+    if a.x.max(b.x) < lo.x || a.x.min(b.x) > hi.x || a.y.max(b.y) < lo.y || a.y.min(b.y) > hi.y {
+        return false;
+    }
+    let sides = [
+        IntPoint::new(lo.x, lo.y),
+        IntPoint::new(hi.x, lo.y),
+        IntPoint::new(hi.x, hi.y),
+        IntPoint::new(lo.x, hi.y),
+    ]
+    .map(|c| orient_near(a, b, c).signum());
+    !(sides.iter().all(|&s| s > 0) || sides.iter().all(|&s| s < 0))
 }
 
 /// Whether the segment a → b meets the pixel of `p`, the half-open unit
@@ -553,24 +606,24 @@ mod tests {
         }
     }
 
-    /// The hot pixels of `edges`, once scanned by band and once filed in
-    /// buckets, whatever their number.
+    /// The hot pixels of `edges`, once always scanned by band and once
+    /// always looked up in the tree.
     fn both_ways(edges: &[GridEdge<usize>]) -> (HotPixels, HotPixels) {
         let scanned = HotPixels {
-            buckets: None,
+            band_limit: usize::MAX,
             ..HotPixels::of(edges)
         };
         let filed = HotPixels {
-            buckets: Some(Buckets::of(&scanned.by_x)),
-            by_x: scanned.by_x.clone(),
+            band_limit: 0,
+            ..HotPixels::of(edges)
         };
         (scanned, filed)
     }
 
     #[test]
-    fn buckets_find_the_same_hot_pixels_as_the_scan() {
-        // Small grids (edges through pixel corners, along bucket sides,
-        // vertical and horizontal), a wide flat box (one row of buckets),
+    fn the_tree_finds_the_same_hot_pixels_as_the_scan() {
+        // Small grids (edges through pixel corners, along node boxes,
+        // vertical and horizontal), a wide flat box (one row of pixels),
         // pencils of nearly parallel edges across a huge grid, and edges
         // that reach past the hot pixels' box.
         let mut rng = Pcg64Mcg::seed_from_u64(41);
