@@ -35,7 +35,8 @@
 //!    cross, or bound shadows a few cells wide: there a vertex stays within
 //!    a few cells of its edges (measured on randomised bundles of slivers
 //!    within 1e-9 to 1e-4 rad of parallel: visible area too large by up to
-//!    7e-7 of the light's).
+//!    7e-7 of the light's, before crossings at under 6° were taken wherever
+//!    they lie on both edges; see `CROSSING_REACH_CELLS`).
 //!    Whether a light needs the boolean at all is read off the same edges:
 //!    when none meets its hull, the hull is wholly inside the shadow or
 //!    wholly outside, and the winding number at one point tells which.
@@ -104,9 +105,15 @@ const GRID_HALF_CELLS: f64 = 134_217_728.0; // 2^27
 
 /// The farthest, in grid cells, that an output vertex may lie from the
 /// crossing of its two f64 source edges for the crossing to be taken
-/// (`recover`). Edges crossing at θ ≥ 6° stay within their own bound below
-/// it; more nearly parallel ones give up the crossing for a point on one
-/// line rather than trust a crossing that may be far along both.
+/// whether or not it lies on both segments (`recover`). Edges crossing at
+/// θ ≥ 6° stay within their own bound below it; more nearly parallel ones
+/// take their crossing, out to their own bound (some 6/sin θ cells), only
+/// where it lies on both segments. Before that second test they gave up the
+/// crossing for a point on one line, off the other by up to a few cells:
+/// measured against the slab integration of `tests/visibility.rs` on 40
+/// random bundles of slivers within 1e-9 to 1e-4 rad of parallel and the
+/// slivers bench's two cases, visible areas off by up to 1.2e-8 (light of
+/// area 4), and 6.2e-15 with it.
 const CROSSING_REACH_CELLS: f64 = 64.0;
 
 /// Projections are clamped to the hull's box enlarged by this fraction of
@@ -2038,8 +2045,19 @@ fn recover(
         // also meet at points that are not their crossing (a hot pixel
         // both pass through).
         let sin = det.abs() / lengths;
-        let reach = (2.0 + 2.0 * (SNAP_REACH_CELLS as f64 + 1.0) / sin).min(CROSSING_REACH_CELLS);
-        if (crossing - snapped).length() * grid.scale <= reach {
+        let reach = 2.0 + 2.0 * (SNAP_REACH_CELLS as f64 + 1.0) / sin;
+        let distance = (crossing - snapped).length() * grid.scale;
+        // Past CROSSING_REACH_CELLS, only a crossing that lies on both
+        // segments (to within that reach along them) is the vertex: lines
+        // nearly parallel for a long way may share a hot pixel far from
+        // where they cross, but where both segments do reach their
+        // crossing, the boundary turns from one to the other there.
+        let on = |e: Segment2| {
+            let d = e.b - e.a;
+            let slack = reach / (grid.scale * d.length());
+            (-slack..=1.0 + slack).contains(&((crossing - e.a).dot(d) / d.length_squared()))
+        };
+        if distance <= reach.min(CROSSING_REACH_CELLS) || (distance <= reach && on(s) && on(t)) {
             return crossing;
         }
     }

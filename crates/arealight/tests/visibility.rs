@@ -536,11 +536,10 @@ fn non_finite_occluders_are_named() {
     }
 }
 
-/// Dense soups against the slab integration: 200 to 400 small triangles
+/// Dense soups against the slab integration: 200 to 410 small triangles
 /// over the light's middle, whose shadows overlap many times over: 585 to
 /// 1216 boundary edges with 1553 to 4941 hot pixels (ends and crossings,
-/// measured), so snap rounding finds each edge's hot pixels through its
-/// bucket grid (from 1024 on).
+/// measured).
 #[test]
 fn dense_soups_give_the_slab_area() {
     let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::Z).unwrap();
@@ -561,6 +560,47 @@ fn dense_soups_give_the_slab_area() {
         assert!(
             (area - reference).abs() < 1e-12,
             "case {case}: boolean {area}, slabs {reference}"
+        );
+    }
+}
+
+/// Pencils against the slab integration: 32 to 150 thin triangles (2e-3 to
+/// 5e-3 wide, some 10^6 grid cells) through points within 1e-3 of one
+/// centre, their directions spread evenly over 0.3 rad (neighbours 1e-3 to
+/// 1.5e-2 rad apart): the crossings crowd about the centre, so the long
+/// edges' bands of x hold thousands of hot pixels and snap rounding finds
+/// the ones each meets through its k-d tree. Before a crossing at under 6°
+/// was taken wherever it lay on both segments, these missed the slab area
+/// by 3.7e-9, 2.3e-9 and 3.2e-9 (a 2,000,000-slab midpoint rule agreed
+/// with the slab area to 7e-13).
+#[test]
+fn pencils_of_thin_triangles_give_the_slab_area() {
+    let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::Z).unwrap();
+    for count in [32, 60, 150] {
+        let mut rng = Pcg64Mcg::seed_from_u64(3000);
+        let centre = DVec3::new(0.05, -0.05, 1.4);
+        let triangles: Vec<[DVec3; 3]> = (0..count)
+            .map(|i| {
+                let angle = 0.3 * (i as f64 + rng.gen_range(0.25..0.75)) / count as f64;
+                let d = DVec3::new(angle.cos(), angle.sin(), rng.gen_range(-0.1..0.1));
+                let n = DVec3::new(-angle.sin(), angle.cos(), 0.0);
+                let jitter =
+                    DVec3::new(rng.gen_range(-1e-3..1e-3), rng.gen_range(-1e-3..1e-3), 0.0);
+                let start = centre + jitter - d * rng.gen_range(0.1..0.4);
+                let end = start + d * rng.gen_range(0.5..0.8);
+                [start, end, end + n * rng.gen_range(2e-3..5e-3)]
+            })
+            .collect();
+        let soup: Vec<Occluder> = triangles.iter().map(|&t| Occluder::triangle(t)).collect();
+        let area = visible_area(&point, &soup);
+        let reference = slab_area(&triangles);
+        assert!(
+            area > 0.5 && area < 0.99,
+            "{count} triangles: the pencil covers part of the light ({area})"
+        );
+        assert!(
+            (area - reference).abs() < 1e-12,
+            "{count} triangles: boolean {area}, slabs {reference}"
         );
     }
 }
