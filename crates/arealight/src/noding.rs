@@ -108,14 +108,16 @@ fn point(key: u64) -> IntPoint<i32> {
 
 /// (b − a) × (c − a), exactly.
 fn orient(a: IntPoint<i32>, b: IntPoint<i32>, c: IntPoint<i32>) -> i128 {
-    let (ux, uy) = (
-        i128::from(b.x) - i128::from(a.x),
-        i128::from(b.y) - i128::from(a.y),
-    );
-    let (vx, vy) = (
-        i128::from(c.x) - i128::from(a.x),
-        i128::from(c.y) - i128::from(a.y),
-    );
+    cross_in(a, b, c)
+}
+
+/// (b − a) × (c − a) computed in T, exact when T holds the products.
+fn cross_in<T>(a: IntPoint<i32>, b: IntPoint<i32>, c: IntPoint<i32>) -> T
+where
+    T: From<i32> + std::ops::Sub<Output = T> + std::ops::Mul<Output = T> + Copy,
+{
+    let (ux, uy) = (T::from(b.x) - T::from(a.x), T::from(b.y) - T::from(a.y));
+    let (vx, vy) = (T::from(c.x) - T::from(a.x), T::from(c.y) - T::from(a.y));
     ux * vy - uy * vx
 }
 
@@ -335,15 +337,7 @@ fn within_near_bound(p: &IntPoint<i32>) -> bool {
 /// [`NEAR_COORDINATE_BOUND`] widened by a cell (each difference is below
 /// 2^30 + 2 and the cross product below 2^62).
 fn orient_near(a: IntPoint<i32>, b: IntPoint<i32>, c: IntPoint<i32>) -> i64 {
-    let (ux, uy) = (
-        i64::from(b.x) - i64::from(a.x),
-        i64::from(b.y) - i64::from(a.y),
-    );
-    let (vx, vy) = (
-        i64::from(c.x) - i64::from(a.x),
-        i64::from(c.y) - i64::from(a.y),
-    );
-    ux * vy - uy * vx
+    cross_in(a, b, c)
 }
 
 /// Whether the segment a → b meets the closed box [lo, hi], exactly: their

@@ -287,13 +287,7 @@ fn random_soups_with_shared_corners_and_lines_give_the_slab_area() {
     for case in 0..60 {
         let mut rng = Pcg64Mcg::seed_from_u64(1000 + case);
         let triangles = random_soup(&mut rng);
-        let soup: Vec<Occluder> = triangles.iter().map(|&t| Occluder::triangle(t)).collect();
-        let area = visible_area(&point, &soup);
-        let reference = slab_area(&triangles);
-        assert!(
-            (area - reference).abs() < 1e-12,
-            "case {case}: boolean {area}, slabs {reference}"
-        );
+        assert_slab_area(&point, &triangles, &format!("case {case}"));
     }
 }
 
@@ -550,18 +544,25 @@ fn dense_soups_give_the_slab_area() {
         let triangles: Vec<[DVec3; 3]> = (0..count)
             .map(|_| triangle_about(&mut rng, 0.3, 0.8..1.6, spread))
             .collect();
-        let soup: Vec<Occluder> = triangles.iter().map(|&t| Occluder::triangle(t)).collect();
-        let area = visible_area(&point, &soup);
-        let reference = slab_area(&triangles);
+        let area = assert_slab_area(&point, &triangles, &format!("soup {case}"));
         assert!(
             area > 0.05 && area < 0.95,
-            "case {case}: the soup covers part of the light ({area})"
-        );
-        assert!(
-            (area - reference).abs() < 1e-12,
-            "case {case}: boolean {area}, slabs {reference}"
+            "soup {case}: covers part of the light ({area})"
         );
     }
+}
+
+/// The visible area past `triangles`, asserted within 1e-12 of the slab
+/// integration.
+fn assert_slab_area(point: &ShadingPoint, triangles: &[[DVec3; 3]], name: &str) -> f64 {
+    let soup: Vec<Occluder> = triangles.iter().map(|&t| Occluder::triangle(t)).collect();
+    let area = visible_area(point, &soup);
+    let reference = slab_area(triangles);
+    assert!(
+        (area - reference).abs() < 1e-12,
+        "{name}: boolean {area}, slabs {reference}"
+    );
+    area
 }
 
 /// Pencils against the slab integration: 32 to 150 thin triangles (2e-3 to
@@ -591,16 +592,10 @@ fn pencils_of_thin_triangles_give_the_slab_area() {
                 [start, end, end + n * rng.gen_range(2e-3..5e-3)]
             })
             .collect();
-        let soup: Vec<Occluder> = triangles.iter().map(|&t| Occluder::triangle(t)).collect();
-        let area = visible_area(&point, &soup);
-        let reference = slab_area(&triangles);
+        let area = assert_slab_area(&point, &triangles, &format!("pencil of {count}"));
         assert!(
             area > 0.5 && area < 0.99,
-            "{count} triangles: the pencil covers part of the light ({area})"
-        );
-        assert!(
-            (area - reference).abs() < 1e-12,
-            "{count} triangles: boolean {area}, slabs {reference}"
+            "pencil of {count}: covers part of the light ({area})"
         );
     }
 }
@@ -638,12 +633,6 @@ fn bundles_of_nearly_parallel_slivers_give_the_slab_area() {
                 ]
             })
             .collect();
-        let soup: Vec<Occluder> = triangles.iter().map(|&t| Occluder::triangle(t)).collect();
-        let area = visible_area(&point, &soup);
-        let reference = slab_area(&triangles);
-        assert!(
-            (area - reference).abs() < 1e-12,
-            "case {case}: boolean {area}, slabs {reference}"
-        );
+        assert_slab_area(&point, &triangles, &format!("case {case}"));
     }
 }
