@@ -603,15 +603,15 @@ fn pencils_of_thin_triangles_give_the_slab_area() {
 /// Bundles of slivers against the slab integration: 3 to 30 thin triangles
 /// (1e-7 to 1e-3 wide) whose long edges lie within 1e-9 to 1e-4 rad of one
 /// direction, crossing one another at those angles. Before a crossing at
-/// under 6° was taken wherever it lies on both segments, 5 of these 40
-/// missed the slab area by 1.6e-10 to 3.1e-9 (now: within 1.6e-15).
+/// under 6° was taken wherever it lies on both segments, 3 of these 40
+/// missed the slab area by 2.7e-10 to 1.7e-9 (now: within 1.5e-15).
 #[test]
 fn bundles_of_nearly_parallel_slivers_give_the_slab_area() {
     let point = ShadingPoint::new(DVec3::ZERO, DVec3::Z, DVec3::Z).unwrap();
     for case in 0..40 {
         let mut rng = Pcg64Mcg::seed_from_u64(case);
         let spread: f64 = 10f64.powf(rng.gen_range(-9.0..-4.0));
-        let base: f64 = rng.gen_range(0.0..3.14);
+        let base: f64 = rng.gen_range(0.0..std::f64::consts::PI);
         let count = rng.gen_range(3..30);
         let triangles: Vec<[DVec3; 3]> = (0..count)
             .map(|_| {
