@@ -63,7 +63,7 @@ struct HotPixels {
 /// the tree is to descend. Measured on random soups of 120 to 1400 edges
 /// (223 to 4597 hot pixels), against scanning every band: always through
 /// the tree, up to 2.3× the time; through it past 256 in a band, up to
-/// 1.7×; past 1024, 0.93–1.06× (noise). The slivers bench's dense soup
+/// 1.7×; past 1024, 0.87–1.06× (noise). The slivers bench's dense soup
 /// and pencils are where the tree pays.
 const BAND_SCAN_LIMIT: usize = 1024;
 
