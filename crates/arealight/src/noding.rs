@@ -67,10 +67,6 @@ struct HotPixels {
 /// and pencils are where the tree pays.
 const BAND_SCAN_LIMIT: usize = 1024;
 
-/// Bound on the grid's coordinates for [`orient_near`]'s i64 products
-/// (the boolean's grid stays within ±2^27 and a margin).
-const NEAR_COORDINATE_BOUND: u32 = 1 << 29;
-
 /// Hot pixels per leaf of a [`HotPixelTree`].
 const TREE_LEAF: usize = 8;
 
@@ -108,16 +104,14 @@ fn point(key: u64) -> IntPoint<i32> {
 
 /// (b − a) × (c − a), exactly.
 fn orient(a: IntPoint<i32>, b: IntPoint<i32>, c: IntPoint<i32>) -> i128 {
-    cross_in(a, b, c)
-}
-
-/// (b − a) × (c − a) computed in T, exact when T holds the products.
-fn cross_in<T>(a: IntPoint<i32>, b: IntPoint<i32>, c: IntPoint<i32>) -> T
-where
-    T: From<i32> + std::ops::Sub<Output = T> + std::ops::Mul<Output = T> + Copy,
-{
-    let (ux, uy) = (T::from(b.x) - T::from(a.x), T::from(b.y) - T::from(a.y));
-    let (vx, vy) = (T::from(c.x) - T::from(a.x), T::from(c.y) - T::from(a.y));
+    let (ux, uy) = (
+        i128::from(b.x) - i128::from(a.x),
+        i128::from(b.y) - i128::from(a.y),
+    );
+    let (vx, vy) = (
+        i128::from(c.x) - i128::from(a.x),
+        i128::from(c.y) - i128::from(a.y),
+    );
     ux * vy - uy * vx
 }
 
@@ -249,7 +243,6 @@ impl HotPixelTree {
     /// Files the hot pixels of `by_x` (not empty).
     fn of(by_x: &[u64]) -> Self {
         debug_assert!(!by_x.is_empty());
-        debug_assert!(by_x.iter().all(|&k| within_near_bound(&point(k))));
         let mut tree = Self {
             points: by_x.iter().map(|&k| point(k)).collect(),
             nodes: Vec::with_capacity(2 * by_x.len() / TREE_LEAF + 1),
@@ -306,7 +299,6 @@ impl HotPixelTree {
     /// the edge a → b meets: a pixel whose square (half a cell about it)
     /// the edge meets is among them.
     fn near(&self, a: IntPoint<i32>, b: IntPoint<i32>, mut visit: impl FnMut(IntPoint<i32>)) {
-        debug_assert!([a, b].iter().all(within_near_bound));
         let mut stack: SmallVec<[u32; 64]> = smallvec::smallvec![0];
         while let Some(k) = stack.pop() {
             let node = &self.nodes[k as usize];
@@ -328,18 +320,6 @@ impl HotPixelTree {
     }
 }
 
-/// Whether both coordinates are within [`NEAR_COORDINATE_BOUND`].
-fn within_near_bound(p: &IntPoint<i32>) -> bool {
-    p.x.unsigned_abs() < NEAR_COORDINATE_BOUND && p.y.unsigned_abs() < NEAR_COORDINATE_BOUND
-}
-
-/// (b − a) × (c − a) in i64, exactly for points within
-/// [`NEAR_COORDINATE_BOUND`] widened by a cell (each difference is below
-/// 2^30 + 2 and the cross product below 2^62).
-fn orient_near(a: IntPoint<i32>, b: IntPoint<i32>, c: IntPoint<i32>) -> i64 {
-    cross_in(a, b, c)
-}
-
 /// Whether the segment a → b meets the closed box [lo, hi], exactly: their
 /// boxes overlap and the box's corners are not all strictly on one side of
 /// the segment's line (the separating axes of a segment and a box).
@@ -358,7 +338,7 @@ fn segment_meets_box(
         IntPoint::new(hi.x, hi.y),
         IntPoint::new(lo.x, hi.y),
     ]
-    .map(|c| orient_near(a, b, c).signum());
+    .map(|c| orient(a, b, c).signum());
     !(sides.iter().all(|&s| s > 0) || sides.iter().all(|&s| s < 0))
 }
 
