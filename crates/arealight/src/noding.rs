@@ -329,17 +329,31 @@ fn segment_meets_box(
     lo: IntPoint<i32>,
     hi: IntPoint<i32>,
 ) -> bool {
+    corner_sides(a, b, lo, hi)
+        .is_some_and(|sides| !(sides.iter().all(|&s| s > 0) || sides.iter().all(|&s| s < 0)))
+}
+
+/// The sides of the segment a → b's line on which the corners of the box
+/// [lo, hi] lie (the signs of [`orient`]: lower left, lower right, upper
+/// right, upper left); `None` when the segment's box and this one are apart.
+fn corner_sides(
+    a: IntPoint<i32>,
+    b: IntPoint<i32>,
+    lo: IntPoint<i32>,
+    hi: IntPoint<i32>,
+) -> Option<[i128; 4]> {
     if a.x.max(b.x) < lo.x || a.x.min(b.x) > hi.x || a.y.max(b.y) < lo.y || a.y.min(b.y) > hi.y {
-        return false;
+        return None;
     }
-    let sides = [
-        IntPoint::new(lo.x, lo.y),
-        IntPoint::new(hi.x, lo.y),
-        IntPoint::new(hi.x, hi.y),
-        IntPoint::new(lo.x, hi.y),
-    ]
-    .map(|c| orient(a, b, c).signum());
-    !(sides.iter().all(|&s| s > 0) || sides.iter().all(|&s| s < 0))
+    Some(
+        [
+            IntPoint::new(lo.x, lo.y),
+            IntPoint::new(hi.x, lo.y),
+            IntPoint::new(hi.x, hi.y),
+            IntPoint::new(lo.x, hi.y),
+        ]
+        .map(|c| orient(a, b, c).signum()),
+    )
 }
 
 /// Whether the segment a → b meets the pixel of `p`, the half-open unit
@@ -351,20 +365,11 @@ fn meets_square(a: IntPoint<i32>, b: IntPoint<i32>, p: IntPoint<i32>) -> bool {
     // Doubled, the grid's coordinates (within ±2^28) still fit i32.
     let double = |x: i32, y: i32| IntPoint::new(2 * x, 2 * y);
     let (a2, b2) = (double(a.x, a.y), double(b.x, b.y));
-    let (x_lo, x_hi) = (a2.x.min(b2.x), a2.x.max(b2.x));
-    let (y_lo, y_hi) = (a2.y.min(b2.y), a2.y.max(b2.y));
     let (px, py) = (2 * p.x, 2 * p.y);
-    if x_hi < px - 1 || x_lo > px + 1 || y_hi < py - 1 || y_lo > py + 1 {
+    let corners = (IntPoint::new(px - 1, py - 1), IntPoint::new(px + 1, py + 1));
+    let Some(sides) = corner_sides(a2, b2, corners.0, corners.1) else {
         return false;
-    }
-    let side = |cx: i32, cy: i32| orient(a2, b2, IntPoint::new(cx, cy)).signum();
-    // Lower left, lower right, upper right, upper left.
-    let sides = [
-        side(px - 1, py - 1),
-        side(px + 1, py - 1),
-        side(px + 1, py + 1),
-        side(px - 1, py + 1),
-    ];
+    };
     let (above, below) = (
         sides.iter().filter(|&&s| s > 0).count(),
         sides.iter().filter(|&&s| s < 0).count(),
