@@ -12,8 +12,8 @@
 //!
 //! `cargo bench -p arealight --bench slivers` (single thread). The light
 //! is the square (±1, ±1, 4) facing down, the point the origin with normal
-//! +z; the slivers are in `benches/data`, the soup is drawn from a seeded
-//! generator.
+//! +z; the first two cases are in `benches/data`, the soup and the
+//! 200-sliver pencil are drawn from seeded generators below.
 
 use arealight::{visible_region, DVec3, Occluder, Region, ShadingPoint, Visibility};
 use divan::{black_box, Bencher};
