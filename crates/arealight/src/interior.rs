@@ -10,12 +10,25 @@
 //! every point of a batch at once, follows from two facts:
 //! * facing: n_t·(P − a) is affine in P, so its sign over the points' box
 //!   is its sign at the box's eight corners;
-//! * inside the pyramid: for a fixed corner X, the shadow P ↦ q_P(X) on the
-//!   light's plane is a central projection of P from X, which maps the box
-//!   (all of it in front of X's plane parallel to the light) onto the
+//! * where its shadow lies: for a fixed corner X, the shadow P ↦ q_P(X) on
+//!   the light's plane is a central projection of P from X, which maps the
+//!   box (all of it in front of X's plane parallel to the light) onto the
 //!   convex hull of its corners' images. So X is inside every point's
 //!   pyramid when those eight images are inside the lights' convex hull,
-//!   and X lies between the light's plane and every point's near plane.
+//!   and X lies between the light's plane and every point's near plane;
+//!   and inside every point's wider hull (the hull scaled by 3 about its
+//!   centre, within which a point keeps a triangle whole) when they are
+//!   inside that one.
+//!
+//! A point keeps a candidate whole (unclipped) when every corner's shadow
+//! is inside its wider hull and some corner's is inside its hull (the
+//! triangle then meets its pyramid and cannot cover the hull). So a
+//! triangle straddling the pyramids' sides is interior too when its
+//! corners are in the wider hulls and one is inside every pyramid: each
+//! point finds it among its candidates, keeps it whole, and cancels all its
+//! edges. Every point computes the same hull, from the same light vertices
+//! in the same plane coordinates (the lights wholly above every horizon
+//! leave the horizon cut unchanged), and so the same wider hull as here.
 //!
 //! Every test keeps a margin ([`INTERIOR_MARGIN`]) so that the per-point
 //! tests, with their own rounding, reach the same verdicts.
@@ -27,7 +40,8 @@ use crate::frame::ShadingPoint;
 use crate::occluder_set::{with_marks, OccluderSet, NO_NEIGHBOUR};
 use crate::region::Region;
 use crate::visibility::{
-    bounding_box, check_coplanar, convex_hull, orthonormal_basis, FACING_ROUNDING, NEAR_APEX,
+    bounding_box, check_coplanar, convex_hull, orthonormal_basis, CLIP_WIDENING, FACING_ROUNDING,
+    NEAR_APEX,
 };
 
 /// Relative margin of the batch tests: a corner must be inside every
@@ -41,10 +55,12 @@ pub const INTERIOR_MARGIN: f64 = 1e-7;
 /// Which of the triangles `candidates` of `set` are interior for every
 /// point of `points` and the coplanar group `lights` (as grouped by
 /// [`crate::coplanar_groups`]), in the order of `candidates`: each such
-/// triangle lies, with a margin, inside every point's shadow pyramid, faces
-/// every point the same way, and shares each edge (run the other way) with
-/// a neighbour among `candidates` that does the same and faces the points
-/// the same way. Pass them as `interior` to
+/// triangle lies, with a margin, between the light's plane and every
+/// point's near plane, has a corner inside every point's shadow pyramid
+/// and every corner's shadow inside every point's wider hull (so that each
+/// point keeps it whole, unclipped), faces every point the same way, and
+/// shares each edge (run the other way) with a neighbour among
+/// `candidates` that does the same and faces the points the same way. Pass them as `interior` to
 /// [`crate::CoplanarPyramid::visible_among`], and the others as candidates.
 /// None is interior when some point's horizon cuts a light (its pyramid is
 /// then not the lights' hull) or no point is in front of the lights' plane.
@@ -65,20 +81,26 @@ pub fn interior_occluders(
         return Ok(vec![false; candidates.len()]);
     };
     Ok(with_marks(set, |marks| {
-        // Each corner's verdict (inside every point's pyramid), found once
+        // Each corner's verdict against every point's pyramid, found once
         // for the triangles sharing it.
-        let mut corners: Vec<Option<bool>> = vec![None; set.vertex_count()];
-        // Mark each candidate inside every pyramid and facing every point
-        // one way: 1 facing them positively, 2 negatively.
+        let mut corners: Vec<Option<Reach>> = vec![None; set.vertex_count()];
+        // Mark each candidate kept whole by every point and facing every
+        // point one way: 1 facing them positively, 2 negatively.
         for &t in candidates {
             let Some(front) = batch.facing(set.vertices(t), set.normal(t), set.spread2(t)) else {
                 continue;
             };
             let ids = set.corner_ids(t);
-            let inside = set.vertices(t).iter().zip(ids).all(|(&x, id)| {
-                *corners[id as usize].get_or_insert_with(|| batch.corner_inside(x))
-            });
-            if inside {
+            let reach =
+                set.vertices(t).iter().zip(ids).map(|(&x, id)| {
+                    *corners[id as usize].get_or_insert_with(|| batch.corner_reach(x))
+                });
+            let (mut wide, mut inside) = (true, false);
+            for r in reach {
+                wide &= r != Reach::Beyond;
+                inside |= r == Reach::Inside;
+            }
+            if wide && inside {
                 marks.set(t, if front { 1 } else { 2 });
             }
         }
@@ -119,6 +141,11 @@ struct HullEdge {
     direction: DVec2,
     /// [`INTERIOR_MARGIN`] × the hull's size × |direction|.
     margin: f64,
+    /// How far (in units of `direction.perp_dot`) each point's wider hull
+    /// ([`crate::visibility::CLIP_WIDENING`] about the hull's centre) lies
+    /// outside this edge: computed as each point computes it, from the same
+    /// hull.
+    widening: f64,
 }
 
 impl Batch {
@@ -167,6 +194,7 @@ impl Batch {
             return None;
         }
         let size = (hi - lo).max_element();
+        let centre = hull.iter().copied().sum::<DVec2>() / hull.len() as f64;
         let edges = (0..hull.len())
             .map(|i| {
                 let (start, end) = (hull[i], hull[(i + 1) % hull.len()]);
@@ -175,6 +203,7 @@ impl Batch {
                     start,
                     direction,
                     margin: INTERIOR_MARGIN * size * direction.length(),
+                    widening: (CLIP_WIDENING - 1.0) * direction.perp_dot(centre - start),
                 }
             })
             .collect();
@@ -216,24 +245,51 @@ impl Batch {
         Some(front)
     }
 
-    /// Whether corner `x` is inside every point's shadow pyramid.
-    fn corner_inside(&self, x: DVec3) -> bool {
+    /// Where corner `x`'s shadow lies for every point of the batch, with
+    /// the margin: inside every point's pyramid, inside every point's wider
+    /// hull (each point keeps a triangle with such corners whole), or
+    /// neither for some point.
+    fn corner_reach(&self, x: DVec3) -> Reach {
         // Between the light's plane and every near plane (d_x < d_P·(1 − δ)).
         let h = (x - self.o).dot(self.n);
         let near = self.lowest * (1.0 - NEAR_APEX - INTERIOR_MARGIN);
         if h.is_nan() || h <= INTERIOR_MARGIN * self.lowest || h >= near {
-            return false;
+            return Reach::Beyond;
         }
         // The shadow of x from each box corner C on the plane:
-        // C + (x − C)·d_C/(d_C − d_x), inside the hull with the margin.
-        self.corners.iter().zip(self.heights).all(|(&corner, d)| {
+        // C + (x − C)·d_C/(d_C − d_x), against each hull edge with the
+        // margin.
+        let (mut inside, mut wide) = (true, true);
+        for (&corner, d) in self.corners.iter().zip(self.heights) {
             let shadow = corner + (x - corner) * (d / (d - h)) - self.o;
             let q = DVec2::new(shadow.dot(self.u), shadow.dot(self.v));
-            self.edges
-                .iter()
-                .all(|e| e.direction.perp_dot(q - e.start) > e.margin)
-        })
+            for e in &self.edges {
+                let s = e.direction.perp_dot(q - e.start);
+                inside &= s > e.margin;
+                wide &= s > e.margin - e.widening;
+            }
+            if !wide {
+                return Reach::Beyond;
+            }
+        }
+        match inside {
+            true => Reach::Inside,
+            false => Reach::Wide,
+        }
     }
+}
+
+/// Where a corner's shadow lies for every point of a batch
+/// ([`Batch::corner_reach`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Reach {
+    /// Inside every point's pyramid.
+    Inside,
+    /// Inside every point's wider hull, not known to be inside every
+    /// pyramid.
+    Wide,
+    /// Outside some point's wider hull, or not between the caps.
+    Beyond,
 }
 
 #[cfg(test)]
@@ -245,6 +301,15 @@ mod tests {
     /// A square light at height 4 facing down, and a finely split square
     /// occluder at height 2 inside every pyramid of a small batch.
     fn set_up(split: usize) -> (Region, Vec<Occluder>, Vec<ShadingPoint>) {
+        set_up_square(split, DVec2::new(-0.3, -0.2), 0.6)
+    }
+
+    /// [`set_up`] with the occluder's lower corner and side given.
+    fn set_up_square(
+        split: usize,
+        corner: DVec2,
+        side: f64,
+    ) -> (Region, Vec<Occluder>, Vec<ShadingPoint>) {
         let light = Region::new(vec![vec![
             DVec3::new(-1.0, -1.0, 4.0),
             DVec3::new(-1.0, 1.0, 4.0),
@@ -255,8 +320,8 @@ mod tests {
         let mut triangles = Vec::new();
         let at = |i: usize, j: usize| {
             DVec3::new(
-                -0.3 + 0.6 * i as f64 / split as f64,
-                -0.2 + 0.6 * j as f64 / split as f64,
+                corner.x + side * i as f64 / split as f64,
+                corner.y + side * j as f64 / split as f64,
                 2.0,
             )
         };
@@ -298,24 +363,84 @@ mod tests {
     }
 
     #[test]
-    fn skipping_interior_triangles_changes_nothing() {
-        let (light, occluders, points) = set_up(6);
+    fn triangles_straddling_the_pyramids_sides_are_interior() {
+        // The batch's points lie in [0, 0.03]² at height 0, so at height 2
+        // every point's pyramid holds [−0.485, 0.5]² and none reaches past
+        // [−0.5, 0.515]². The occluder [−0.2, 1.4]² runs past them; its
+        // shadow reaches 2.8 on the light's plane, inside every point's
+        // wider hull (3× the light's [−1, 1]²). Split into cells of 0.4, so
+        // that a triangle from x = 0.2 to 0.6 can have every neighbour
+        // with a corner inside every pyramid.
+        let (light, occluders, points) = set_up_square(4, DVec2::new(-0.2, -0.2), 1.6);
         let interior = interior_of(&light, &points, &occluders);
-        let set = OccluderSet::new(&occluders).unwrap();
+        let within =
+            |x: &DVec3, lo: f64, hi: f64| (lo..=hi).contains(&x.x) && (lo..=hi).contains(&x.y);
+        let mut straddling = 0;
+        for (o, _) in occluders.iter().zip(&interior).filter(|(_, &i)| i) {
+            // A corner inside every pyramid.
+            assert!(o.vertices.iter().any(|x| within(x, -0.485, 0.5)), "{o:?}");
+            // Some corner outside every pyramid.
+            if o.vertices.iter().any(|x| !within(x, -0.5, 0.515)) {
+                straddling += 1;
+            }
+        }
+        assert!(straddling > 0, "no straddling triangle is interior");
+        // Skipping them changes nothing, at every point.
+        assert_skipping_changes_nothing(&light, &points, &occluders, &interior);
+    }
+
+    #[test]
+    fn corners_are_placed_against_every_points_pyramid_and_wider_hull() {
+        // From the batch's points, in [0, 0.03]² at height 0, a corner at
+        // height 2 casts its shadow at 2x − P on the light's plane: inside
+        // every pyramid (the light's [−1, 1]²) for x in (−0.485, 0.5), inside
+        // every wider hull ([−3, 3]², 3× about the light's centre) for x in
+        // (−1.485, 1.5).
+        let (light, _, points) = set_up(2);
+        let lights = [&light];
+        let batch = Batch::new(&lights, &points).unwrap();
+        let at = |x: f64, y: f64, z: f64| batch.corner_reach(DVec3::new(x, y, z));
+        for (x, reach) in [
+            (0.0, Reach::Inside),
+            (0.49, Reach::Inside),
+            (-0.48, Reach::Inside),
+            (0.51, Reach::Wide),
+            (-0.49, Reach::Wide),
+            (1.49, Reach::Wide),
+            (-1.48, Reach::Wide),
+            (1.51, Reach::Beyond),
+            (-1.49, Reach::Beyond),
+        ] {
+            assert_eq!(at(x, 0.0, 2.0), reach, "x = {x}");
+            assert_eq!(at(0.0, x, 2.0), reach, "y = {x}");
+        }
+        // Not between the light's plane and every point's near plane.
+        assert_eq!(at(0.0, 0.0, 4.0), Reach::Beyond);
+        assert_eq!(at(0.0, 0.0, -0.1), Reach::Beyond);
+    }
+
+    /// The visibility of `occluders` at each of `points` equals that with
+    /// the `interior` ones passed as interior, or only their rim; returns
+    /// how many are interior and how many of those are on the rim.
+    fn assert_skipping_changes_nothing(
+        light: &Region,
+        points: &[ShadingPoint],
+        occluders: &[Occluder],
+        interior: &[bool],
+    ) -> (usize, usize) {
+        let set = OccluderSet::new(occluders).unwrap();
         let all: Vec<u32> = (0..occluders.len() as u32).collect();
         let (inner, band): (Vec<u32>, Vec<u32>) = all.iter().partition(|&&t| interior[t as usize]);
-        // Interior triangles with no band neighbour need not be listed:
-        // the rim alone gives the same regions.
         let rim: Vec<u32> = inner
             .iter()
             .copied()
             .filter(|&t| (0..3).any(|k| !interior[set.across(t, k) as usize]))
             .collect();
-        assert!(!rim.is_empty() && rim.len() < inner.len());
-        let lights = [&light];
-        for point in &points {
+        assert!(!rim.is_empty());
+        let lights = [light];
+        for point in points {
             let pyramid = CoplanarPyramid::new(&lights, point).unwrap();
-            let whole = pyramid.visible(&occluders).unwrap();
+            let whole = pyramid.visible(occluders).unwrap();
             let skipped = pyramid.visible_among(&set, &band, &inner).unwrap();
             assert_eq!(whole.visibilities, skipped.visibilities);
             assert_eq!(whole.stats, skipped.stats);
@@ -326,6 +451,16 @@ mod tests {
             let rim_only = pyramid.visible_among(&set, &band, &rim).unwrap();
             assert_eq!(whole.visibilities, rim_only.visibilities);
         }
+        (inner.len(), rim.len())
+    }
+
+    #[test]
+    fn skipping_interior_triangles_changes_nothing() {
+        let (light, occluders, points) = set_up(6);
+        let interior = interior_of(&light, &points, &occluders);
+        let (inner, rim) = assert_skipping_changes_nothing(&light, &points, &occluders, &interior);
+        // Interior triangles with no band neighbour need not be listed.
+        assert!(rim < inner);
     }
 
     #[test]

@@ -124,7 +124,7 @@ const BOX_MARGIN: f64 = 1e-6;
 /// about its axis (see [`Pyramid`]): wide enough that a mesh finer than
 /// the pyramid's cross-section is rarely clipped, narrow enough to keep
 /// the boolean's grid fine (2^27 cells over 3× the hull: ~1e-8 of it).
-const CLIP_WIDENING: f64 = 3.0;
+pub(crate) const CLIP_WIDENING: f64 = 3.0;
 
 /// A piece covers the light when every hull vertex is inside it or within
 /// this fraction of the hull's size outside it. Pieces clipped to the shadow
