@@ -1791,14 +1791,19 @@ fn subtract(pyramid: &Pyramid, cut: &[Vec<DVec2>], shadow_edges: &[Segment2]) ->
 struct Buffers {
     /// Step 3's unclipped pieces (empty between points).
     whole: Vec<WholePiece>,
-    /// [`clamp_edges`]'s pieces per side and their events.
-    sides: [Vec<(f64, f64)>; 4],
-    events: Vec<(f64, i32)>,
+    /// [`clamp_edges`]'s piece ends per side.
+    ends: [Vec<(f64, i32)>; 4],
 }
 
 thread_local! {
     static BUFFERS: std::cell::RefCell<Buffers> = std::cell::RefCell::new(Buffers::default());
 }
+
+/// How far, relative to the box's size and coordinates, a vertex must lie
+/// beside one side's open stretch for [`clamp_edges`] to leave out the
+/// ends there: far enough past the rounding of the pieces' midpoints
+/// (~1e-16) that the pieces next to it land on that side on every edge.
+const BESIDE_MARGIN: f64 = 1e-9;
 
 /// The directed `edges` (a sum of closed cycles) mapped into the box
 /// [lo, hi] by its nearest-point map r, which clamps each coordinate: the
@@ -1806,48 +1811,88 @@ thread_local! {
 /// every point inside the box is unchanged. Each edge is split where it
 /// crosses the box's four lines, so that r is affine on each piece; pieces
 /// inside are kept, pieces beside a side land on that side, pieces beyond a
-/// corner land on the corner and vanish. The pieces on each side are then
-/// added as a chain along it, so each side gives a few segments however
-/// many edges lie beyond it.
+/// corner land on the corner and vanish. What lands on each side is a chain
+/// along it, given by its ends: each piece adds +1 where it starts and −1
+/// where it ends, and the net count between consecutive ends is how many
+/// times that stretch is run (negative: backwards). So each side gives a
+/// few segments however many edges lie beyond it.
+///
+/// The edges are closed, so at a vertex beside one side's open stretch
+/// (beyond that line only, between the other two, by [`BESIDE_MARGIN`])
+/// one piece ends and another starts, both on that side at the vertex's
+/// image (the same bits, from the same vertex): those two ends cancel,
+/// and are left out. Only the ends where the edges
+/// cross the box's lines, and those at corners, remain: an edge with both
+/// ends beside one side adds nothing.
 fn clamp_edges(edges: &[Segment2], lo: DVec2, hi: DVec2) -> Vec<Segment2> {
     BUFFERS.with(|buffers| {
         let buffers = &mut *buffers.borrow_mut();
-        clamp_edges_with(edges, lo, hi, &mut buffers.sides, &mut buffers.events)
+        clamp_edges_with(edges, lo, hi, &mut buffers.ends, true)
     })
 }
 
-/// [`clamp_edges`] with the sides' pieces and their events in `sides` and
-/// `events` (cleared first).
+/// [`clamp_edges`] with the sides' piece ends in `ends` (cleared first);
+/// `skipping`: whether to leave out the ends that cancel at vertices beside
+/// a side.
 fn clamp_edges_with(
     edges: &[Segment2],
     lo: DVec2,
     hi: DVec2,
-    sides: &mut [Vec<(f64, f64)>; 4],
-    events: &mut Vec<(f64, i32)>,
+    ends: &mut [Vec<(f64, i32)>; 4],
+    skipping: bool,
 ) -> Vec<Segment2> {
     let mut kept = Vec::with_capacity(edges.len());
-    // Per side (x = lo.x, x = hi.x, y = lo.y, y = hi.y): the pieces landing
-    // on it, as (from, to) along the other coordinate.
-    sides.iter_mut().for_each(Vec::clear);
+    // Per side (x = lo.x, x = hi.x, y = lo.y, y = hi.y): the ends of the
+    // pieces landing on it, as (position along the other coordinate, ±1).
+    ends.iter_mut().for_each(Vec::clear);
     // Which of the box's four lines a point is beyond, as bits: left,
     // below, right, above (the sides 0, 2, 1, 3 below).
     let beyond = |q: DVec2| q.cmplt(lo).bitmask() | q.cmpgt(hi).bitmask() << 2;
     const SIDE_OF_BIT: [usize; 4] = [0, 2, 1, 3];
+    // The side whose open stretch q lies beside, if any (`bits`:
+    // beyond(q)), by the margin: then so does the piece of each edge next
+    // to q, on every edge's own rounding, and their ends there cancel.
+    let margin = BESIDE_MARGIN * lo.abs().max(hi.abs()).max(hi - lo).max_element();
+    let (inner_lo, inner_hi) = (lo + margin, hi - margin);
+    let (outer_lo, outer_hi) = (lo - margin, hi + margin);
+    let between_y = |q: DVec2| q.y > inner_lo.y && q.y < inner_hi.y;
+    let between_x = |q: DVec2| q.x > inner_lo.x && q.x < inner_hi.x;
+    let beside = |q: DVec2, bits: u32| -> Option<usize> {
+        let side = match bits {
+            0b0001 => q.x < outer_lo.x && between_y(q),
+            0b0100 => q.x > outer_hi.x && between_y(q),
+            0b0010 => q.y < outer_lo.y && between_x(q),
+            0b1000 => q.y > outer_hi.y && between_x(q),
+            _ => false,
+        };
+        (side && skipping).then(|| SIDE_OF_BIT[bits.trailing_zeros() as usize])
+    };
+    // What the ends left out add up to, per side: 0 when they do cancel.
+    let mut left_out = [0i32; 4];
+    // A piece on `side` from p to q, each end left out when it is a vertex
+    // beside that side (`skip`). A piece of no length still gives its ends:
+    // one may be the partner of an end left out elsewhere.
+    let mut land = |side: usize, p: DVec2, q: DVec2, skip: [bool; 2]| {
+        let along = if side < 2 { 1 } else { 0 };
+        for (x, sign, skip) in [(p, 1, skip[0]), (q, -1, skip[1])] {
+            match skip {
+                true => left_out[side] += sign,
+                false => ends[side].push((x.clamp(lo, hi)[along], sign)),
+            }
+        }
+    };
     for e in edges {
         let (ca, cb) = (beyond(e.a), beyond(e.b));
         if ca | cb == 0 {
             kept.push(*e);
             continue;
         }
+        let (sa, sb) = (beside(e.a, ca), beside(e.b, cb));
         // Both ends beyond one line: so is the whole edge, and its image
         // runs along that side from r(a) to r(b) (clamping is monotone).
         if ca & cb != 0 {
             let side = SIDE_OF_BIT[(ca & cb).trailing_zeros() as usize];
-            let along = if side < 2 { 1 } else { 0 };
-            let (from, to) = (e.a.clamp(lo, hi)[along], e.b.clamp(lo, hi)[along]);
-            if from != to {
-                push_chained(&mut sides[side], from, to);
-            }
+            land(side, e.a, e.b, [sa == Some(side), sb == Some(side)]);
             continue;
         }
         let d = e.b - e.a;
@@ -1865,7 +1910,8 @@ fn clamp_edges_with(
         }
         cuts.push((1.0, e.b));
         cuts.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
-        for w in cuts.windows(2) {
+        let last = cuts.len() - 2;
+        for (i, w) in cuts.windows(2).enumerate() {
             let ((t0, p), (t1, q)) = (w[0], w[1]);
             let mid = e.a + d * (0.5 * (t0 + t1));
             let side = match (mid.x < lo.x, mid.x > hi.x, mid.y < lo.y, mid.y > hi.y) {
@@ -1880,21 +1926,24 @@ fn clamp_edges_with(
                 // Beyond a corner: the piece lands on it.
                 _ => continue,
             };
-            let (p, q) = (p.clamp(lo, hi), q.clamp(lo, hi));
-            let along = if side < 2 { 1 } else { 0 };
-            if p[along] != q[along] {
-                push_chained(&mut sides[side], p[along], q[along]);
-            }
+            let skip = [i == 0 && sa == Some(side), i == last && sb == Some(side)];
+            land(side, p, q, skip);
         }
     }
-    for (side, pieces) in sides.iter().enumerate() {
+    // Edges that do not close up exactly in f64 (they close on the
+    // boolean's grid) could leave an end out without its partner, and the
+    // chains open: then again with every end.
+    if left_out.iter().any(|&sum| sum != 0) {
+        return clamp_edges_with(edges, lo, hi, ends, false);
+    }
+    for (side, ends) in ends.iter_mut().enumerate() {
         let point = |s: f64| match side {
             0 => DVec2::new(lo.x, s),
             1 => DVec2::new(hi.x, s),
             2 => DVec2::new(s, lo.y),
             _ => DVec2::new(s, hi.y),
         };
-        for (from, to, count) in net_chain(pieces, events) {
+        for (from, to, count) in net_chain(ends) {
             let (a, b) = match count > 0 {
                 true => (point(from), point(to)),
                 false => (point(to), point(from)),
@@ -1905,44 +1954,26 @@ fn clamp_edges_with(
     kept
 }
 
-/// Adds the piece (from, to) to a side's pieces, joined to the last one
-/// when it starts where that one ends (on a line, a → b plus b → c is
-/// a → c): the edges of one piece come one after another, so most of a
-/// side's pieces join up before [`net_chain`] sorts them.
-fn push_chained(pieces: &mut Vec<(f64, f64)>, from: f64, to: f64) {
-    match pieces.last_mut() {
-        Some(last) if last.1 == from => {
-            last.1 = to;
-            if last.0 == last.1 {
-                pieces.pop();
-            }
-        }
-        _ => pieces.push((from, to)),
-    }
-}
-
-/// The sum of directed pieces (from, to) on a line, as maximal intervals
-/// (from < to) with the net number of times they are run forwards
-/// (negative: backwards), non-zero only.
-fn net_chain(pieces: &[(f64, f64)], events: &mut Vec<(f64, i32)>) -> Vec<(f64, f64, i32)> {
-    events.clear();
-    for &(from, to) in pieces {
-        let sign = if to > from { 1 } else { -1 };
-        events.push((from.min(to), sign));
-        events.push((from.max(to), -sign));
-    }
-    events.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+/// The chain on a line whose pieces have the ends `ends` (+1 where a piece
+/// starts, −1 where it ends), as maximal intervals (from < to) with the net
+/// number of times they are run forwards (negative: backwards), non-zero
+/// only. Sorts `ends`.
+fn net_chain(ends: &mut [(f64, i32)]) -> Vec<(f64, f64, i32)> {
+    ends.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
     let mut out: Vec<(f64, f64, i32)> = Vec::new();
+    // The count over an interval is minus the sum of the ends before it:
+    // a piece forwards from s to t runs (s, t) once, one backwards from t
+    // to s runs it −1 times; either way it ends +1 at s, −1 at t.
     let mut count = 0;
     let mut i = 0;
-    while i < events.len() {
-        let at = events[i].0;
-        while i < events.len() && events[i].0 == at {
-            count += events[i].1;
+    while i < ends.len() {
+        let at = ends[i].0;
+        while i < ends.len() && ends[i].0 == at {
+            count += ends[i].1;
             i += 1;
         }
-        if count != 0 && i < events.len() {
-            let next = events[i].0;
+        if count != 0 && i < ends.len() {
+            let next = ends[i].0;
             match out.last_mut() {
                 Some(last) if last.1 == at && last.2 == count => last.1 = next,
                 _ => out.push((at, next, count)),
@@ -2483,11 +2514,102 @@ mod tests {
     }
 
     #[test]
+    fn ends_left_out_beside_the_sides_change_no_clamped_edge() {
+        // Closed random polygons, their corners on a lattice of step 0.25
+        // that holds the box's lines (so many lie on them or on its
+        // corners) or anywhere, wholly or partly beside the sides: leaving
+        // out the ends that cancel gives the same edges as keeping them,
+        // bit for bit, and the winding number inside is kept.
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(11);
+        let (lo, hi) = (DVec2::new(-1.0, -0.5), DVec2::new(1.5, 1.0));
+        let mut ends = Default::default();
+        let mut left_out = 0;
+        for case in 0..400 {
+            let mut edges = Vec::new();
+            for _ in 0..rng.gen_range(1..4) {
+                let m = rng.gen_range(3..12);
+                let centre = DVec2::new(rng.gen_range(-3.0..3.0), rng.gen_range(-3.0..3.0));
+                let ring: Vec<DVec2> = (0..m)
+                    .map(|_| {
+                        let q =
+                            centre + DVec2::new(rng.gen_range(-2.5..2.5), rng.gen_range(-2.5..2.5));
+                        match case % 2 {
+                            0 => (q * 4.0).round() / 4.0,
+                            _ => q,
+                        }
+                    })
+                    .collect();
+                edges.extend((0..m).map(|i| Segment2 {
+                    a: ring[i],
+                    b: ring[(i + 1) % m],
+                }));
+            }
+            let all = clamp_edges_with(&edges, lo, hi, &mut ends, false);
+            let skipped = clamp_edges_with(&edges, lo, hi, &mut ends, true);
+            assert_eq!(
+                segment_bits(all.clone()),
+                segment_bits(skipped),
+                "case {case}"
+            );
+            // How many ends the first pass leaves out, to know it does.
+            let beside = |q: DVec2| (q.x < lo.x && q.y > lo.y && q.y < hi.y) as usize;
+            left_out += edges.iter().map(|e| beside(e.a)).sum::<usize>();
+            for _ in 0..20 {
+                let q = DVec2::new(rng.gen_range(lo.x..hi.x), rng.gen_range(lo.y..hi.y));
+                let before = winding_by_angles(&edges, q).round() as i32;
+                assert_eq!(winding_number(&all, q), before, "case {case}");
+            }
+        }
+        assert!(left_out > 100, "{left_out}");
+    }
+
+    #[test]
+    fn edges_that_leave_an_end_without_its_partner_are_clamped_with_every_end() {
+        // A square beside the left side whose last edge ends inside the
+        // box instead of at its first corner: that corner's end on the
+        // side has no partner, so leaving it out would open the side's
+        // chain. Clamping then keeps every end.
+        let (lo, hi) = (DVec2::new(-1.0, -1.0), DVec2::new(1.0, 1.0));
+        let corners = [
+            DVec2::new(-3.0, -0.5),
+            DVec2::new(-2.0, -0.5),
+            DVec2::new(-2.0, 0.5),
+            DVec2::new(-3.0, 0.5),
+        ];
+        let mut edges: Vec<Segment2> = (0..4)
+            .map(|i| Segment2 {
+                a: corners[i],
+                b: corners[(i + 1) % 4],
+            })
+            .collect();
+        edges[3].b = DVec2::new(-0.5, -0.5);
+        let mut ends = Default::default();
+        let all = clamp_edges_with(&edges, lo, hi, &mut ends, false);
+        let skipping = clamp_edges_with(&edges, lo, hi, &mut ends, true);
+        assert_eq!(segment_bits(all), segment_bits(skipping));
+    }
+
+    /// The segments' coordinates as bits, sorted; −0 as 0 (which of the
+    /// two a side's chain starts at depends on the ends that lie there).
+    fn segment_bits(mut edges: Vec<Segment2>) -> Vec<[u64; 4]> {
+        let key = |e: &Segment2| [e.a.x, e.a.y, e.b.x, e.b.y].map(|x| (x + 0.0).to_bits());
+        edges.sort_by_key(key);
+        edges.iter().map(key).collect()
+    }
+
+    #[test]
     fn a_chain_on_a_line_adds_up() {
         // Forward over [0, 2], back over [1, 3], forward again over [1, 2].
-        let net = net_chain(&[(0.0, 2.0), (3.0, 1.0), (1.0, 2.0)], &mut Vec::new());
+        let ends = |pieces: &[(f64, f64)]| -> Vec<(f64, i32)> {
+            pieces
+                .iter()
+                .flat_map(|&(s, t)| [(s, 1), (t, -1)])
+                .collect()
+        };
+        let net = net_chain(&mut ends(&[(0.0, 2.0), (3.0, 1.0), (1.0, 2.0)]));
         assert_eq!(net, vec![(0.0, 2.0, 1), (2.0, 3.0, -1)]);
         // Runs that cancel leave nothing.
-        assert!(net_chain(&[(0.0, 1.0), (1.0, 0.0)], &mut Vec::new()).is_empty());
+        assert!(net_chain(&mut ends(&[(0.0, 1.0), (1.0, 0.0)])).is_empty());
     }
 }
