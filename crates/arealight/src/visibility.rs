@@ -2467,6 +2467,33 @@ mod tests {
         assert!(open_end(&grid, &twice).is_some());
     }
 
+    /// One to three closed random polygons (`corners` corners each, about
+    /// centres within 3 of the origin) as one edge soup, their corners
+    /// rounded to multiples of `lattice` when given.
+    fn random_rings(
+        rng: &mut rand_pcg::Pcg64Mcg,
+        corners: std::ops::Range<usize>,
+        lattice: Option<f64>,
+    ) -> Vec<Segment2> {
+        use rand::Rng;
+        let mut edges = Vec::new();
+        for _ in 0..rng.gen_range(1..4) {
+            let m = rng.gen_range(corners.clone());
+            let centre = DVec2::new(rng.gen_range(-3.0..3.0), rng.gen_range(-3.0..3.0));
+            let ring: Vec<DVec2> = (0..m)
+                .map(|_| {
+                    let q = centre + DVec2::new(rng.gen_range(-2.5..2.5), rng.gen_range(-2.5..2.5));
+                    lattice.map_or(q, |step| (q / step).round() * step)
+                })
+                .collect();
+            edges.extend((0..m).map(|i| Segment2 {
+                a: ring[i],
+                b: ring[(i + 1) % m],
+            }));
+        }
+        edges
+    }
+
     #[test]
     fn clamping_edges_to_a_box_keeps_the_winding_inside_it() {
         use rand::{Rng, SeedableRng};
@@ -2475,20 +2502,7 @@ mod tests {
         for _ in 0..200 {
             // A few random polygons, some wholly outside, some across the
             // box, either orientation, as one edge soup.
-            let mut edges = Vec::new();
-            for _ in 0..rng.gen_range(1..4) {
-                let m = rng.gen_range(3..9);
-                let centre = DVec2::new(rng.gen_range(-3.0..3.0), rng.gen_range(-3.0..3.0));
-                let ring: Vec<DVec2> = (0..m)
-                    .map(|_| {
-                        centre + DVec2::new(rng.gen_range(-2.5..2.5), rng.gen_range(-2.5..2.5))
-                    })
-                    .collect();
-                edges.extend((0..m).map(|i| Segment2 {
-                    a: ring[i],
-                    b: ring[(i + 1) % m],
-                }));
-            }
+            let edges = random_rings(&mut rng, 3..9, None);
             let clamped = clamp_edges(&edges, lo, hi);
             for e in &clamped {
                 for q in [e.a, e.b] {
@@ -2526,25 +2540,8 @@ mod tests {
         let mut ends = Default::default();
         let mut left_out = 0;
         for case in 0..400 {
-            let mut edges = Vec::new();
-            for _ in 0..rng.gen_range(1..4) {
-                let m = rng.gen_range(3..12);
-                let centre = DVec2::new(rng.gen_range(-3.0..3.0), rng.gen_range(-3.0..3.0));
-                let ring: Vec<DVec2> = (0..m)
-                    .map(|_| {
-                        let q =
-                            centre + DVec2::new(rng.gen_range(-2.5..2.5), rng.gen_range(-2.5..2.5));
-                        match case % 2 {
-                            0 => (q * 4.0).round() / 4.0,
-                            _ => q,
-                        }
-                    })
-                    .collect();
-                edges.extend((0..m).map(|i| Segment2 {
-                    a: ring[i],
-                    b: ring[(i + 1) % m],
-                }));
-            }
+            let lattice = (case % 2 == 0).then_some(0.25);
+            let edges = random_rings(&mut rng, 3..12, lattice);
             let all = clamp_edges_with(&edges, lo, hi, &mut ends, false);
             let skipped = clamp_edges_with(&edges, lo, hi, &mut ends, true);
             assert_eq!(
