@@ -60,8 +60,9 @@ pub const INTERIOR_MARGIN: f64 = 1e-7;
 /// and every corner's shadow inside every point's wider hull (so that each
 /// point keeps it whole, unclipped), faces every point the same way, and
 /// shares each edge (run the other way) with a neighbour among
-/// `candidates` that does the same and faces the points the same way. Pass them as `interior` to
-/// [`crate::CoplanarPyramid::visible_among`], and the others as candidates.
+/// `candidates` that does the same and faces the points the same way.
+/// Pass them as `interior` to [`crate::CoplanarPyramid::visible_among`],
+/// and the others as candidates.
 /// None is interior when some point's horizon cuts a light (its pyramid is
 /// then not the lights' hull) or no point is in front of the lights' plane.
 ///
