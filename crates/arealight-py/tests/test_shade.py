@@ -250,11 +250,15 @@ def test_gil_is_released_during_shade():
 
 def test_ctrl_c_interrupts_a_long_shade():
     """The work is batched; between batches the call checks for signals."""
-    count = 2_000_000
+    # Long enough (about 2 s here) that the interrupt, 0.1 s in, lands in
+    # the batches even when the timer's thread is late to run: with 2 M
+    # points (0.6 s) a fresh-machine run once saw the call return with no
+    # KeyboardInterrupt.
+    count = 6_000_000
     x = np.linspace(-2, 2, count)
     points = np.stack([x, np.cos(x), np.zeros(count)], axis=-1)
     kernel = arealight.Kernel(64.0)
-    timer = threading.Timer(0.05, _thread.interrupt_main)
+    timer = threading.Timer(0.1, _thread.interrupt_main)
     timer.start()
     started = time.perf_counter()
     try:
@@ -262,7 +266,7 @@ def test_ctrl_c_interrupts_a_long_shade():
             kernel.shade(QUAD, points, [0, 0, 1], [0.3, 0, 1])
     finally:
         timer.cancel()
-    # Stopped early: well before shading all the points (about 1 s per
+    # Stopped early: well before shading all the points (about 0.3 s per
     # million on two cores here) would have finished.
     full = time.perf_counter() - started
     probe = time.perf_counter()
