@@ -7,6 +7,7 @@ inputs, since both normalise N and E the same way and run the same kernel.
 
 import _thread
 import json
+import signal
 import threading
 import time
 import zlib
@@ -250,15 +251,15 @@ def test_gil_is_released_during_shade():
 
 def test_ctrl_c_interrupts_a_long_shade():
     """The work is batched; between batches the call checks for signals."""
-    # Long enough (about 2 s here) that the interrupt, 0.1 s in, lands in
-    # the batches even when the timer's thread is late to run: with 2 M
-    # points (0.6 s) a fresh-machine run once saw the call return with no
-    # KeyboardInterrupt.
-    count = 6_000_000
+    count = 2_000_000
     x = np.linspace(-2, 2, count)
     points = np.stack([x, np.cos(x), np.zeros(count)], axis=-1)
     kernel = arealight.Kernel(64.0)
-    timer = threading.Timer(0.1, _thread.interrupt_main)
+    # Python's own Ctrl-C handler, whatever the test runner inherited: a
+    # process started in the background by a shell without job control
+    # starts with SIGINT ignored, and then interrupt_main does nothing.
+    inherited = signal.signal(signal.SIGINT, signal.default_int_handler)
+    timer = threading.Timer(0.05, _thread.interrupt_main)
     timer.start()
     started = time.perf_counter()
     try:
@@ -266,7 +267,8 @@ def test_ctrl_c_interrupts_a_long_shade():
             kernel.shade(QUAD, points, [0, 0, 1], [0.3, 0, 1])
     finally:
         timer.cancel()
-    # Stopped early: well before shading all the points (about 0.3 s per
+        signal.signal(signal.SIGINT, inherited)
+    # Stopped early: well before shading all the points (about 1 s per
     # million on two cores here) would have finished.
     full = time.perf_counter() - started
     probe = time.perf_counter()
