@@ -40,8 +40,8 @@ use crate::frame::ShadingPoint;
 use crate::occluder_set::{with_marks, OccluderSet, NO_NEIGHBOUR};
 use crate::region::Region;
 use crate::visibility::{
-    bounding_box, check_coplanar, convex_hull, orthonormal_basis, CLIP_WIDENING, FACING_ROUNDING,
-    NEAR_APEX,
+    bounding_box, check_coplanar, convex_hull, hull_centre, orthonormal_basis, widening,
+    FACING_ROUNDING, NEAR_APEX,
 };
 
 /// Relative margin of the batch tests: a corner must be inside every
@@ -143,9 +143,8 @@ struct HullEdge {
     /// [`INTERIOR_MARGIN`] × the hull's size × |direction|.
     margin: f64,
     /// How far (in units of `direction.perp_dot`) each point's wider hull
-    /// ([`crate::visibility::CLIP_WIDENING`] about the hull's centre) lies
-    /// outside this edge: computed as each point computes it, from the same
-    /// hull.
+    /// lies outside this edge ([`crate::visibility::widening`]): computed
+    /// as each point computes it, from the same hull.
     widening: f64,
 }
 
@@ -195,7 +194,7 @@ impl Batch {
             return None;
         }
         let size = (hi - lo).max_element();
-        let centre = hull.iter().copied().sum::<DVec2>() / hull.len() as f64;
+        let centre = hull_centre(&hull);
         let edges = (0..hull.len())
             .map(|i| {
                 let (start, end) = (hull[i], hull[(i + 1) % hull.len()]);
@@ -204,7 +203,7 @@ impl Batch {
                     start,
                     direction,
                     margin: INTERIOR_MARGIN * size * direction.length(),
-                    widening: (CLIP_WIDENING - 1.0) * direction.perp_dot(centre - start),
+                    widening: widening(start, direction, centre),
                 }
             })
             .collect();

@@ -124,7 +124,7 @@ const BOX_MARGIN: f64 = 1e-6;
 /// about its axis (see [`Pyramid`]): wide enough that a mesh finer than
 /// the pyramid's cross-section is rarely clipped, narrow enough to keep
 /// the boolean's grid fine (2^27 cells over 3× the hull: ~1e-8 of it).
-pub(crate) const CLIP_WIDENING: f64 = 3.0;
+const CLIP_WIDENING: f64 = 3.0;
 
 /// A piece covers the light when every hull vertex is inside it or within
 /// this fraction of the hull's size outside it. Pieces clipped to the shadow
@@ -1342,7 +1342,7 @@ impl Pyramid {
         if hull.len() < 3 {
             return None;
         }
-        let centre = hull.iter().copied().sum::<DVec2>() / hull.len() as f64;
+        let centre = hull_centre(&hull);
         let wide: Vec<DVec2> = hull
             .iter()
             .map(|&q| centre + CLIP_WIDENING * (q - centre))
@@ -1365,12 +1365,10 @@ impl Pyramid {
             .map(|i| {
                 let (start, end) = (hull[i], hull[(i + 1) % hull.len()]);
                 let direction = end - start;
-                // The wider edge passes through centre + w·(start − centre).
-                let widening = (CLIP_WIDENING - 1.0) * direction.perp_dot(centre - start);
                 HullEdge {
                     start,
                     direction,
-                    widening,
+                    widening: widening(start, direction, centre),
                 }
             })
             .collect();
@@ -1588,6 +1586,22 @@ impl Pyramid {
         let (mut polygon, mut scratch) = (Polygon3::new(), Polygon3::new());
         clip_to_all(clip_planes, triangle, &mut polygon, &mut scratch).then_some(polygon)
     }
+}
+
+/// The centre a pyramid's hull is widened about ([`CLIP_WIDENING`]): the
+/// mean of its vertices. The interior test of a batch of points
+/// (`crate::interior`) widens the same hull about the same centre, so both
+/// take it from here.
+pub(crate) fn hull_centre(hull: &[DVec2]) -> DVec2 {
+    hull.iter().copied().sum::<DVec2>() / hull.len() as f64
+}
+
+/// How far, in units of `direction.perp_dot`, the wider hull's edge lies
+/// outside the hull's edge from `start` along `direction`: the wider edge
+/// passes through centre + w·(start − centre), for w = [`CLIP_WIDENING`].
+/// Shared with the interior test, which must reach the same verdicts.
+pub(crate) fn widening(start: DVec2, direction: DVec2, centre: DVec2) -> f64 {
+    (CLIP_WIDENING - 1.0) * direction.perp_dot(centre - start)
 }
 
 /// The 2D convex hull, counter-clockwise (Andrew's monotone chain);
