@@ -268,7 +268,7 @@ def test_ctrl_c_interrupts_a_long_shade():
     finally:
         timer.cancel()
         signal.signal(signal.SIGINT, inherited)
-    # Stopped early: well before shading all the points (about 1 s per
+    # Stopped early: well before shading all the points (about 0.3 s per
     # million on two cores here) would have finished.
     full = time.perf_counter() - started
     probe = time.perf_counter()

@@ -1835,9 +1835,9 @@ const BESIDE_MARGIN: f64 = 1e-9;
 /// (beyond that line only, between the other two, by [`BESIDE_MARGIN`])
 /// one piece ends and another starts, both on that side at the vertex's
 /// image (the same bits, from the same vertex): those two ends cancel,
-/// and are left out. Only the ends where the edges
-/// cross the box's lines, and those at corners, remain: an edge with both
-/// ends beside one side adds nothing.
+/// and are left out. Only the ends where the edges cross the box's lines,
+/// and those at corners, remain: an edge with both ends beside one side
+/// adds nothing.
 fn clamp_edges(edges: &[Segment2], lo: DVec2, hi: DVec2) -> Vec<Segment2> {
     BUFFERS.with(|buffers| {
         let buffers = &mut *buffers.borrow_mut();
@@ -2563,7 +2563,8 @@ mod tests {
                 segment_bits(skipped),
                 "case {case}"
             );
-            // How many ends the first pass leaves out, to know it does.
+            // How many corners lie beside the left side, where the skipping
+            // pass leaves ends out: to know that it does.
             let beside = |q: DVec2| (q.x < lo.x && q.y > lo.y && q.y < hi.y) as usize;
             left_out += edges.iter().map(|e| beside(e.a)).sum::<usize>();
             for _ in 0..20 {
