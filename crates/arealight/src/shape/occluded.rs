@@ -668,12 +668,14 @@ fn hiding<'a>(
     let keep: Vec<bool> = occluders
         .iter()
         .map(|o| {
-            let inside = |h: &HalfSpace| o.vertices.iter().all(|&x| h.distance(x) >= 0.0);
-            // Most lie inside every plane: project the corners as they are
-            // (clipping would leave them so).
-            let area = match pyramid.iter().all(inside) {
-                true => 0.5 * newell_normal(&o.vertices.map(project)).dot(n).abs(),
-                false => {
+            let area = match reach(&pyramid, &o.vertices) {
+                // Wholly outside one plane: it cannot reach the piece (the
+                // clip would leave nothing).
+                Reach::Outside => return false,
+                // Inside every plane: project the corners as they are
+                // (clipping would leave them so).
+                Reach::Inside => 0.5 * newell_normal(&o.vertices.map(project)).dot(n).abs(),
+                Reach::Straddling => {
                     if !clip_to_all(&pyramid, &o.vertices, &mut polygon, &mut scratch) {
                         return false;
                     }
@@ -700,6 +702,35 @@ fn hiding<'a>(
         o.neighbours = o.neighbours.map(|n| n.and_then(|n| index[n as usize]));
     }
     Cow::Owned(kept)
+}
+
+/// Where a triangle lies against a convex volume (an intersection of
+/// half-spaces, on a plane counting as inside).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Reach {
+    /// Every corner inside every half-space.
+    Inside,
+    /// Every corner outside one half-space: the triangle misses the volume.
+    Outside,
+    /// Neither: only a clip tells what is left.
+    Straddling,
+}
+
+/// Where `triangle` lies against the intersection of `half_spaces`, from
+/// each corner's signed distance to each plane, found once.
+fn reach(half_spaces: &[HalfSpace], triangle: &[DVec3; 3]) -> Reach {
+    let mut inside = true;
+    for h in half_spaces {
+        let d = triangle.map(|x| h.distance(x));
+        if d.iter().all(|&d| d < 0.0) {
+            return Reach::Outside;
+        }
+        inside &= d.iter().all(|&d| d >= 0.0);
+    }
+    match inside {
+        true => Reach::Inside,
+        false => Reach::Straddling,
+    }
 }
 
 /// A regular octagon around the cone of half-angle `β₀(k)`, `tan β₀ =
@@ -831,5 +862,75 @@ fn mesh_volume(mesh: &MeshLight, point: &ShadingPoint) -> Vec<HalfSpace> {
         horizon
     } else {
         volume
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64Mcg;
+
+    /// A random corner in the cube [−2, 2]³, on a lattice of 1/4 one time
+    /// in three so that corners fall on the planes below.
+    fn corner(rng: &mut Pcg64Mcg) -> DVec3 {
+        let lattice = rng.gen_range(0..3) == 0;
+        DVec3::from_array(std::array::from_fn(|_| match lattice {
+            true => rng.gen_range(-8..=8) as f64 / 4.0,
+            false => rng.gen_range(-2.0..2.0),
+        }))
+    }
+
+    #[test]
+    fn reach_agrees_with_the_clip() {
+        // `hiding` skips the clip where `reach` decides: a triangle
+        // outside must clip to nothing, one inside must clip to itself.
+        let mut rng = Pcg64Mcg::seed_from_u64(11);
+        let (mut polygon, mut scratch) = (Polygon3::new(), Polygon3::new());
+        let mut seen = [0usize; 3];
+        for _ in 0..20_000 {
+            // Axis planes through lattice points (corners land on them)
+            // and random planes.
+            let planes: Vec<HalfSpace> = (0..rng.gen_range(1..7))
+                .map(|_| match rng.gen_range(0..2) {
+                    0 => {
+                        let axis = [DVec3::X, DVec3::Y, DVec3::Z][rng.gen_range(0..3)];
+                        let sign = [1.0, -1.0][rng.gen_range(0..2)];
+                        HalfSpace {
+                            normal: sign * axis,
+                            offset: rng.gen_range(-4..=12) as f64 / 4.0,
+                        }
+                    }
+                    _ => {
+                        let normal = corner(&mut rng).normalize_or(DVec3::X);
+                        HalfSpace {
+                            normal,
+                            offset: rng.gen_range(-1.0..4.0),
+                        }
+                    }
+                })
+                .collect();
+            let triangle = [corner(&mut rng), corner(&mut rng), corner(&mut rng)];
+            let kept = clip_to_all(&planes, &triangle, &mut polygon, &mut scratch);
+            match reach(&planes, &triangle) {
+                Reach::Outside => {
+                    seen[0] += 1;
+                    assert!(
+                        !kept,
+                        "{triangle:?} outside {planes:?} but clipped to {polygon:?}"
+                    );
+                }
+                Reach::Inside => {
+                    seen[1] += 1;
+                    assert!(
+                        kept && polygon[..] == triangle[..],
+                        "{triangle:?} in {planes:?}"
+                    );
+                }
+                Reach::Straddling => seen[2] += 1,
+            }
+        }
+        // Every verdict was tested many times.
+        assert!(seen.iter().all(|&n| n > 1000), "{seen:?}");
     }
 }
