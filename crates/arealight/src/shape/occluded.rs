@@ -54,7 +54,7 @@ use crate::region::Region;
 use crate::shading::Shading;
 use crate::visibility::check_occluders;
 use crate::visibility::{
-    clip_to_all, shadow_pyramid, visible_region, HalfSpace, Occluder, Polygon3, Visibility,
+    clip_to_all, shadow_pyramid, CoplanarPyramid, HalfSpace, Occluder, Polygon3, Visibility,
 };
 
 /// One part of a shape light as a point sees it: a region on a plane
@@ -193,11 +193,7 @@ impl ShapeLight {
         integrate: &dyn Fn(&Region) -> Shading,
     ) -> Result<OccludedShading> {
         let volume = self.volume_for(point, demand);
-        let meets = |o: &Occluder| {
-            !volume
-                .iter()
-                .any(|h| o.vertices.iter().all(|&x| h.distance(x) < 0.0))
-        };
+        let meets = |o: &Occluder| containment(&volume, &o.vertices) != Containment::Outside;
         // Fast path: no occluder near the light, integrate the outline.
         check_occluders(occluders)?;
         if let ShapeLight::Mesh(mesh) = self {
@@ -221,15 +217,7 @@ impl ShapeLight {
         for piece in self.pieces_for(point, demand) {
             report.pieces += 1;
             let bounded = clip_to_bounds(occluders, &piece.bounds);
-            let local = hiding(&bounded, &piece.region, point);
-            match visible_region(&piece.region, point, &local)? {
-                Visibility::Unoccluded => add(&mut report.shading, integrate(&piece.region)),
-                Visibility::Covered => report.covered += 1,
-                Visibility::Partial(visible) => {
-                    report.partial += 1;
-                    add(&mut report.shading, integrate(&visible));
-                }
-            }
+            add_piece(&mut report, &piece.region, point, &bounded, integrate)?;
         }
         Ok(report)
     }
@@ -319,6 +307,35 @@ impl ShapePiece {
             bounds: Vec::new(),
         }
     }
+}
+
+/// Adds to `report` what `point` sees of one piece's `region` past
+/// `occluders` (less the slivers, [`hiding`]), integrated; its shadow
+/// pyramid is built once for both steps.
+fn add_piece(
+    report: &mut OccludedShading,
+    region: &Region,
+    point: &ShadingPoint,
+    occluders: &[Occluder],
+    integrate: &dyn Fn(&Region) -> Shading,
+) -> Result<()> {
+    let regions = [region];
+    let pyramid = CoplanarPyramid::new(&regions, point)?;
+    let local = hiding(occluders, region, point, pyramid.planes());
+    let visibility = pyramid
+        .visible(&local)?
+        .visibilities
+        .pop()
+        .unwrap_or(Visibility::Unoccluded);
+    match visibility {
+        Visibility::Unoccluded => add(&mut report.shading, integrate(region)),
+        Visibility::Covered => report.covered += 1,
+        Visibility::Partial(visible) => {
+            report.partial += 1;
+            add(&mut report.shading, integrate(&visible));
+        }
+    }
+    Ok(())
 }
 
 fn add(sum: &mut Shading, s: Shading) {
@@ -511,11 +528,7 @@ fn clip_to_bounds<'a>(occluders: &'a [Occluder], bounds: &[HalfSpace]) -> Cow<'a
     if bounds.is_empty() {
         return Cow::Borrowed(occluders);
     }
-    let inside = |o: &Occluder| {
-        bounds
-            .iter()
-            .all(|h| o.vertices.iter().all(|&x| h.distance(x) >= 0.0))
-    };
+    let inside = |o: &Occluder| containment(bounds, &o.vertices) == Containment::Inside;
     let mut index = vec![None; occluders.len()];
     let mut kept = Vec::with_capacity(occluders.len());
     for (t, o) in occluders.iter().enumerate() {
@@ -642,11 +655,13 @@ const SLIVER_TEST_EDGES: usize = 16;
 /// The occluders that can hide part of `region` from `point`: those
 /// whose part inside the region's shadow pyramid projects onto the
 /// region's plane with more than a [`SLIVER`] of area (adjacency among
-/// them kept).
+/// them kept); `pyramid`: that pyramid's half-spaces
+/// ([`crate::shadow_pyramid`]'s for `region` and `point`).
 fn hiding<'a>(
     occluders: &'a [Occluder],
     region: &Region,
     point: &ShadingPoint,
+    pyramid: &[HalfSpace],
 ) -> Cow<'a, [Occluder]> {
     // Faces (boxes, meshes) are what lights stand on surfaces with; a
     // curved shape's fine polygon would make this test cost a clip
@@ -654,7 +669,6 @@ fn hiding<'a>(
     if occluders.is_empty() || region.edge_count() > SLIVER_TEST_EDGES {
         return Cow::Borrowed(occluders);
     }
-    let pyramid = shadow_pyramid(region, point);
     if pyramid.is_empty() {
         return Cow::Borrowed(occluders);
     }
@@ -668,15 +682,15 @@ fn hiding<'a>(
     let keep: Vec<bool> = occluders
         .iter()
         .map(|o| {
-            let area = match reach(&pyramid, &o.vertices) {
+            let area = match containment(pyramid, &o.vertices) {
                 // Wholly outside one plane: it cannot reach the piece (the
                 // clip would leave nothing).
-                Reach::Outside => return false,
+                Containment::Outside => return false,
                 // Inside every plane: project the corners as they are
                 // (clipping would leave them so).
-                Reach::Inside => 0.5 * newell_normal(&o.vertices.map(project)).dot(n).abs(),
-                Reach::Straddling => {
-                    if !clip_to_all(&pyramid, &o.vertices, &mut polygon, &mut scratch) {
+                Containment::Inside => 0.5 * newell_normal(&o.vertices.map(project)).dot(n).abs(),
+                Containment::Straddling => {
+                    if !clip_to_all(pyramid, &o.vertices, &mut polygon, &mut scratch) {
                         return false;
                     }
                     polygon.iter_mut().for_each(|x| *x = project(*x));
@@ -707,7 +721,7 @@ fn hiding<'a>(
 /// Where a triangle lies against a convex volume (an intersection of
 /// half-spaces, on a plane counting as inside).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Reach {
+enum Containment {
     /// Every corner inside every half-space.
     Inside,
     /// Every corner outside one half-space: the triangle misses the volume.
@@ -718,18 +732,18 @@ enum Reach {
 
 /// Where `triangle` lies against the intersection of `half_spaces`, from
 /// each corner's signed distance to each plane, found once.
-fn reach(half_spaces: &[HalfSpace], triangle: &[DVec3; 3]) -> Reach {
+fn containment(half_spaces: &[HalfSpace], triangle: &[DVec3; 3]) -> Containment {
     let mut inside = true;
     for h in half_spaces {
         let d = triangle.map(|x| h.distance(x));
         if d.iter().all(|&d| d < 0.0) {
-            return Reach::Outside;
+            return Containment::Outside;
         }
         inside &= d.iter().all(|&d| d >= 0.0);
     }
     match inside {
-        true => Reach::Inside,
-        false => Reach::Straddling,
+        true => Containment::Inside,
+        false => Containment::Straddling,
     }
 }
 
@@ -783,11 +797,7 @@ fn mesh_occluded(
     volume: &[HalfSpace],
     integrate: &dyn Fn(&Region) -> Shading,
 ) -> Result<OccludedShading> {
-    let meets = |o: &Occluder| {
-        !volume
-            .iter()
-            .any(|h| o.vertices.iter().all(|&x| h.distance(x) < 0.0))
-    };
+    let meets = |o: &Occluder| containment(volume, &o.vertices) != Containment::Outside;
     let scene: Vec<Occluder> = if occluders.iter().any(|o| !meets(o)) {
         // Only those that meet the volume; their links are dropped.
         occluders
@@ -803,15 +813,7 @@ fn mesh_occluded(
     for (f, region) in mesh.front_faces(point.position()) {
         report.pieces += 1;
         mesh.occluders_for_face(f, &scene, &mut all);
-        let local = hiding(&all, &region, point);
-        match visible_region(&region, point, &local)? {
-            Visibility::Unoccluded => add(&mut report.shading, integrate(&region)),
-            Visibility::Covered => report.covered += 1,
-            Visibility::Partial(visible) => {
-                report.partial += 1;
-                add(&mut report.shading, integrate(&visible));
-            }
-        }
+        add_piece(&mut report, &region, point, &all, integrate)?;
     }
     Ok(report)
 }
@@ -882,8 +884,8 @@ mod tests {
     }
 
     #[test]
-    fn reach_agrees_with_the_clip() {
-        // `hiding` skips the clip where `reach` decides: a triangle
+    fn containment_agrees_with_the_clip() {
+        // `hiding` skips the clip where `containment` decides: a triangle
         // outside must clip to nothing, one inside must clip to itself.
         let mut rng = Pcg64Mcg::seed_from_u64(11);
         let (mut polygon, mut scratch) = (Polygon3::new(), Polygon3::new());
@@ -912,22 +914,22 @@ mod tests {
                 .collect();
             let triangle = [corner(&mut rng), corner(&mut rng), corner(&mut rng)];
             let kept = clip_to_all(&planes, &triangle, &mut polygon, &mut scratch);
-            match reach(&planes, &triangle) {
-                Reach::Outside => {
+            match containment(&planes, &triangle) {
+                Containment::Outside => {
                     seen[0] += 1;
                     assert!(
                         !kept,
                         "{triangle:?} outside {planes:?} but clipped to {polygon:?}"
                     );
                 }
-                Reach::Inside => {
+                Containment::Inside => {
                     seen[1] += 1;
                     assert!(
                         kept && polygon[..] == triangle[..],
                         "{triangle:?} in {planes:?}"
                     );
                 }
-                Reach::Straddling => seen[2] += 1,
+                Containment::Straddling => seen[2] += 1,
             }
         }
         // Every verdict was tested many times.
