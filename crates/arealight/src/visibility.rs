@@ -1872,6 +1872,9 @@ fn clamp_edges_with(
     let between_y = |q: DVec2| q.y > inner_lo.y && q.y < inner_hi.y;
     let between_x = |q: DVec2| q.x > inner_lo.x && q.x < inner_hi.x;
     let beside = |q: DVec2, bits: u32| -> Option<usize> {
+        if !skipping {
+            return None;
+        }
         let side = match bits {
             0b0001 => q.x < outer_lo.x && between_y(q),
             0b0100 => q.x > outer_hi.x && between_y(q),
@@ -1879,7 +1882,7 @@ fn clamp_edges_with(
             0b1000 => q.y > outer_hi.y && between_x(q),
             _ => false,
         };
-        (side && skipping).then(|| SIDE_OF_BIT[bits.trailing_zeros() as usize])
+        side.then(|| SIDE_OF_BIT[bits.trailing_zeros() as usize])
     };
     // What the ends left out add up to, per side: 0 when they do cancel.
     let mut left_out = [0i32; 4];
